@@ -1,0 +1,22 @@
+cmake_minimum_required(VERSION 3.16)
+project(headway VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless the caller chose a build type.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HEADWAY_BUILD_TESTS "Build the unit and regression tests" ON)
+option(HEADWAY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(HeadwayHelpers)
+include(Dependencies)
+
+add_subdirectory(lib)
+add_subdirectory(apps)
+
+if(HEADWAY_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,12 @@
+#pragma once
+// Registration of the subcommands of the `headway` binary, one file each in apps/commands/.
+// A command's callback throws io::DataError or std::invalid_argument on bad input; main()
+// prints `headway <cmd>: <message>` and exits 1. Usage errors exit 2.
+
+#include <CLI/CLI.hpp>
+
+namespace headway::apps {
+
+void AddEvaluateCommand(CLI::App& root);
+
+}  // namespace headway::apps

@@ -1,0 +1,126 @@
+// headway evaluate: ATE, RPE, drift and the relation metric of an estimated trajectory.
+
+#include <iostream>
+#include <stdexcept>
+
+#include "commands/commands.hpp"
+#include "headway/eval/plot.hpp"
+#include "headway/eval/report.hpp"
+#include "headway/io/atomic_file.hpp"
+#include "headway/io/trajectory_io.hpp"
+
+namespace headway::apps {
+namespace {
+
+struct EvaluateArgs {
+  std::string gt, est, plot, json, relations, make_relations;
+  eval::AteOptions ate;
+  eval::RpeOptions rpe;
+  std::string delta_unit = "seconds";
+  eval::DriftOptions drift;
+  eval::MakeRelationsOptions make;
+  bool quiet = false;
+};
+
+void Run(EvaluateArgs& args) {
+  if (!eval::ParseDeltaUnit(args.delta_unit, &args.rpe.unit)) {
+    throw CLI::ValidationError("--delta-unit", "must be frames, seconds or metres");
+  }
+  args.rpe.offset = args.ate.offset;
+  args.rpe.scale = args.ate.scale;
+  if (args.est.empty() && args.make_relations.empty()) {
+    throw CLI::RequiredError("--est (or --make-relations with --gt)");
+  }
+  if (!args.est.empty() && args.gt.empty() && args.relations.empty()) {
+    throw CLI::RequiredError("--gt or --relations");
+  }
+  if (!args.make_relations.empty() && args.gt.empty()) {
+    throw CLI::RequiredError("--gt (the reference for --make-relations)");
+  }
+
+  std::optional<core::Trajectory> gt;
+  if (!args.gt.empty()) gt = io::ReadTumTrajectory(args.gt);
+  if (!args.make_relations.empty()) {
+    const auto relations = eval::MakeRelations(*gt, args.make);
+    io::WriteRelations(args.make_relations, relations);
+    if (!args.quiet) {
+      std::cout << "wrote " << relations.size() << " relations to " << args.make_relations << "\n";
+    }
+    if (args.est.empty()) return;
+  }
+
+  const core::Trajectory est = io::ReadTumTrajectory(args.est);
+  if (est.empty()) throw std::invalid_argument(args.est + ": the estimate has no poses");
+  eval::EvaluationReport report;
+  report.rpe_options = args.rpe;
+  if (gt) {
+    if (gt->empty()) throw std::invalid_argument(args.gt + ": the ground truth has no poses");
+    report.ate = eval::ComputeAte(*gt, est, args.ate);
+    report.rpe = eval::ComputeRpe(*gt, est, args.rpe);
+    args.drift.scale = report.ate->alignment.scale;
+    report.drift = eval::ComputeDrift(*gt, est, report.ate->pairs, args.drift);
+  }
+  if (!args.relations.empty()) {
+    eval::RelationOptions options;
+    options.max_difference = args.ate.max_difference;
+    report.relations = eval::EvaluateRelations(est, io::ReadRelations(args.relations), options);
+  }
+
+  if (!args.plot.empty()) {
+    if (!report.ate) throw CLI::RequiredError("--gt (for --plot)");
+    eval::PlotOptions plot;
+    plot.title = "ATE RMSE " + std::to_string(report.ate->error.rmse) + " m";
+    io::WriteBytesAtomically(args.plot, eval::RenderAtePlot(*gt, est, *report.ate, plot));
+  }
+  if (!args.json.empty()) {
+    const std::string json = eval::ToJson(report);
+    io::WriteAtomically(args.json, [&](std::ostream& out) { out << json; });
+  }
+  if (!args.quiet) std::cout << eval::ToText(report);
+}
+
+}  // namespace
+
+void AddEvaluateCommand(CLI::App& root) {
+  auto args = std::make_shared<EvaluateArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "evaluate",
+      "Trajectory errors against ground truth, as TUM's evaluate_ate.py / evaluate_rpe.py "
+      "(--fixed_delta), plus KITTI-style drift and the relation metric of Kuemmerle et al.");
+  cmd->add_option("--gt", args->gt, "Ground-truth trajectory (TUM format)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--est", args->est, "Estimated trajectory (TUM format)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--max-diff", args->ate.max_difference,
+                  "Maximum stamp difference for associating poses, seconds")
+      ->capture_default_str();
+  cmd->add_option("--offset", args->ate.offset, "Time offset added to the estimate's stamps, s")
+      ->capture_default_str();
+  cmd->add_option("--scale", args->ate.scale, "Fixed scale factor applied to the estimate")
+      ->capture_default_str();
+  cmd->add_flag("--sim3", args->ate.sim3, "Align with scale (Umeyama), for monocular estimates");
+  cmd->add_option("--delta", args->rpe.delta, "RPE delta (in --delta-unit)")->capture_default_str();
+  cmd->add_option("--delta-unit", args->delta_unit, "RPE delta unit: frames, seconds or metres")
+      ->capture_default_str();
+  cmd->add_option("--drift-lengths", args->drift.lengths, "Segment lengths for drift, metres")
+      ->capture_default_str()
+      ->delimiter(',');
+  cmd->add_option("--plot", args->plot, "Write a top-view ATE plot (PNG)");
+  cmd->add_option("--json", args->json, "Write the results as JSON");
+  cmd->add_option("--relations", args->relations,
+                  "Relations file (t1 t2 x y z roll pitch yaw): relation metric of the estimate")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--make-relations", args->make_relations,
+                  "Write relations sampled from --gt: consecutive poses and random pairs");
+  cmd->add_option("--relations-random", args->make.random_pairs,
+                  "Random pairs for --make-relations (0: as many as poses)")
+      ->capture_default_str();
+  cmd->add_option("--relations-max-dist", args->make.max_distance,
+                  "Maximum distance between the poses of a random pair, metres")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->make.seed, "Seed for --make-relations")->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
+  cmd->callback([args]() { Run(*args); });
+}
+
+}  // namespace headway::apps

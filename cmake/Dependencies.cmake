@@ -1,0 +1,25 @@
+# Every third-party dependency, found once, from Debian 12's packages (scripts/setup.sh installs
+# them). Imported targets only.
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
+find_package(yaml-cpp REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(CLI11 2.1 CONFIG REQUIRED)
+find_package(octomap 1.9 REQUIRED)
+
+# Ceres must have been built with SuiteSparse (CHOLMOD) for sparse pose-graph solves.
+find_package(Ceres 2.1 QUIET COMPONENTS SuiteSparse)
+if(NOT Ceres_FOUND)
+  message(FATAL_ERROR
+    "Headway needs Ceres >= 2.1 built with SuiteSparse (CHOLMOD); none was found. "
+    "On Debian 12: apt-get install libceres-dev libsuitesparse-dev (scripts/setup.sh does).")
+endif()
+
+# Only the PCL components Headway uses: none of them pulls in VTK, whose Debian 12 config fails
+# on a missing MPI::MPI_C target.
+find_package(PCL 1.13 REQUIRED COMPONENTS common io filters kdtree search features registration)
+
+if(HEADWAY_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()

@@ -1,0 +1,28 @@
+#pragma once
+// Pinhole camera intrinsics with Brown-Conrady distortion, the depth scale, and the TUM presets.
+
+#include <array>
+#include <optional>
+#include <string>
+
+namespace headway::core {
+
+struct CameraIntrinsics {
+  double fx = 0.0, fy = 0.0;  // pixels
+  double cx = 0.0, cy = 0.0;  // pixels
+  int width = 640, height = 480;
+  std::array<double, 5> distortion{0, 0, 0, 0, 0};  // k1, k2, p1, p2, k3 (OpenCV order)
+  double depth_scale = 5000.0;                       // depth image value per metre
+
+  bool IsValid(std::string* why) const;
+  bool HasDistortion() const;
+};
+
+enum class TumCamera { kFreiburg1, kFreiburg2, kFreiburg3 };
+
+// The TUM RGB-D benchmark's published colour intrinsics and distortion (depth scale 5000).
+CameraIntrinsics TumPreset(TumCamera camera);
+// The preset named in a path ("freiburg1", "freiburg2", "freiburg3", also "fr1".."fr3").
+std::optional<CameraIntrinsics> TumPresetFromName(const std::string& path);
+
+}  // namespace headway::core

@@ -1,0 +1,25 @@
+#pragma once
+// The ATE plot, as evaluate_ate.py draws it: a top view (x, y of the ground-truth frame) with
+// the ground truth, the aligned estimate and the error of each associated pair; metre axes,
+// equal scale, a legend.
+
+#include <string>
+#include <vector>
+
+#include "headway/core/trajectory.hpp"
+#include "headway/eval/ate.hpp"
+
+namespace headway::eval {
+
+struct PlotOptions {
+  int width = 1000;   // pixels
+  int height = 800;   // pixels
+  std::string title;  // drawn above the plot when not empty
+};
+
+// PNG-encoded image.
+std::vector<unsigned char> RenderAtePlot(const core::Trajectory& groundtruth,
+                                         const core::Trajectory& estimate, const AteResult& ate,
+                                         const PlotOptions& options = {});
+
+}  // namespace headway::eval

@@ -1,0 +1,40 @@
+#pragma once
+// Output files appear complete or not at all: writers write to a temporary name in the same folder
+// and rename it over the target when everything is written.
+
+#include <filesystem>
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace headway::io {
+
+// A temporary file beside `target`, renamed onto it by Commit() and removed otherwise.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::filesystem::path target);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  // Where to write; for libraries that take a file name (PCL, OctoMap, OpenCV).
+  const std::filesystem::path& temp_path() const { return temp_; }
+  const std::filesystem::path& target() const { return target_; }
+  // Renames the temporary file onto the target; throws std::runtime_error on failure.
+  void Commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
+// Writes `target` through a stream, atomically; throws std::runtime_error naming the file on an
+// I/O failure (the target is left as it was).
+void WriteAtomically(const std::filesystem::path& target,
+                     const std::function<void(std::ostream&)>& write, bool binary = false);
+void WriteBytesAtomically(const std::filesystem::path& target,
+                          const std::vector<unsigned char>& bytes);
+
+}  // namespace headway::io

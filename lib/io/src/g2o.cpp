@@ -1,0 +1,182 @@
+#include "headway/io/g2o.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "headway/io/atomic_file.hpp"
+#include "headway/io/error.hpp"
+#include "text_reader.hpp"
+
+namespace headway::io {
+namespace {
+
+bool Is3dTag(const std::string& t) { return t == "VERTEX_SE3:QUAT" || t == "EDGE_SE3:QUAT"; }
+bool Is2dTag(const std::string& t) { return t == "VERTEX_SE2" || t == "EDGE_SE2"; }
+
+int VertexId(const internal::LineParser& p, std::size_t i) {
+  const long long id = p.Int(i);
+  if (id < 0 || id > 2147483647LL) p.Fail("vertex id out of range");
+  return static_cast<int>(id);
+}
+
+// Reads `n` upper-triangular entries from field `first` into a symmetric matrix.
+template <int N>
+Eigen::Matrix<double, N, N> UpperTriangular(const internal::LineParser& p, std::size_t first) {
+  Eigen::Matrix<double, N, N> m;
+  std::size_t k = first;
+  for (int r = 0; r < N; ++r) {
+    for (int c = r; c < N; ++c) {
+      m(r, c) = m(c, r) = p.Double(k++);
+    }
+  }
+  for (int r = 0; r < N; ++r) {
+    if (m(r, r) < 0) p.Fail("information matrix has a negative diagonal entry");
+  }
+  return m;
+}
+
+void CheckEdgeEnds(const internal::LineParser& p, int from, int to) {
+  if (from == to) p.Fail("edge connects vertex " + std::to_string(from) + " to itself");
+}
+
+}  // namespace
+
+G2oDimension DetectG2oDimension(const std::filesystem::path& file) {
+  bool has2 = false, has3 = false;
+  for (const auto& line : internal::ReadTokenizedLines(file)) {
+    has2 |= Is2dTag(line.tokens[0]);
+    has3 |= Is3dTag(line.tokens[0]);
+  }
+  if (has2 && has3) throw DataError(file, "", "mixes SE2 and SE3 elements");
+  if (!has2 && !has3) throw DataError(file, "", "holds no SE2 or SE3 vertex or edge");
+  return has3 ? G2oDimension::k3D : G2oDimension::k2D;
+}
+
+G2oFile<core::PoseGraph3> ReadPoseGraph3(const std::filesystem::path& file) {
+  G2oFile<core::PoseGraph3> result;
+  auto& graph = result.graph;
+  for (const auto& line : internal::ReadTokenizedLines(file)) {
+    internal::LineParser p(file, line);
+    const std::string& tag = line.tokens[0];
+    if (tag == "VERTEX_SE3:QUAT") {
+      p.ExpectCount(9, "VERTEX_SE3:QUAT id tx ty tz qx qy qz qw");
+      const int id = VertexId(p, 1);
+      const Eigen::Quaterniond q(p.Double(8), p.Double(5), p.Double(6), p.Double(7));
+      if (q.norm() < 1e-9) p.Fail("zero quaternion");
+      if (!graph.vertices.emplace(id, core::Pose3(q, {p.Double(2), p.Double(3), p.Double(4)}))
+               .second) {
+        p.Fail("vertex " + std::to_string(id) + " defined twice");
+      }
+    } else if (tag == "EDGE_SE3:QUAT") {
+      p.ExpectCount(31, "EDGE_SE3:QUAT i j tx ty tz qx qy qz qw + 21 information entries");
+      core::Edge3 e;
+      e.from = VertexId(p, 1);
+      e.to = VertexId(p, 2);
+      CheckEdgeEnds(p, e.from, e.to);
+      const Eigen::Quaterniond q(p.Double(9), p.Double(6), p.Double(7), p.Double(8));
+      if (q.norm() < 1e-9) p.Fail("zero quaternion");
+      e.T_from_to = core::Pose3(q, {p.Double(3), p.Double(4), p.Double(5)});
+      e.information = UpperTriangular<6>(p, 10);
+      graph.edges.push_back(e);
+    } else if (tag == "FIX") {
+      p.ExpectAtLeast(2, "FIX id ...");
+      for (std::size_t i = 1; i < p.size(); ++i) graph.fixed.insert(VertexId(p, i));
+    } else if (Is2dTag(tag)) {
+      p.Fail("2D element " + tag + " in a 3D pose graph");
+    } else {
+      p.Fail("unsupported g2o element '" + tag + "'");
+    }
+  }
+  result.composed_vertices = core::ComposeMissingVertices(graph);
+  if (graph.vertices.empty()) throw DataError(file, "", "the pose graph is empty");
+  return result;
+}
+
+G2oFile<core::PoseGraph2> ReadPoseGraph2(const std::filesystem::path& file) {
+  G2oFile<core::PoseGraph2> result;
+  auto& graph = result.graph;
+  for (const auto& line : internal::ReadTokenizedLines(file)) {
+    internal::LineParser p(file, line);
+    const std::string& tag = line.tokens[0];
+    if (tag == "VERTEX_SE2") {
+      p.ExpectCount(5, "VERTEX_SE2 id x y theta");
+      const int id = VertexId(p, 1);
+      if (!graph.vertices.emplace(id, core::Pose2(p.Double(2), p.Double(3), p.Double(4))).second) {
+        p.Fail("vertex " + std::to_string(id) + " defined twice");
+      }
+    } else if (tag == "EDGE_SE2") {
+      p.ExpectCount(12, "EDGE_SE2 i j dx dy dtheta + 6 information entries");
+      core::Edge2 e;
+      e.from = VertexId(p, 1);
+      e.to = VertexId(p, 2);
+      CheckEdgeEnds(p, e.from, e.to);
+      e.T_from_to = core::Pose2(p.Double(3), p.Double(4), p.Double(5));
+      e.information = UpperTriangular<3>(p, 6);
+      graph.edges.push_back(e);
+    } else if (tag == "FIX") {
+      p.ExpectAtLeast(2, "FIX id ...");
+      for (std::size_t i = 1; i < p.size(); ++i) graph.fixed.insert(VertexId(p, i));
+    } else if (Is3dTag(tag)) {
+      p.Fail("3D element " + tag + " in a 2D pose graph");
+    } else {
+      p.Fail("unsupported g2o element '" + tag + "'");
+    }
+  }
+  result.composed_vertices = core::ComposeMissingVertices(graph);
+  if (graph.vertices.empty()) throw DataError(file, "", "the pose graph is empty");
+  return result;
+}
+
+void WritePoseGraph3(const std::filesystem::path& file, const core::PoseGraph3& graph) {
+  WriteAtomically(file, [&](std::ostream& out) {
+    char buf[128];
+    auto put = [&](double v) {
+      std::snprintf(buf, sizeof(buf), " %.12g", v);
+      out << buf;
+    };
+    for (const auto& [id, T] : graph.vertices) {
+      out << "VERTEX_SE3:QUAT " << id;
+      const auto& t = T.translation();
+      const auto& q = T.rotation();
+      for (double v : {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()}) put(v);
+      out << '\n';
+    }
+    for (const auto& e : graph.edges) {
+      out << "EDGE_SE3:QUAT " << e.from << ' ' << e.to;
+      const auto& t = e.T_from_to.translation();
+      const auto& q = e.T_from_to.rotation();
+      for (double v : {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()}) put(v);
+      for (int r = 0; r < 6; ++r) {
+        for (int c = r; c < 6; ++c) put(e.information(r, c));
+      }
+      out << '\n';
+    }
+    for (int id : graph.fixed) out << "FIX " << id << '\n';
+  });
+}
+
+void WritePoseGraph2(const std::filesystem::path& file, const core::PoseGraph2& graph) {
+  WriteAtomically(file, [&](std::ostream& out) {
+    char buf[128];
+    auto put = [&](double v) {
+      std::snprintf(buf, sizeof(buf), " %.12g", v);
+      out << buf;
+    };
+    for (const auto& [id, T] : graph.vertices) {
+      out << "VERTEX_SE2 " << id;
+      for (double v : {T.x(), T.y(), T.theta()}) put(v);
+      out << '\n';
+    }
+    for (const auto& e : graph.edges) {
+      out << "EDGE_SE2 " << e.from << ' ' << e.to;
+      for (double v : {e.T_from_to.x(), e.T_from_to.y(), e.T_from_to.theta()}) put(v);
+      for (int r = 0; r < 3; ++r) {
+        for (int c = r; c < 3; ++c) put(e.information(r, c));
+      }
+      out << '\n';
+    }
+    for (int id : graph.fixed) out << "FIX " << id << '\n';
+  });
+}
+
+}  // namespace headway::io

@@ -1,0 +1,133 @@
+#include "headway/io/manifest.hpp"
+
+#include <zlib.h>
+
+#include <ctime>
+#include <fstream>
+
+#include "camera_yaml.hpp"
+#include "headway/io/atomic_file.hpp"
+#include "headway/io/error.hpp"
+#include "yaml_util.hpp"
+
+namespace headway::io {
+namespace fs = std::filesystem;
+namespace {
+
+std::map<std::string, std::string> StringMap(const internal::YamlMap& parent,
+                                             const std::string& key) {
+  std::map<std::string, std::string> out;
+  if (!parent.Has(key)) return out;
+  const YAML::Node n = parent.Get(key);
+  if (!n.IsMap()) parent.Fail(n, "'" + key + "' must be a map");
+  for (const auto& item : n) {
+    if (!item.second.IsScalar()) parent.Fail(item.second, "'" + key + "' values must be scalars");
+    out[item.first.Scalar()] = item.second.Scalar();
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string FileChecksum(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw DataError(file, "", "cannot open");
+  uLong crc = crc32(0L, Z_NULL, 0);
+  std::uint64_t size = 0;
+  char buffer[1 << 16];
+  while (in) {
+    in.read(buffer, sizeof(buffer));
+    const auto n = in.gcount();
+    if (n <= 0) break;
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(buffer), static_cast<uInt>(n));
+    size += static_cast<std::uint64_t>(n);
+  }
+  char text[48];
+  std::snprintf(text, sizeof(text), "%08lx-%llu", crc, static_cast<unsigned long long>(size));
+  return text;
+}
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+fs::path ManifestPath(const fs::path& workspace) { return workspace / "manifest.yaml"; }
+
+Manifest ReadManifest(const fs::path& workspace) {
+  const fs::path file = ManifestPath(workspace);
+  if (!fs::exists(file)) {
+    throw DataError(file, "", "missing: run `headway extract SEQ --out WS` to make the workspace");
+  }
+  const YAML::Node root = internal::LoadYamlFile(file);
+  internal::YamlMap map(file, root, "");
+  const long long version = map.Int("headway_manifest");
+  if (version != kManifestVersion) {
+    map.Fail(map.Get("headway_manifest"),
+             "manifest version " + std::to_string(version) + ", this build reads " +
+                 std::to_string(kManifestVersion));
+  }
+  Manifest m;
+  m.sequence = map.String("sequence");
+  {
+    internal::YamlMap camera(file, map.Get("camera"), "camera");
+    m.camera = internal::CameraFromYaml(camera);
+    camera.RejectUnknownKeys();
+  }
+  if (map.Has("stages")) {
+    const YAML::Node stages = map.Get("stages");
+    internal::YamlMap stage_map(file, stages, "stages");
+    for (const auto& item : stages) {
+      const std::string name = item.first.Scalar();
+      internal::YamlMap s(file, stage_map.Get(name), "stages." + name);
+      StageRecord record;
+      record.options = StringMap(s, "options");
+      record.inputs = StringMap(s, "inputs");
+      if (s.Has("outputs")) {
+        const YAML::Node outputs = s.Get("outputs");
+        if (!outputs.IsSequence()) s.Fail(outputs, "'outputs' must be a list");
+        for (const auto& o : outputs) record.outputs.push_back(o.Scalar());
+      }
+      record.finished = s.String("finished", "");
+      s.RejectUnknownKeys();
+      m.stages[name] = std::move(record);
+    }
+  }
+  map.RejectUnknownKeys();
+  return m;
+}
+
+void WriteManifest(const fs::path& workspace, const Manifest& m) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(12);
+  out << YAML::BeginMap;
+  out << YAML::Key << "headway_manifest" << YAML::Value << kManifestVersion;
+  out << YAML::Key << "sequence" << YAML::Value << m.sequence.string();
+  out << YAML::Key << "camera" << YAML::Value;
+  internal::EmitCamera(out, m.camera);
+  out << YAML::Key << "stages" << YAML::Value << YAML::BeginMap;
+  for (const auto& [name, record] : m.stages) {
+    out << YAML::Key << name << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "options" << YAML::Value << YAML::BeginMap;
+    for (const auto& [k, v] : record.options) out << YAML::Key << k << YAML::Value << v;
+    out << YAML::EndMap;
+    out << YAML::Key << "inputs" << YAML::Value << YAML::BeginMap;
+    for (const auto& [k, v] : record.inputs) out << YAML::Key << k << YAML::Value << v;
+    out << YAML::EndMap;
+    out << YAML::Key << "outputs" << YAML::Value << YAML::BeginSeq;
+    for (const auto& o : record.outputs) out << o;
+    out << YAML::EndSeq;
+    out << YAML::Key << "finished" << YAML::Value << record.finished;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  out << YAML::EndMap;
+  const std::string text = std::string(out.c_str()) + "\n";
+  WriteAtomically(ManifestPath(workspace), [&](std::ostream& o) { o << text; });
+}
+
+}  // namespace headway::io
