@@ -1,1 +1,35 @@
+include(GoogleTest)
 
+# Test data: HEADWAY_DATA at run time, else ../shared/data beside the source tree.
+add_library(headway_test_common STATIC common/test_helpers.cpp)
+target_include_directories(headway_test_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_compile_definitions(headway_test_common PUBLIC
+  HEADWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(headway_test_common PUBLIC headway::core GTest::gtest PRIVATE headway_settings)
+
+# headway_add_test(NAME SOURCES ... DEPENDS ...)
+function(headway_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE headway_test_common GTest::gtest_main headway_settings
+                        ${ARG_DEPENDS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+headway_add_test(core_test
+  SOURCES unit/core/pose_test.cpp unit/core/trajectory_test.cpp unit/core/frames_test.cpp
+          unit/core/camera_test.cpp unit/core/pose_graph_test.cpp unit/core/association_test.cpp
+  DEPENDS headway::core)
+
+headway_add_test(io_test
+  SOURCES unit/io/trajectory_io_test.cpp unit/io/sequence_test.cpp unit/io/g2o_test.cpp
+          unit/io/laser_io_test.cpp unit/io/map_server_test.cpp unit/io/feature_io_test.cpp
+          unit/io/manifest_test.cpp
+  DEPENDS headway::io ${OpenCV_LIBS} ZLIB::ZLIB)
+
+headway_add_test(eval_test
+  SOURCES unit/eval/ate_test.cpp unit/eval/rpe_test.cpp unit/eval/drift_test.cpp
+          unit/eval/relations_test.cpp unit/eval/reference_eval_test.cpp
+  DEPENDS headway::eval headway::io)
+
+add_subdirectory(regression)

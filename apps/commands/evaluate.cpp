@@ -87,10 +87,8 @@ void AddEvaluateCommand(CLI::App& root) {
       "evaluate",
       "Trajectory errors against ground truth, as TUM's evaluate_ate.py / evaluate_rpe.py "
       "(--fixed_delta), plus KITTI-style drift and the relation metric of Kuemmerle et al.");
-  cmd->add_option("--gt", args->gt, "Ground-truth trajectory (TUM format)")
-      ->check(CLI::ExistingFile);
-  cmd->add_option("--est", args->est, "Estimated trajectory (TUM format)")
-      ->check(CLI::ExistingFile);
+  cmd->add_option("--gt", args->gt, "Ground-truth trajectory (TUM format)");
+  cmd->add_option("--est", args->est, "Estimated trajectory (TUM format)");
   cmd->add_option("--max-diff", args->ate.max_difference,
                   "Maximum stamp difference for associating poses, seconds")
       ->capture_default_str();
@@ -108,8 +106,7 @@ void AddEvaluateCommand(CLI::App& root) {
   cmd->add_option("--plot", args->plot, "Write a top-view ATE plot (PNG)");
   cmd->add_option("--json", args->json, "Write the results as JSON");
   cmd->add_option("--relations", args->relations,
-                  "Relations file (t1 t2 x y z roll pitch yaw): relation metric of the estimate")
-      ->check(CLI::ExistingFile);
+                  "Relations file (t1 t2 x y z roll pitch yaw): relation metric of the estimate");
   cmd->add_option("--make-relations", args->make_relations,
                   "Write relations sampled from --gt: consecutive poses and random pairs");
   cmd->add_option("--relations-random", args->make.random_pairs,

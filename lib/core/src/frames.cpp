@@ -46,7 +46,8 @@ BodyAngles BodyAnglesFromRotation(const Eigen::Matrix3d& R) {
   return a;
 }
 
-Trajectory CameraTrajectoryInMapFrame(const Trajectory& T_world_camera, const Pose3& T_body_camera) {
+Trajectory CameraTrajectoryInMapFrame(const Trajectory& T_world_camera,
+                                      const Pose3& T_body_camera) {
   if (T_world_camera.empty()) return {};
   const Pose3 T_world_map = T_world_camera[0].pose * T_body_camera.Inverse();
   return T_world_camera.Transformed(T_world_map.Inverse());

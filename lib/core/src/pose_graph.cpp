@@ -32,8 +32,7 @@ int ComposeMissing(Graph& graph) {
         const int other = (e.from == id) ? e.to : e.from;
         if (graph.vertices.count(other)) continue;
         const PoseT& here = graph.vertices.at(id);
-        graph.vertices[other] =
-            (e.from == id) ? here * e.T_from_to : here * e.T_from_to.Inverse();
+        graph.vertices[other] = (e.from == id) ? here * e.T_from_to : here * e.T_from_to.Inverse();
         queue.push_back(other);
         ++added;
       }

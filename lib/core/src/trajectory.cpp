@@ -13,8 +13,9 @@ void Trajectory::SortByStamp() {
 }
 
 bool Trajectory::IsSorted() const {
-  return std::is_sorted(poses_.begin(), poses_.end(),
-                        [](const StampedPose& a, const StampedPose& b) { return a.stamp < b.stamp; });
+  return std::is_sorted(
+      poses_.begin(), poses_.end(),
+      [](const StampedPose& a, const StampedPose& b) { return a.stamp < b.stamp; });
 }
 
 std::optional<Pose3> Trajectory::At(double stamp, double max_gap) const {

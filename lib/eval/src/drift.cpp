@@ -10,9 +10,9 @@ std::vector<DriftEntry> ComputeDrift(const core::Trajectory& gt, const core::Tra
                                      const DriftOptions& options) {
   std::vector<double> distance(pairs.size(), 0.0);
   for (std::size_t k = 1; k < pairs.size(); ++k) {
-    distance[k] = distance[k - 1] + (gt[pairs[k].first].pose.translation() -
-                                     gt[pairs[k - 1].first].pose.translation())
-                                        .norm();
+    distance[k] =
+        distance[k - 1] +
+        (gt[pairs[k].first].pose.translation() - gt[pairs[k - 1].first].pose.translation()).norm();
   }
   std::vector<DriftEntry> entries;
   for (double length : options.lengths) {

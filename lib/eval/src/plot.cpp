@@ -35,7 +35,8 @@ std::vector<unsigned char> RenderAtePlot(const core::Trajectory& gt, const core:
 
   std::vector<Eigen::Vector2d> gt_xy, est_xy, err_from, err_to;
   for (const auto& p : gt) gt_xy.emplace_back(p.pose.translation().head<2>());
-  for (const auto& p : est) est_xy.emplace_back(ate.alignment.Apply(p.pose.translation()).head<2>());
+  for (const auto& p : est)
+    est_xy.emplace_back(ate.alignment.Apply(p.pose.translation()).head<2>());
   for (const auto& [i, j] : ate.pairs) {
     err_from.emplace_back(gt[i].pose.translation().head<2>());
     err_to.emplace_back(ate.alignment.Apply(est[j].pose.translation()).head<2>());
@@ -77,8 +78,7 @@ std::vector<unsigned char> RenderAtePlot(const core::Trajectory& gt, const core:
   for (double y = std::ceil(lo.y() / step) * step; y <= hi.y(); y += step) {
     const cv::Point a = px({lo.x(), y}), b = px({hi.x(), y});
     cv::line(image, a, b, kGrey, 1);
-    cv::putText(image, TickLabel(y, step), {a.x - 60, a.y + 5}, font, 0.45, kBlack, 1,
-                cv::LINE_AA);
+    cv::putText(image, TickLabel(y, step), {a.x - 60, a.y + 5}, font, 0.45, kBlack, 1, cv::LINE_AA);
   }
   cv::rectangle(image, px({lo.x(), hi.y()}), px({hi.x(), lo.y()}), kBlack, 1);
   cv::putText(image, "x [m]", {left + plot_w / 2 - 20, options.height - 20}, font, 0.6, kBlack, 1,

@@ -26,8 +26,9 @@ RelationResult EvaluateRelations(const core::Trajectory& est, const std::vector<
     rot.push_back(error.Angle() * 180.0 / M_PI);
   }
   if (trans.empty()) {
-    throw std::invalid_argument("no relation has estimate poses within max_difference of both "
-                                "stamps");
+    throw std::invalid_argument(
+        "no relation has estimate poses within max_difference of both "
+        "stamps");
   }
   result.translation = ComputeStats(trans);
   result.rotation_deg = ComputeStats(rot);

@@ -80,20 +80,19 @@ std::string ToJson(const EvaluationReport& r) {
   if (r.rpe) {
     const auto& t = r.rpe->translation;
     const auto& a = r.rpe->rotation_deg;
-    sections.push_back("\"rpe\": {\"trans_rmse\": " + Num(t.rmse) + ", \"trans_mean\": " +
-                       Num(t.mean) + ", \"rot_rmse_deg\": " + Num(a.rmse) +
-                       ", \"rot_mean_deg\": " + Num(a.mean) + ", \"delta\": " +
-                       Num(r.rpe_options.delta) + ", \"unit\": \"" +
-                       DeltaUnitName(r.rpe_options.unit) + "\", \"pairs\": " +
-                       std::to_string(t.count) + "}");
+    sections.push_back(
+        "\"rpe\": {\"trans_rmse\": " + Num(t.rmse) + ", \"trans_mean\": " + Num(t.mean) +
+        ", \"rot_rmse_deg\": " + Num(a.rmse) + ", \"rot_mean_deg\": " + Num(a.mean) +
+        ", \"delta\": " + Num(r.rpe_options.delta) + ", \"unit\": \"" +
+        DeltaUnitName(r.rpe_options.unit) + "\", \"pairs\": " + std::to_string(t.count) + "}");
   }
   if (!r.drift.empty()) {
     std::string s = "\"drift\": [";
     for (std::size_t k = 0; k < r.drift.size(); ++k) {
       const auto& d = r.drift[k];
       s += (k ? ", " : "") + std::string("{\"length_m\": ") + Num(d.length_m) +
-           ", \"trans_pct\": " + Num(d.trans_pct) + ", \"rot_deg_per_m\": " +
-           Num(d.rot_deg_per_m) + ", \"segments\": " + std::to_string(d.segments) + "}";
+           ", \"trans_pct\": " + Num(d.trans_pct) + ", \"rot_deg_per_m\": " + Num(d.rot_deg_per_m) +
+           ", \"segments\": " + std::to_string(d.segments) + "}";
     }
     sections.push_back(s + "]");
   }

@@ -12,8 +12,8 @@ namespace {
 std::filesystem::path TempNameFor(const std::filesystem::path& target) {
   static std::atomic<unsigned> counter{0};
   // Hidden, in the same folder (so rename is atomic), unique per process and call.
-  const std::string name = "." + target.filename().string() + ".tmp." +
-                           std::to_string(::getpid()) + "." + std::to_string(counter++);
+  const std::string name = "." + target.filename().string() + ".tmp." + std::to_string(::getpid()) +
+                           "." + std::to_string(counter++);
   return target.parent_path() / name;
 }
 

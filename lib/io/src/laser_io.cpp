@@ -30,7 +30,8 @@ LaserLog ReadCarmenLog(const std::filesystem::path& file, const CarmenOptions& o
     internal::LineParser p(file, line);
     const std::string& tag = line.tokens[0];
     if (tag == "FLASER") {
-      p.ExpectAtLeast(2, "FLASER n r_1..r_n x y theta odom_x odom_y odom_theta ipc_t host logger_t");
+      p.ExpectAtLeast(2,
+                      "FLASER n r_1..r_n x y theta odom_x odom_y odom_theta ipc_t host logger_t");
       const std::size_t n = BeamCount(p, 1);
       p.ExpectAtLeast(2 + n + 7, "FLASER n r_1..r_n x y theta odom_x odom_y odom_theta ipc_t");
       core::LaserScan scan;
@@ -41,8 +42,8 @@ LaserLog ReadCarmenLog(const std::filesystem::path& file, const CarmenOptions& o
       scan.odometry = core::Pose2(p.Double(k + 3), p.Double(k + 4), p.Double(k + 5));
       scan.stamp = p.Double(k + 6);
       scan.angle_min = -M_PI / 2.0;
-      scan.angle_increment = (n % 2 == 1 && n > 1) ? M_PI / static_cast<double>(n - 1)
-                                                   : M_PI / static_cast<double>(n);
+      scan.angle_increment =
+          (n % 2 == 1 && n > 1) ? M_PI / static_cast<double>(n - 1) : M_PI / static_cast<double>(n);
       scan.range_min = 0.0;
       scan.range_max = options.max_range;
       log.scans.push_back(std::move(scan));

@@ -67,9 +67,9 @@ Manifest ReadManifest(const fs::path& workspace) {
   internal::YamlMap map(file, root, "");
   const long long version = map.Int("headway_manifest");
   if (version != kManifestVersion) {
-    map.Fail(map.Get("headway_manifest"),
-             "manifest version " + std::to_string(version) + ", this build reads " +
-                 std::to_string(kManifestVersion));
+    map.Fail(map.Get("headway_manifest"), "manifest version " + std::to_string(version) +
+                                              ", this build reads " +
+                                              std::to_string(kManifestVersion));
   }
   Manifest m;
   m.sequence = map.String("sequence");

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 
+#include "camera_yaml.hpp"
 #include "headway/core/association.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/trajectory_io.hpp"
 #include "text_reader.hpp"
-#include "camera_yaml.hpp"
 #include "yaml_util.hpp"
 
 namespace headway::io {
@@ -43,8 +43,9 @@ std::vector<RgbdFrame> ReadAssociations(const fs::path& file) {
     if (!fs::is_regular_file(f.depth, ec)) p.Fail("image " + p.Token(3) + " does not exist");
     frames.push_back(std::move(f));
   }
-  std::stable_sort(frames.begin(), frames.end(),
-                   [](const RgbdFrame& x, const RgbdFrame& y) { return x.rgb_stamp < y.rgb_stamp; });
+  std::stable_sort(frames.begin(), frames.end(), [](const RgbdFrame& x, const RgbdFrame& y) {
+    return x.rgb_stamp < y.rgb_stamp;
+  });
   return frames;
 }
 
@@ -71,12 +72,13 @@ Sequence ReadSequence(const fs::path& folder_in, const SequenceOptions& options)
     const auto rgb = ReadImageList(folder / "rgb.txt");
     const auto depth = ReadImageList(folder / "depth.txt");
     for (const auto& [i, j] : core::AssociateStamps(Stamps(rgb), Stamps(depth), 0.0,
-                                              options.max_association_difference)) {
+                                                    options.max_association_difference)) {
       seq.frames.push_back({rgb[i].stamp, rgb[i].path, depth[j].stamp, depth[j].path});
     }
     if (!rgb.empty() && !depth.empty() && seq.frames.empty()) {
       throw DataError(folder / "depth.txt", "",
-                      "no depth image within " + std::to_string(options.max_association_difference) +
+                      "no depth image within " +
+                          std::to_string(options.max_association_difference) +
                           " s of any colour image in rgb.txt");
     }
   }

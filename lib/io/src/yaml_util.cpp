@@ -28,8 +28,8 @@ std::size_t LineOf(const YAML::Node& node) {
 YamlMap::YamlMap(const std::filesystem::path& file, const YAML::Node& node, std::string context)
     : file_(file), node_(node), context_(std::move(context)) {
   if (!node_.IsMap()) {
-    throw DataError(file_, LineOf(node_), (context_.empty() ? "the file" : context_) +
-                                              " must be a map of key: value");
+    throw DataError(file_, LineOf(node_),
+                    (context_.empty() ? "the file" : context_) + " must be a map of key: value");
   }
 }
 

@@ -12,7 +12,7 @@ struct CameraIntrinsics {
   double cx = 0.0, cy = 0.0;  // pixels
   int width = 640, height = 480;
   std::array<double, 5> distortion{0, 0, 0, 0, 0};  // k1, k2, p1, p2, k3 (OpenCV order)
-  double depth_scale = 5000.0;                       // depth image value per metre
+  double depth_scale = 5000.0;                      // depth image value per metre
 
   bool IsValid(std::string* why) const;
   bool HasDistortion() const;

@@ -1,11 +1,10 @@
 #pragma once
 // ORB features of a frame and the matches between two frames (the contents of .hwf / .hwm).
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace headway::core {
 

@@ -3,12 +3,11 @@
 // [origin.x + ix * resolution, +resolution) x [origin.y + iy * resolution, +resolution);
 // iy = 0 is the bottom row (smallest y). The grid is axis-aligned in the map frame.
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace headway::core {
 
@@ -25,7 +24,7 @@ class Grid2D {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  double resolution() const { return resolution_; }  // metres per cell
+  double resolution() const { return resolution_; }          // metres per cell
   const Eigen::Vector2d& origin() const { return origin_; }  // lower-left corner of cell (0, 0)
 
   bool Contains(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < width_ && iy < height_; }

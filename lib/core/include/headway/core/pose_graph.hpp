@@ -13,8 +13,8 @@ namespace headway::core {
 struct Edge3 {
   int from = 0;
   int to = 0;
-  Pose3 T_from_to;                                    // measurement
-  Matrix6d information = Matrix6d::Identity();       // (translation, rotation) order
+  Pose3 T_from_to;                              // measurement
+  Matrix6d information = Matrix6d::Identity();  // (translation, rotation) order
 };
 
 struct PoseGraph3 {

@@ -1,10 +1,9 @@
 #pragma once
 // A planar laser scan in the laser frame (x forward, y left, z up).
 
+#include <Eigen/Core>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "headway/core/pose.hpp"
 

@@ -27,7 +27,9 @@ struct Alignment {
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
   double scale = 1.0;
 
-  Eigen::Vector3d Apply(const Eigen::Vector3d& p) const { return scale * (rotation * p) + translation; }
+  Eigen::Vector3d Apply(const Eigen::Vector3d& p) const {
+    return scale * (rotation * p) + translation;
+  }
 };
 
 struct AteResult {

@@ -30,9 +30,9 @@ RelationResult EvaluateRelations(const core::Trajectory& estimate,
                                  const RelationOptions& options = {});
 
 struct MakeRelationsOptions {
-  bool consecutive = true;          // one relation per consecutive pair of poses
-  std::size_t random_pairs = 0;     // plus this many random pairs (0: as many as poses)
-  double max_distance = 10.0;       // metres between the two poses of a random pair
+  bool consecutive = true;       // one relation per consecutive pair of poses
+  std::size_t random_pairs = 0;  // plus this many random pairs (0: as many as poses)
+  double max_distance = 10.0;    // metres between the two poses of a random pair
   std::uint64_t seed = 42;
 };
 

@@ -29,9 +29,9 @@ struct RpeOptions {
 };
 
 struct RpeResult {
-  ErrorStats translation;       // metres
-  ErrorStats rotation_deg;      // degrees
-  ErrorStats gt_translation;    // length of the ground-truth relative motions, metres
+  ErrorStats translation;     // metres
+  ErrorStats rotation_deg;    // degrees
+  ErrorStats gt_translation;  // length of the ground-truth relative motions, metres
 };
 
 // Throws std::invalid_argument when fewer than 2 pairs remain.

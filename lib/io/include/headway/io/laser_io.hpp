@@ -15,8 +15,8 @@ struct StampedPose2 {
 };
 
 struct LaserLog {
-  std::vector<core::LaserScan> scans;    // in file order
-  std::vector<StampedPose2> odometry;    // ODOM lines, in file order
+  std::vector<core::LaserScan> scans;  // in file order
+  std::vector<StampedPose2> odometry;  // ODOM lines, in file order
   // True when the log's stamps were not strictly increasing and the scans were numbered instead
   // (t = 0.2 s x index); `note` then says so.
   bool renumbered = false;
@@ -24,7 +24,7 @@ struct LaserLog {
 };
 
 struct CarmenOptions {
-  double max_range = 81.9;      // metres; readings >= this are no return (CARMEN's 81.91)
+  double max_range = 81.9;       // metres; readings >= this are no return (CARMEN's 81.91)
   double renumber_period = 0.2;  // seconds between numbered scans when stamps are broken
 };
 

@@ -12,11 +12,11 @@ namespace headway::io {
 enum class MapMode { kTrinary, kScale, kRaw };
 
 struct MapMetadata {
-  std::string image;             // image file name, relative to the YAML's folder
-  double resolution = 0.05;      // metres per cell
-  double origin_x = 0.0;         // lower-left cell corner, metres
+  std::string image;         // image file name, relative to the YAML's folder
+  double resolution = 0.05;  // metres per cell
+  double origin_x = 0.0;     // lower-left cell corner, metres
   double origin_y = 0.0;
-  double origin_yaw = 0.0;       // radians; Headway reads only axis-aligned maps (0)
+  double origin_yaw = 0.0;  // radians; Headway reads only axis-aligned maps (0)
   bool negate = false;
   double occupied_thresh = 0.65;
   double free_thresh = 0.196;

@@ -13,8 +13,8 @@
 namespace headway::io {
 
 struct StampedFile {
-  double stamp = 0.0;           // seconds
-  std::filesystem::path path;   // absolute
+  double stamp = 0.0;          // seconds
+  std::filesystem::path path;  // absolute
 };
 
 struct RgbdFrame {
@@ -30,10 +30,10 @@ struct CameraConfig {
 };
 
 struct Sequence {
-  std::filesystem::path root;        // absolute
-  std::vector<RgbdFrame> frames;     // associated colour/depth pairs in time order
+  std::filesystem::path root;     // absolute
+  std::vector<RgbdFrame> frames;  // associated colour/depth pairs in time order
   CameraConfig camera;
-  std::string camera_source;         // "camera.yaml" or "TUM preset freiburgN"
+  std::string camera_source;                    // "camera.yaml" or "TUM preset freiburgN"
   std::optional<core::Trajectory> groundtruth;  // T_world_camera, when groundtruth.txt exists
   std::optional<std::filesystem::path> laser;   // laser.txt, when it exists
 };

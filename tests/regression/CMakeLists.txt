@@ -1,0 +1,8 @@
+# End-to-end runs of the headway binary on real and generated data; each script skips (exit 77)
+# when the real data it needs is absent.
+foreach(script evaluate_cli)
+  add_test(NAME regression.${script}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh $<TARGET_FILE:headway>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(regression.${script} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
