@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -43,6 +44,19 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// Asserts that `read` throws an `Error` whose message contains `part`.
+template <typename Error>
+void ExpectErrorContaining(const std::function<void()>& read, const std::string& part) {
+  try {
+    read();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
+        << "message '" << e.what() << "' lacks '" << part << "'";
+    return;
+  }
+  ADD_FAILURE() << "no error; expected one containing '" << part << "'";
+}
 
 void WriteText(const std::filesystem::path& file, const std::string& text);
 std::string ReadText(const std::filesystem::path& file);

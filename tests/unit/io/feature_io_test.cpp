@@ -64,12 +64,7 @@ TEST(Matches, RoundTrip) {
 void ExpectError(const std::string& bytes, const std::string& what) {
   TempDir dir;
   testing::WriteText(dir / "f.hwf", bytes);
-  try {
-    ReadFeatures(dir / "f.hwf");
-    FAIL();
-  } catch (const DataError& e) {
-    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-  }
+  testing::ExpectErrorContaining<DataError>([&] { ReadFeatures(dir / "f.hwf"); }, what);
 }
 
 TEST(Features, BadInput) {

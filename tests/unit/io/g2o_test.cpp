@@ -53,12 +53,7 @@ TEST(G2o, RoundTrip2DAndComposedVertices) {
 void ExpectBad3(const std::string& text, const std::string& what) {
   TempDir dir;
   WriteText(dir / "bad.g2o", text);
-  try {
-    ReadPoseGraph3(dir / "bad.g2o");
-    FAIL() << text;
-  } catch (const DataError& e) {
-    EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
-  }
+  testing::ExpectErrorContaining<DataError>([&] { ReadPoseGraph3(dir / "bad.g2o"); }, what);
 }
 
 TEST(G2o, BadInput) {

@@ -66,13 +66,8 @@ TEST(Carmen, ReadsGzip) {
 TEST(Carmen, BadInput) {
   TempDir dir;
   WriteText(dir / "a.log", "FLASER 5 1 2 3\n");
-  try {
-    ReadCarmenLog(dir / "a.log");
-    FAIL();
-  } catch (const DataError& e) {
-    EXPECT_NE(std::string(e.what()).find("a.log:1: expected at least"), std::string::npos)
-        << e.what();
-  }
+  testing::ExpectErrorContaining<DataError>([&] { ReadCarmenLog(dir / "a.log"); },
+                                            "a.log:1: expected at least");
   WriteText(dir / "a.log", "FLASER -3\n");
   EXPECT_THROW(ReadCarmenLog(dir / "a.log"), DataError);
   WriteText(dir / "a.log", "PARAM x 1\n");

@@ -43,12 +43,7 @@ TEST(Manifest, ChecksumChangesWithContent) {
 
 TEST(Manifest, ErrorsNameTheFile) {
   TempDir dir;
-  try {
-    ReadManifest(dir.path());
-    FAIL();
-  } catch (const DataError& e) {
-    EXPECT_NE(std::string(e.what()).find("headway extract"), std::string::npos) << e.what();
-  }
+  testing::ExpectErrorContaining<DataError>([&] { ReadManifest(dir.path()); }, "headway extract");
   testing::WriteText(dir / "manifest.yaml",
                      "headway_manifest: 1\nsequence: /x\ncamera: {fx: 1, "
                      "fy: 1, cx: 1, cy: 1}\nextra: 2\n");

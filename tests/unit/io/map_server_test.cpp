@@ -94,13 +94,8 @@ TEST(MapServer, BadInput) {
   WriteText(dir / "e.yaml", "image: x.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nmode: fancy\n");
   EXPECT_THROW(ReadMapMetadata(dir / "e.yaml"), DataError);
   WriteText(dir / "f.yaml", "image: x.pgm\nresolution: 0.1\norigin: [0, 0, 0]\ncolour: 1\n");
-  try {
-    ReadMapMetadata(dir / "f.yaml");
-    FAIL();
-  } catch (const DataError& e) {
-    EXPECT_NE(std::string(e.what()).find("f.yaml:4: unknown key 'colour'"), std::string::npos)
-        << e.what();
-  }
+  testing::ExpectErrorContaining<DataError>([&] { ReadMapMetadata(dir / "f.yaml"); },
+                                            "f.yaml:4: unknown key 'colour'");
 }
 
 }  // namespace

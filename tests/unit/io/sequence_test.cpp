@@ -66,14 +66,8 @@ TEST(Sequence, ClearErrors) {
   fs::create_directories(missing);
   WriteText(missing / "rgb.txt", "1.0 rgb/none.png\n");
   WriteText(missing / "depth.txt", "1.0 depth/none.png\n");
-  try {
-    ReadSequence(missing);
-    FAIL();
-  } catch (const DataError& e) {
-    EXPECT_NE(std::string(e.what()).find("rgb.txt:1: image rgb/none.png does not exist"),
-              std::string::npos)
-        << e.what();
-  }
+  testing::ExpectErrorContaining<DataError>([&] { ReadSequence(missing); },
+                                            "rgb.txt:1: image rgb/none.png does not exist");
   // Mismatched stamps: nothing associates.
   const fs::path apart = MakeSequence(dir, "fr1_apart", "1.0 rgb/a.png\n", "5.0 depth/a.png\n");
   EXPECT_THROW(ReadSequence(apart), DataError);
@@ -97,13 +91,8 @@ TEST(CameraYaml, RoundTripAndUnknownKey) {
   EXPECT_DOUBLE_EQ(back.intrinsics.distortion[4], 1.1633);
   testing::ExpectPoseNear(back.mounting.T_body_camera, camera.mounting.T_body_camera, 1e-10, 1e-10);
   WriteText(dir / "bad.yaml", "fx: 1\nfy: 1\ncx: 1\ncy: 1\nfocal: 3\n");
-  try {
-    ReadCameraYaml(dir / "bad.yaml");
-    FAIL();
-  } catch (const DataError& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.yaml:5: unknown key 'focal'"), std::string::npos)
-        << e.what();
-  }
+  testing::ExpectErrorContaining<DataError>([&] { ReadCameraYaml(dir / "bad.yaml"); },
+                                            "bad.yaml:5: unknown key 'focal'");
   WriteText(dir / "bad.yaml", "fx: [1\n");
   EXPECT_THROW(ReadCameraYaml(dir / "bad.yaml"), DataError);
   WriteText(dir / "bad.yaml", "fx: one\nfy: 1\ncx: 1\ncy: 1\n");

@@ -46,14 +46,9 @@ TEST(TumTrajectory, EmptyFileIsEmptyTrajectory) {
 void ExpectError(const std::string& text, const std::string& where, const std::string& what) {
   TempDir dir;
   WriteText(dir / "bad.txt", text);
-  try {
-    ReadTumTrajectory(dir / "bad.txt");
-    FAIL() << "no error for: " << text;
-  } catch (const DataError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("bad.txt:" + where + ":"), std::string::npos) << msg;
-    EXPECT_NE(msg.find(what), std::string::npos) << msg;
-  }
+  testing::ExpectErrorContaining<DataError>([&] { ReadTumTrajectory(dir / "bad.txt"); },
+                                            "bad.txt:" + where + ":");
+  testing::ExpectErrorContaining<DataError>([&] { ReadTumTrajectory(dir / "bad.txt"); }, what);
 }
 
 TEST(TumTrajectory, BadInputNamesFileAndLine) {
