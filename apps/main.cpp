@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
       "headway"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "headway 0.1.0");
+  headway::apps::AddSimulateCommand(app);
   headway::apps::AddEvaluateCommand(app);
 
   auto command_name = [&app]() {

@@ -8,5 +8,6 @@
 namespace headway::apps {
 
 void AddEvaluateCommand(CLI::App& root);
+void AddSimulateCommand(CLI::App& root);
 
 }  // namespace headway::apps

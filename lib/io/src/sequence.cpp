@@ -1,6 +1,7 @@
 #include "headway/io/sequence.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "camera_yaml.hpp"
 #include "headway/core/association.hpp"
@@ -99,6 +100,18 @@ Sequence ReadSequence(const fs::path& folder_in, const SequenceOptions& options)
   }
   if (fs::exists(folder / "laser.txt")) seq.laser = folder / "laser.txt";
   return seq;
+}
+
+void WriteImageList(const fs::path& file,
+                    const std::vector<std::pair<double, std::string>>& entries) {
+  WriteAtomically(file, [&](std::ostream& out) {
+    out << "# timestamp filename\n";
+    char buf[64];
+    for (const auto& [stamp, path] : entries) {
+      std::snprintf(buf, sizeof(buf), "%.6f ", stamp);
+      out << buf << path << "\n";
+    }
+  });
 }
 
 CameraConfig ReadCameraYaml(const fs::path& file) {

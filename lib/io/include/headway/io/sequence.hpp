@@ -50,6 +50,11 @@ struct SequenceOptions {
 // named by the folder; neither is a DataError. Throws DataError on any malformed file.
 Sequence ReadSequence(const std::filesystem::path& folder, const SequenceOptions& options = {});
 
+// Writes an rgb.txt/depth.txt list: `timestamp path` a line, stamps with 6 decimals; paths as
+// given (relative to the list's folder).
+void WriteImageList(const std::filesystem::path& file,
+                    const std::vector<std::pair<double, std::string>>& entries);
+
 // camera.yaml: fx fy cx cy depth_scale width height distortion T_body_camera T_body_laser.
 // Unknown keys are an error naming the key and line.
 CameraConfig ReadCameraYaml(const std::filesystem::path& file);

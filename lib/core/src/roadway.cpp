@@ -1,0 +1,73 @@
+#include "headway/core/roadway.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace headway::core {
+
+RoadwayDesign::RoadwayDesign(std::vector<Eigen::Vector3d> midline, CrossSection section)
+    : midline_(std::move(midline)), section_(section) {
+  if (midline_.size() < 2) throw std::invalid_argument("a midline needs at least two points");
+  chainage_.push_back(0.0);
+  for (std::size_t i = 1; i < midline_.size(); ++i) {
+    const double d = (midline_[i] - midline_[i - 1]).norm();
+    if (!(d > 1e-9)) throw std::invalid_argument("midline points must be distinct");
+    chainage_.push_back(chainage_.back() + d);
+  }
+}
+
+std::size_t RoadwayDesign::SegmentAt(double s) const {
+  const auto it = std::upper_bound(chainage_.begin(), chainage_.end(), s);
+  const std::size_t hi = static_cast<std::size_t>(it - chainage_.begin());
+  return std::min(std::max<std::size_t>(hi, 1), chainage_.size() - 1) - 1;
+}
+
+Eigen::Vector3d RoadwayDesign::PointAt(double s) const {
+  s = std::max(0.0, std::min(Length(), s));
+  const std::size_t i = SegmentAt(s);
+  const double f = (s - chainage_[i]) / (chainage_[i + 1] - chainage_[i]);
+  return midline_[i] + f * (midline_[i + 1] - midline_[i]);
+}
+
+Eigen::Vector3d RoadwayDesign::TangentAt(double s) const {
+  const std::size_t i = SegmentAt(std::max(0.0, std::min(Length(), s)));
+  return (midline_[i + 1] - midline_[i]).normalized();
+}
+
+MidlineOffset RoadwayDesign::Locate(const Eigen::Vector3d& p) const {
+  // Nearest point over all segments (horizontal distance first, so a grade does not bias it).
+  double best = 1e300;
+  MidlineOffset out;
+  for (std::size_t i = 0; i + 1 < midline_.size(); ++i) {
+    const Eigen::Vector3d a = midline_[i], d = midline_[i + 1] - midline_[i];
+    const Eigen::Vector2d d2 = d.head<2>();
+    double f = d2.squaredNorm() > 1e-12 ? (p - a).head<2>().dot(d2) / d2.squaredNorm() : 0.0;
+    f = std::max(0.0, std::min(1.0, f));
+    const Eigen::Vector3d q = a + f * d;
+    const double dist = (p - q).head<2>().squaredNorm();
+    if (dist < best) {
+      best = dist;
+      const Eigen::Vector3d t = d.normalized();
+      const Eigen::Vector2d right = Eigen::Vector2d(t.y(), -t.x()).normalized();
+      out.chainage = chainage_[i] + f * (chainage_[i + 1] - chainage_[i]);
+      out.lateral = (p - q).head<2>().dot(right);
+      out.vertical = p.z() - q.z();
+      out.heading = std::atan2(-t.x(), t.y());
+      out.grade = std::asin(std::max(-1.0, std::min(1.0, t.z())));
+    }
+  }
+  return out;
+}
+
+std::string SectionShapeName(SectionShape shape) {
+  return shape == SectionShape::kArch ? "arch" : "rectangle";
+}
+
+std::optional<SectionShape> ParseSectionShape(const std::string& name) {
+  if (name == "rectangle") return SectionShape::kRectangle;
+  if (name == "arch") return SectionShape::kArch;
+  return std::nullopt;
+}
+
+}  // namespace headway::core

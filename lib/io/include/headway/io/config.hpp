@@ -1,0 +1,70 @@
+#pragma once
+// Options files: one YAML file, a section per stage mirroring its Options struct. A stage writes
+// one template function that names every field once,
+//
+//   template <typename Io> void Fields(Io& io, MyOptions& o) {
+//     io.Section("mystage"); io.Field("resolution", o.resolution); io.EndSection(); }
+//
+// and gets both a loader (ConfigReader: keys present override the defaults; a key that no Field
+// names is an error naming file and line) and a dumper (ConfigWriter: --dump-config).
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace headway::io {
+
+class ConfigReader {
+ public:
+  // Throws DataError when the file is unreadable, not YAML, or not a map.
+  explicit ConfigReader(const std::filesystem::path& file);
+  ~ConfigReader();
+  ConfigReader(const ConfigReader&) = delete;
+  ConfigReader& operator=(const ConfigReader&) = delete;
+
+  // Enters a sub-map; a missing section reads nothing (defaults stay).
+  void Section(const std::string& name);
+  void EndSection();
+
+  void Field(const std::string& key, double& value);
+  void Field(const std::string& key, int& value);
+  void Field(const std::string& key, std::uint64_t& value);
+  void Field(const std::string& key, bool& value);
+  void Field(const std::string& key, std::string& value);
+  void Field(const std::string& key, std::vector<double>& value);
+
+  // Throws DataError naming the first key (at any depth) that no Field or Section asked for.
+  void Finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+class ConfigWriter {
+ public:
+  ConfigWriter();
+  ~ConfigWriter();
+  ConfigWriter(const ConfigWriter&) = delete;
+  ConfigWriter& operator=(const ConfigWriter&) = delete;
+
+  void Section(const std::string& name);
+  void EndSection();
+  void Field(const std::string& key, const double& value);
+  void Field(const std::string& key, const int& value);
+  void Field(const std::string& key, const std::uint64_t& value);
+  void Field(const std::string& key, const bool& value);
+  void Field(const std::string& key, const std::string& value);
+  void Field(const std::string& key, const std::vector<double>& value);
+
+  // The YAML text written so far (sections must be closed).
+  std::string Text() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace headway::io

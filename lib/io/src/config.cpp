@@ -1,0 +1,133 @@
+#include "headway/io/config.hpp"
+
+#include <optional>
+
+#include "headway/io/error.hpp"
+#include "yaml_util.hpp"
+
+namespace headway::io {
+
+struct ConfigReader::Impl {
+  std::filesystem::path file;
+  YAML::Node root;
+  // The open sections; nullopt for a section the file does not have.
+  std::vector<std::optional<internal::YamlMap>> stack;
+  std::vector<std::optional<internal::YamlMap>> finished;
+
+  const internal::YamlMap* Top() const { return stack.back() ? &*stack.back() : nullptr; }
+};
+
+ConfigReader::ConfigReader(const std::filesystem::path& file) : impl_(std::make_unique<Impl>()) {
+  impl_->file = file;
+  impl_->root = internal::LoadYamlFile(file);
+  if (impl_->root.IsNull()) impl_->root = YAML::Node(YAML::NodeType::Map);  // empty file
+  impl_->stack.emplace_back(internal::YamlMap(file, impl_->root, ""));
+}
+
+ConfigReader::~ConfigReader() = default;
+
+void ConfigReader::Section(const std::string& name) {
+  const internal::YamlMap* top = impl_->Top();
+  if (top && top->Has(name)) {
+    impl_->stack.emplace_back(internal::YamlMap(impl_->file, top->Get(name), name));
+  } else {
+    impl_->stack.emplace_back(std::nullopt);
+  }
+}
+
+void ConfigReader::EndSection() {
+  if (impl_->stack.size() <= 1) throw std::logic_error("EndSection without Section");
+  impl_->finished.push_back(std::move(impl_->stack.back()));
+  impl_->stack.pop_back();
+}
+
+void ConfigReader::Field(const std::string& key, double& value) {
+  if (const auto* m = impl_->Top(); m && m->Has(key)) value = m->Double(key);
+}
+
+void ConfigReader::Field(const std::string& key, int& value) {
+  if (const auto* m = impl_->Top(); m && m->Has(key)) {
+    const long long v = m->Int(key);
+    if (v < -2147483647LL || v > 2147483647LL) m->Fail(m->Get(key), "'" + key + "' out of range");
+    value = static_cast<int>(v);
+  }
+}
+
+void ConfigReader::Field(const std::string& key, std::uint64_t& value) {
+  if (const auto* m = impl_->Top(); m && m->Has(key)) {
+    const long long v = m->Int(key);
+    if (v < 0) m->Fail(m->Get(key), "'" + key + "' must not be negative");
+    value = static_cast<std::uint64_t>(v);
+  }
+}
+
+void ConfigReader::Field(const std::string& key, bool& value) {
+  if (const auto* m = impl_->Top(); m && m->Has(key)) {
+    const YAML::Node n = m->Get(key);
+    bool v = false;
+    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
+      m->Fail(n, "'" + key + "' must be true or false");
+    }
+    value = v;
+  }
+}
+
+void ConfigReader::Field(const std::string& key, std::string& value) {
+  if (const auto* m = impl_->Top(); m && m->Has(key)) value = m->String(key);
+}
+
+void ConfigReader::Field(const std::string& key, std::vector<double>& value) {
+  if (const auto* m = impl_->Top(); m && m->Has(key)) value = m->Doubles(key);
+}
+
+void ConfigReader::Finish() {
+  for (const auto& m : impl_->finished) {
+    if (m) m->RejectUnknownKeys();
+  }
+  for (const auto& m : impl_->stack) {
+    if (m) m->RejectUnknownKeys();
+  }
+}
+
+struct ConfigWriter::Impl {
+  YAML::Emitter out;
+};
+
+ConfigWriter::ConfigWriter() : impl_(std::make_unique<Impl>()) {
+  impl_->out.SetDoublePrecision(10);
+  impl_->out << YAML::BeginMap;
+}
+
+ConfigWriter::~ConfigWriter() = default;
+
+void ConfigWriter::Section(const std::string& name) {
+  impl_->out << YAML::Key << name << YAML::Value << YAML::BeginMap;
+}
+void ConfigWriter::EndSection() { impl_->out << YAML::EndMap; }
+void ConfigWriter::Field(const std::string& key, const double& value) {
+  impl_->out << YAML::Key << key << YAML::Value << value;
+}
+void ConfigWriter::Field(const std::string& key, const int& value) {
+  impl_->out << YAML::Key << key << YAML::Value << value;
+}
+void ConfigWriter::Field(const std::string& key, const std::uint64_t& value) {
+  impl_->out << YAML::Key << key << YAML::Value << value;
+}
+void ConfigWriter::Field(const std::string& key, const bool& value) {
+  impl_->out << YAML::Key << key << YAML::Value << value;
+}
+void ConfigWriter::Field(const std::string& key, const std::string& value) {
+  impl_->out << YAML::Key << key << YAML::Value << value;
+}
+void ConfigWriter::Field(const std::string& key, const std::vector<double>& value) {
+  impl_->out << YAML::Key << key << YAML::Value;
+  internal::EmitDoubles(impl_->out, value);
+}
+
+std::string ConfigWriter::Text() const {
+  // The root map is left open so that Text() can be called at any time; a block map's closing
+  // adds no text.
+  return std::string(impl_->out.c_str()) + "\n";
+}
+
+}  // namespace headway::io

@@ -1,0 +1,297 @@
+#include "headway/sim/simulate.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <mutex>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "headway/core/frames.hpp"
+#include "headway/io/atomic_file.hpp"
+#include "headway/io/config.hpp"
+#include "headway/io/laser_io.hpp"
+#include "headway/io/roadway_io.hpp"
+#include "headway/io/sequence.hpp"
+#include "headway/io/trajectory_io.hpp"
+#include "headway/sim/motion.hpp"
+#include "render.hpp"
+#include "roadway_scene.hpp"
+
+namespace headway::sim {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr double kRadToDeg = 180.0 / M_PI;
+
+// Removes the temporary output folder unless it was moved into place.
+class TempFolder {
+ public:
+  explicit TempFolder(const fs::path& target)
+      : path_(target.parent_path() /
+              ("." + target.filename().string() + ".partial." + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_ / "rgb");
+    fs::create_directories(path_ / "depth");
+  }
+  ~TempFolder() {
+    if (!moved_) {
+      std::error_code ec;
+      fs::remove_all(path_, ec);
+    }
+  }
+  const fs::path& path() const { return path_; }
+  void MoveTo(const fs::path& target) {
+    if (fs::exists(target)) fs::remove_all(target);
+    fs::rename(path_, target);
+    moved_ = true;
+  }
+
+ private:
+  fs::path path_;
+  bool moved_ = false;
+};
+
+void CheckTarget(const fs::path& out) {
+  std::error_code ec;
+  if (!fs::exists(out, ec)) return;
+  if (!fs::is_directory(out, ec)) {
+    throw std::runtime_error(out.string() + ": exists and is not a folder");
+  }
+  if (fs::is_empty(out, ec) || fs::exists(out / "sim.yaml")) return;
+  throw std::runtime_error(out.string() +
+                           ": exists and is not a simulate output (no sim.yaml); not replacing it");
+}
+
+std::string StampName(double stamp) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), "%.6f.png", stamp);
+  return buf;
+}
+
+core::Pose3 SensorMount(const std::vector<double>& position, const core::Pose3& axes,
+                        double tilt_deg) {
+  // Tilt is a pitch about the body X axis (negative looks down).
+  const Eigen::Matrix3d tilt =
+      Eigen::AngleAxisd(tilt_deg / kRadToDeg, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  return core::Pose3(Eigen::Matrix3d(tilt * axes.RotationMatrix()),
+                     Eigen::Vector3d(position[0], position[1], position[2]));
+}
+
+std::uint64_t FrameSeed(std::uint64_t seed, std::uint64_t index, std::uint64_t stream) {
+  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                    static_cast<std::uint32_t>(index), static_cast<std::uint32_t>(stream)};
+  std::uint32_t out[2];
+  seq.generate(out, out + 2);
+  return (static_cast<std::uint64_t>(out[0]) << 32) | out[1];
+}
+
+std::vector<core::Obstacle> PlanningObstacles(const Midline& midline, const RoadwayOptions& r,
+                                              const core::Pose3& T_map_W) {
+  // Appear while the machine advances: a parked shuttle car, a walking person crossing, a box.
+  auto at = [&](double chainage, double lateral) {
+    const Eigen::Vector3d p = T_map_W * (midline.Point(midline.start_chainage() + chainage) +
+                                         lateral * midline.Right(midline.start_chainage() + chainage));
+    return Eigen::Vector2d(p.x(), p.y());
+  };
+  const double d = r.drive_length;
+  std::vector<core::Obstacle> list;
+  core::Obstacle car;
+  car.id = "shuttle_car";
+  car.polygon = {{-0.6, -1.2}, {0.6, -1.2}, {0.6, 1.2}, {-0.6, 1.2}};
+  car.position = at(0.6 * d + 6.0, -0.9);
+  car.appear = 5.0;
+  list.push_back(car);
+  core::Obstacle person;
+  person.id = "person";
+  person.radius = 0.35;
+  person.position = at(0.4 * d + 6.0, 1.8);
+  person.appear = 8.0;
+  person.vanish = 20.0;
+  const Eigen::Vector3d across = T_map_W.rotation() * (-midline.Right(midline.start_chainage()));
+  person.velocity = 0.2 * Eigen::Vector2d(across.x(), across.y()).normalized();
+  list.push_back(person);
+  core::Obstacle box;
+  box.id = "pallet";
+  box.polygon = {{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}};
+  box.position = at(0.8 * d + 6.0, 0.5);
+  box.appear = 12.0;
+  list.push_back(box);
+  return list;
+}
+
+}  // namespace
+
+SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  const fs::path out = fs::absolute(out_in).lexically_normal();
+  CheckTarget(out);
+  if (!out.parent_path().empty()) fs::create_directories(out.parent_path());
+
+  const Midline midline(options.roadway);
+  const MotionPlan plan(midline, options.motion, options.roadway.drive_length);
+  const Scene scene(internal::BuildRoadwayTriangles(midline, options.roadway, options.seed));
+  const internal::Texturer texturer(options.seed);
+
+  // Map frame = body frame at the first frame.
+  const core::Pose3 T_W_body0 = plan.BodyAt(0.0);
+  const core::Pose3 T_map_W = T_W_body0.Inverse();
+
+  io::CameraConfig camera;
+  camera.intrinsics = *core::TumPresetFromName(options.camera.intrinsics);
+  camera.intrinsics.width = options.camera.width;
+  camera.intrinsics.height = options.camera.height;
+  camera.mounting.T_body_camera =
+      SensorMount(options.camera.position, core::DefaultBodyCamera(), options.camera.tilt);
+  camera.mounting.T_body_laser = SensorMount(options.laser.position, core::DefaultBodyLaser(), 0);
+
+  TempFolder temp(out);
+  const fs::path dir = temp.path();
+
+  // Timelines.
+  const double t0 = options.motion.start_time;
+  const auto n_frames = static_cast<std::size_t>(std::floor(plan.Duration() * options.camera.rate)) + 1;
+  const auto n_scans = static_cast<std::size_t>(std::floor(plan.Duration() * options.laser.rate)) + 1;
+  auto round6 = [](double t) { return std::round(t * 1e6) / 1e6; };
+  std::vector<double> stamps(n_frames);
+  std::vector<core::Pose3> bodies(n_frames);  // T_map_body
+  for (std::size_t k = 0; k < n_frames; ++k) {
+    stamps[k] = round6(t0 + static_cast<double>(k) / options.camera.rate);
+    bodies[k] = T_map_W * plan.BodyAt(stamps[k] - t0);
+  }
+
+  // Ground truth, design and sensor set-up.
+  core::Trajectory gt_camera, gt_body;
+  std::vector<std::pair<double, std::string>> rgb_list, depth_list;
+  std::vector<io::BodyPoseRow> truth;
+  std::vector<Eigen::Vector3d> map_midline;
+  const core::RoadwayDesign design_W = midline.Design(options.roadway);
+  for (const auto& p : design_W.midline()) map_midline.push_back(T_map_W * p);
+  const core::RoadwayDesign design(map_midline, design_W.section());
+  double path_length = 0.0;
+  for (std::size_t k = 0; k < n_frames; ++k) {
+    gt_body.Add(stamps[k], bodies[k]);
+    gt_camera.Add(stamps[k], bodies[k] * camera.mounting.T_body_camera);
+    rgb_list.emplace_back(stamps[k], "rgb/" + StampName(stamps[k]));
+    depth_list.emplace_back(stamps[k], "depth/" + StampName(stamps[k]));
+    if (k > 0) path_length += (bodies[k].translation() - bodies[k - 1].translation()).norm();
+    const core::BodyAngles a = core::BodyAnglesFromRotation(bodies[k].RotationMatrix());
+    io::BodyPoseRow row;
+    row.stamp = stamps[k];
+    row.yaw_deg = a.yaw * kRadToDeg;
+    row.pitch_deg = a.pitch * kRadToDeg;
+    row.roll_deg = a.roll * kRadToDeg;
+    row.x = bodies[k].translation().x();
+    row.y = bodies[k].translation().y();
+    row.z = bodies[k].translation().z();
+    const core::MidlineOffset off = design.Locate(bodies[k].translation());
+    row.deviation = io::BodyPoseDeviation{off.chainage, off.lateral, off.vertical,
+                                          core::NormalizeAngle(a.yaw - off.heading) * kRadToDeg};
+    truth.push_back(row);
+  }
+
+  // Track odometry with slip, heading drift and noise.
+  core::Trajectory odom;
+  {
+    std::mt19937_64 rng(FrameSeed(options.seed, 0, 7));
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    const auto& o = options.odometry;
+    core::Pose3 pose = core::Pose3::Identity();
+    odom.Add(stamps[0], pose);
+    for (std::size_t k = 1; k < n_frames; ++k) {
+      const core::Pose3 delta = bodies[k - 1].Inverse() * bodies[k];
+      const double dist = delta.translation().norm();
+      Eigen::Vector3d t = delta.translation() * (1.0 + o.scale_error);
+      for (int i = 0; i < 3; ++i) t[i] += o.translation_noise * gauss(rng) * (i == 2 ? 0.3 : 1.0);
+      const double dyaw = (o.yaw_drift * dist + o.yaw_noise * gauss(rng)) / kRadToDeg;
+      const Eigen::Matrix3d R =
+          Eigen::AngleAxisd(dyaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+          delta.RotationMatrix();
+      pose = pose * core::Pose3(R, t);
+      odom.Add(stamps[k], pose);
+    }
+  }
+
+  // Laser scans.
+  std::vector<core::LaserScan> scans(n_scans);
+  for (std::size_t k = 0; k < n_scans; ++k) {
+    const double t = round6(t0 + static_cast<double>(k) / options.laser.rate);
+    const core::Pose3 T_W_laser = plan.BodyAt(t - t0) * camera.mounting.T_body_laser;
+    scans[k] = internal::ScanLaser(scene, options.laser, T_W_laser, t, FrameSeed(options.seed, k, 3));
+  }
+
+  io::WriteImageList(dir / "rgb.txt", rgb_list);
+  io::WriteImageList(dir / "depth.txt", depth_list);
+  io::WriteTumTrajectory(dir / "groundtruth.txt", gt_camera);
+  io::WriteTumTrajectory(dir / "body_groundtruth.txt", gt_body);
+  io::WriteTumTrajectory(dir / "odom.txt", odom);
+  io::WriteBodyPoseCsv(dir / "body_pose_truth.csv", truth);
+  io::WriteCameraYaml(dir / "camera.yaml", camera);
+  io::WriteLaserTxt(dir / "laser.txt", scans);
+  io::WriteRoadwayYaml(dir / "roadway.yaml", design);
+  io::WriteObstacles(dir / "obstacles.yaml", PlanningObstacles(midline, options.roadway, T_map_W));
+  {
+    io::ConfigWriter writer;
+    SimOptions copy = options;
+    Fields(writer, copy);
+    const std::string text = writer.Text();
+    io::WriteAtomically(dir / "sim.yaml", [&](std::ostream& o) { o << text; });
+  }
+
+  // Images, frames in parallel; each frame's noise depends only on (seed, frame).
+  const std::vector<Eigen::Vector3f> rays = internal::PixelRays(camera.intrinsics);
+  const internal::RenderContext ctx{scene,           texturer,         rays,
+                                    camera.intrinsics, options.camera, options.lighting};
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  const auto start = std::chrono::steady_clock::now();
+  auto worker = [&]() {
+    const std::vector<int> png{cv::IMWRITE_PNG_COMPRESSION, 1};
+    for (std::size_t k = next++; k < n_frames; k = next++) {
+      try {
+        const core::Pose3 T_W_camera = T_W_body0 * bodies[k] * camera.mounting.T_body_camera;
+        const auto frame = internal::RenderFrame(ctx, T_W_camera, FrameSeed(options.seed, k, 1));
+        const std::string name = StampName(stamps[k]);
+        if (!cv::imwrite((dir / "rgb" / name).string(), frame.colour, png) ||
+            !cv::imwrite((dir / "depth" / name).string(), frame.depth, png)) {
+          throw std::runtime_error("cannot write images to " + dir.string());
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = n_frames;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  temp.MoveTo(out);
+  SimulationSummary summary;
+  summary.frames = n_frames;
+  summary.scans = n_scans;
+  summary.duration = plan.Duration();
+  summary.path_length = path_length;
+  summary.triangles = scene.triangles().size();
+  summary.render_seconds = seconds;
+  summary.frames_per_second = seconds > 0 ? static_cast<double>(n_frames) / seconds : 0.0;
+  summary.threads = threads;
+  return summary;
+}
+
+}  // namespace headway::sim
