@@ -1,11 +1,12 @@
 // headway simulate: a synthetic roadway sequence (RGB-D, laser, odometry) with exact ground truth.
 
+#include "headway/sim/simulate.hpp"
+
 #include <cstdio>
 #include <iostream>
 
 #include "commands/commands.hpp"
 #include "headway/io/config.hpp"
-#include "headway/sim/simulate.hpp"
 
 namespace headway::apps {
 namespace {
@@ -54,10 +55,12 @@ void AddSimulateCommand(CLI::App& root) {
       "Render a synthetic roadway driven by a roadheader: RGB-D frames (TUM layout), laser scans, "
       "track odometry, the roadway design and exact ground truth");
   cmd->add_option("--out", args->out, "Output sequence folder");
-  cmd->add_option("--preset", args->preset, "roadway (60 m, thousands of frames), small, dark, junction")
+  cmd->add_option("--preset", args->preset,
+                  "roadway (60 m, thousands of frames), small, dark, junction")
       ->capture_default_str()
       ->check(CLI::IsMember(sim::PresetNames()));
-  cmd->add_option("--config", args->config, "YAML options on top of the preset (see --dump-config)");
+  cmd->add_option("--config", args->config,
+                  "YAML options on top of the preset (see --dump-config)");
   cmd->add_option("--seed", args->seed, "Seed of every random choice and noise")
       ->each([args](const std::string&) { args->seed_given = true; });
   cmd->add_option("--threads", args->threads, "Render threads (0: all cores)");

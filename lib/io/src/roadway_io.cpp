@@ -17,8 +17,8 @@ constexpr const char* kBodyPoseHeader =
 
 std::vector<double> Point(const internal::YamlMap& map, const YAML::Node& node, std::size_t n,
                           const std::string& what) {
-  if (!node.IsSequence() || node.size() != n) map.Fail(node, what + " must have " +
-                                                                 std::to_string(n) + " numbers");
+  if (!node.IsSequence() || node.size() != n)
+    map.Fail(node, what + " must have " + std::to_string(n) + " numbers");
   std::vector<double> v;
   for (const auto& item : node) {
     double x = 0.0;
@@ -57,7 +57,8 @@ core::RoadwayDesign ReadRoadwayYaml(const fs::path& file) {
   core::CrossSection section;
   const std::string shape = s.String("shape", "rectangle");
   const auto parsed = core::ParseSectionShape(shape);
-  if (!parsed) s.Fail(s.Get("shape"), "section.shape must be rectangle or arch, not '" + shape + "'");
+  if (!parsed)
+    s.Fail(s.Get("shape"), "section.shape must be rectangle or arch, not '" + shape + "'");
   section.shape = *parsed;
   section.width = s.Double("width", section.width);
   section.height = s.Double("height", section.height);
@@ -174,8 +175,8 @@ std::vector<BodyPoseRow> ReadBodyPoseCsv(const fs::path& file) {
       start = comma + 1;
     }
     if (fields.size() != 11) {
-      throw DataError(file, number, "expected 11 comma-separated fields, found " +
-                                        std::to_string(fields.size()));
+      throw DataError(file, number,
+                      "expected 11 comma-separated fields, found " + std::to_string(fields.size()));
     }
     double v[11];
     bool has_deviation = true;

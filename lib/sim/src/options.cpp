@@ -1,8 +1,9 @@
+#include "headway/sim/options.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
 #include "headway/core/camera.hpp"
-#include "headway/sim/options.hpp"
 
 namespace headway::sim {
 
@@ -18,8 +19,9 @@ bool SimOptions::IsValid(std::string* why) const {
     return fail("roadway.arch_radius must be at least width / 2");
   }
   if (!(r.drive_length > 0 && r.behind >= 2 && r.face_margin >= 5.0)) {
-    return fail("roadway: drive_length > 0, behind >= 2 m, face_margin >= 5 m (clear of the "
-                "machine's front)");
+    return fail(
+        "roadway: drive_length > 0, behind >= 2 m, face_margin >= 5 m (clear of the "
+        "machine's front)");
   }
   if (!(r.mesh_step >= 0.05 && r.mesh_step <= 2.0)) return fail("roadway.mesh_step in [0.05, 2]");
   if (r.curve_radius != 0.0 && std::abs(r.curve_radius) < 20.0) {
@@ -106,8 +108,7 @@ SimOptions Preset(const std::string& name) {
     o.roadway.equipment = 2;
     return o;
   }
-  throw std::invalid_argument("unknown preset '" + name +
-                              "' (roadway, small, dark, junction)");
+  throw std::invalid_argument("unknown preset '" + name + "' (roadway, small, dark, junction)");
 }
 
 }  // namespace headway::sim

@@ -10,7 +10,8 @@ std::vector<Eigen::Vector3f> PixelRays(const core::CameraIntrinsics& k) {
   std::vector<cv::Point2f> pixels;
   pixels.reserve(static_cast<std::size_t>(k.width) * static_cast<std::size_t>(k.height));
   for (int v = 0; v < k.height; ++v) {
-    for (int u = 0; u < k.width; ++u) pixels.emplace_back(static_cast<float>(u), static_cast<float>(v));
+    for (int u = 0; u < k.width; ++u)
+      pixels.emplace_back(static_cast<float>(u), static_cast<float>(v));
   }
   const cv::Matx33d K(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
   const std::vector<double> dist(k.distortion.begin(), k.distortion.end());
@@ -24,8 +25,39 @@ std::vector<Eigen::Vector3f> PixelRays(const core::CameraIntrinsics& k) {
   return rays;
 }
 
-RenderedFrame RenderFrame(const RenderContext& ctx, const core::Pose3& T_W_camera,
-                          std::uint64_t seed) {
+namespace {
+
+// A fast, seedable generator for per-pixel noise (SplitMix64).
+class PixelRng {
+ public:
+  explicit PixelRng(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t Next() {
+    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  float Uniform() { return static_cast<float>(Next() >> 40) / 16777216.0f; }
+  // Standard normal from a fixed table of 65536 samples.
+  float Gauss() {
+    static const std::vector<float> kTable = [] {
+      std::mt19937_64 rng(20261212);
+      std::normal_distribution<float> n(0.0f, 1.0f);
+      std::vector<float> t(65536);
+      for (auto& v : t) v = n(rng);
+      return t;
+    }();
+    return kTable[Next() >> 48];
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+}  // namespace
+
+RenderedFrame RenderFrame(const RenderContext& ctx, VisibilityBuffer& visibility,
+                          const core::Pose3& T_W_camera, std::uint64_t seed) {
   const auto& cam = ctx.camera;
   const auto& copt = ctx.camera_options;
   const auto& light = ctx.lighting;
@@ -40,9 +72,7 @@ RenderedFrame RenderFrame(const RenderContext& ctx, const core::Pose3& T_W_camer
   const float cos_grazing = static_cast<float>(std::cos(copt.grazing * M_PI / 180.0));
   const float dust = static_cast<float>(light.dust);
   const float haze = static_cast<float>(0.05 * light.lamp_power / 6.0);
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<float> gauss(0.0f, 1.0f);
-  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  PixelRng rng(seed);
   // Gamma 2.2 through a table.
   static const std::vector<std::uint8_t> kGamma = [] {
     std::vector<std::uint8_t> t(4096);
@@ -53,13 +83,18 @@ RenderedFrame RenderFrame(const RenderContext& ctx, const core::Pose3& T_W_camer
   }();
   const float max_cast = 40.0f;
   const float noise = static_cast<float>(light.noise);
+  visibility.Render(ctx.scene, R, origin, max_cast);
+  std::uint32_t candidates[9];
   for (int v = 0; v < cam.height; ++v) {
     auto* colour_row = frame.colour.ptr<cv::Vec3b>(v);
     auto* depth_row = frame.depth.ptr<std::uint16_t>(v);
     for (int u = 0; u < cam.width; ++u) {
-      const Eigen::Vector3f& ray_c = ctx.rays[static_cast<std::size_t>(v) * cam.width + u];
+      const std::size_t pixel = static_cast<std::size_t>(v) * cam.width + u;
+      const Eigen::Vector3f& ray_c = ctx.rays[pixel];
       const Eigen::Vector3f dir = R * ray_c;
-      const auto hit = ctx.scene.Cast(origin, dir, max_cast);
+      const int n_candidates = visibility.Candidates(pixel, candidates);
+      auto hit = ctx.scene.CastAgainst(candidates, n_candidates, origin, dir, max_cast);
+      if (!hit) hit = ctx.scene.Cast(origin, dir, max_cast);
       Eigen::Vector3f radiance = Eigen::Vector3f::Zero();
       std::uint16_t depth = 0;
       if (hit) {
@@ -84,9 +119,10 @@ RenderedFrame RenderFrame(const RenderContext& ctx, const core::Pose3& T_W_camer
         }
         const float z = hit->distance * ray_c.z();
         const bool grazing = std::abs(n.dot(dir)) < cos_grazing;
-        if (z >= copt.min_depth && z <= copt.max_depth && !grazing && unit(rng) >= copt.dropout) {
+        if (z >= copt.min_depth && z <= copt.max_depth && !grazing &&
+            rng.Uniform() >= copt.dropout) {
           const float sigma = static_cast<float>(copt.depth_noise) * z * z;
-          const float noisy = z + sigma * gauss(rng);
+          const float noisy = z + sigma * rng.Gauss();
           const double value = std::round(noisy * cam.depth_scale);
           depth = static_cast<std::uint16_t>(std::max(1.0, std::min(65535.0, value)));
         }
@@ -96,7 +132,7 @@ RenderedFrame RenderFrame(const RenderContext& ctx, const core::Pose3& T_W_camer
       for (int c = 0; c < 3; ++c) {
         // BGR order; noise in grey levels after the gamma.
         const float lin = std::min(1.0f, std::max(0.0f, radiance[2 - c]));
-        const float g = kGamma[static_cast<std::size_t>(lin * 4095.0f)] + noise * gauss(rng);
+        const float g = kGamma[static_cast<std::size_t>(lin * 4095.0f)] + noise * rng.Gauss();
         px[c] = static_cast<std::uint8_t>(std::min(255.0f, std::max(0.0f, std::round(g))));
       }
     }

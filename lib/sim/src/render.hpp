@@ -11,6 +11,7 @@
 #include "headway/sim/options.hpp"
 #include "headway/sim/scene.hpp"
 #include "texture.hpp"
+#include "visibility.hpp"
 
 namespace headway::sim::internal {
 
@@ -32,8 +33,9 @@ struct RenderContext {
 };
 
 // T_W_camera: camera pose in the scene's frame. `seed` drives the noise of this frame only.
-RenderedFrame RenderFrame(const RenderContext& ctx, const core::Pose3& T_W_camera,
-                          std::uint64_t seed);
+// `visibility` is scratch space (one per thread) built for ctx.rays.
+RenderedFrame RenderFrame(const RenderContext& ctx, VisibilityBuffer& visibility,
+                          const core::Pose3& T_W_camera, std::uint64_t seed);
 
 // One scan from the laser at T_W_laser (x forward, y left, z up).
 core::LaserScan ScanLaser(const Scene& scene, const LaserOptions& options,

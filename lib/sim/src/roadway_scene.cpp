@@ -27,8 +27,8 @@ std::vector<ProfilePoint> Profile(const RoadwayOptions& o, double step) {
   };
   if (o.shape == "arch") {
     const double r = std::max(o.arch_radius, hw);
-    const double cz = o.height - r;                         // centre height of the roof arc
-    const double wall = cz + std::sqrt(r * r - hw * hw);    // wall top
+    const double cz = o.height - r;                       // centre height of the roof arc
+    const double wall = cz + std::sqrt(r * r - hw * hw);  // wall top
     line(-hw, 0, hw, 0, Material::kFloor);
     line(hw, 0, hw, wall, Material::kRock);
     const double a0 = std::atan2(wall - cz, hw), a1 = M_PI - a0;
@@ -139,7 +139,8 @@ std::vector<Triangle> BuildRoadwayTriangles(const Midline& midline, const Roadwa
 
   // The junction's branch leaves to the left at chainage sj.
   const double sj = midline.start_chainage() + o.junction_chainage;
-  const Vec j_origin = midline.Point(sj), j_axis = -midline.Right(sj), j_across = midline.Forward(sj);
+  const Vec j_origin = midline.Point(sj), j_axis = -midline.Right(sj),
+            j_across = midline.Forward(sj);
   auto in_opening = [&](const Vec& p) {
     const Vec d = p - j_origin;
     return o.junction && std::abs(d.dot(j_across)) < o.junction_width / 2.0 &&

@@ -103,9 +103,9 @@ void Scene::BuildNode(std::uint32_t index, std::uint32_t begin, std::uint32_t en
     const float scale = kBins / extent[axis];
     for (std::uint32_t i = begin; i < end; ++i) {
       const auto& p = prepared_[i];
-      const int b = std::min(kBins - 1, std::max(0, static_cast<int>((centroid(p)[axis] -
-                                                                       centroids.lo[axis]) *
-                                                                      scale)));
+      const int b =
+          std::min(kBins - 1,
+                   std::max(0, static_cast<int>((centroid(p)[axis] - centroids.lo[axis]) * scale)));
       ++counts[b];
       bins[b].Grow(p.a);
       bins[b].Grow(Eigen::Vector3f(p.a + p.e1));
@@ -249,11 +249,38 @@ std::optional<Hit> Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vecto
   return Hit{best, best_id};
 }
 
+std::optional<Hit> Scene::CastAgainst(const std::uint32_t* ids, int count, const Eigen::Vector3f& o,
+                                      const Eigen::Vector3f& d, float max_distance,
+                                      float min_distance) const {
+  float best = max_distance;
+  std::optional<Hit> hit;
+  for (int k = 0; k < count; ++k) {
+    const Triangle& tri = triangles_[ids[k]];
+    const Eigen::Vector3f e1 = tri.b - tri.a, e2 = tri.c - tri.a;
+    const Eigen::Vector3f pv = d.cross(e2);
+    const float det = e1.dot(pv);
+    if (det > -1e-12f && det < 1e-12f) continue;
+    const float inv_det = 1.0f / det;
+    const Eigen::Vector3f tv = o - tri.a;
+    const float u = tv.dot(pv) * inv_det;
+    if (u < 0.0f || u > 1.0f) continue;
+    const Eigen::Vector3f qv = tv.cross(e1);
+    const float v = d.dot(qv) * inv_det;
+    if (v < 0.0f || u + v > 1.0f) continue;
+    const float t = e2.dot(qv) * inv_det;
+    if (t > min_distance && t < best) {
+      best = t;
+      hit = Hit{t, ids[k]};
+    }
+  }
+  return hit;
+}
+
 double Scene::DistanceTo(const Eigen::Vector3d& p) const {
   double best = std::numeric_limits<double>::max();
   for (const auto& t : triangles_) {
-    best = std::min(best, PointTriangleDistance(p, t.a.cast<double>(), t.b.cast<double>(),
-                                                t.c.cast<double>()));
+    best = std::min(
+        best, PointTriangleDistance(p, t.a.cast<double>(), t.b.cast<double>(), t.c.cast<double>()));
   }
   return best;
 }

@@ -96,8 +96,9 @@ std::vector<core::Obstacle> PlanningObstacles(const Midline& midline, const Road
                                               const core::Pose3& T_map_W) {
   // Appear while the machine advances: a parked shuttle car, a walking person crossing, a box.
   auto at = [&](double chainage, double lateral) {
-    const Eigen::Vector3d p = T_map_W * (midline.Point(midline.start_chainage() + chainage) +
-                                         lateral * midline.Right(midline.start_chainage() + chainage));
+    const Eigen::Vector3d p =
+        T_map_W * (midline.Point(midline.start_chainage() + chainage) +
+                   lateral * midline.Right(midline.start_chainage() + chainage));
     return Eigen::Vector2d(p.x(), p.y());
   };
   const double d = r.drive_length;
@@ -157,8 +158,10 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in) {
 
   // Timelines.
   const double t0 = options.motion.start_time;
-  const auto n_frames = static_cast<std::size_t>(std::floor(plan.Duration() * options.camera.rate)) + 1;
-  const auto n_scans = static_cast<std::size_t>(std::floor(plan.Duration() * options.laser.rate)) + 1;
+  const auto n_frames =
+      static_cast<std::size_t>(std::floor(plan.Duration() * options.camera.rate)) + 1;
+  const auto n_scans =
+      static_cast<std::size_t>(std::floor(plan.Duration() * options.laser.rate)) + 1;
   auto round6 = [](double t) { return std::round(t * 1e6) / 1e6; };
   std::vector<double> stamps(n_frames);
   std::vector<core::Pose3> bodies(n_frames);  // T_map_body
@@ -224,7 +227,8 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in) {
   for (std::size_t k = 0; k < n_scans; ++k) {
     const double t = round6(t0 + static_cast<double>(k) / options.laser.rate);
     const core::Pose3 T_W_laser = plan.BodyAt(t - t0) * camera.mounting.T_body_laser;
-    scans[k] = internal::ScanLaser(scene, options.laser, T_W_laser, t, FrameSeed(options.seed, k, 3));
+    scans[k] =
+        internal::ScanLaser(scene, options.laser, T_W_laser, t, FrameSeed(options.seed, k, 3));
   }
 
   io::WriteImageList(dir / "rgb.txt", rgb_list);
@@ -247,8 +251,8 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in) {
 
   // Images, frames in parallel; each frame's noise depends only on (seed, frame).
   const std::vector<Eigen::Vector3f> rays = internal::PixelRays(camera.intrinsics);
-  const internal::RenderContext ctx{scene,           texturer,         rays,
-                                    camera.intrinsics, options.camera, options.lighting};
+  const internal::RenderContext ctx{scene,          texturer,        rays, camera.intrinsics,
+                                    options.camera, options.lighting};
   const int threads = options.threads > 0
                           ? options.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -257,14 +261,20 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in) {
   std::mutex error_mutex;
   const auto start = std::chrono::steady_clock::now();
   auto worker = [&]() {
-    const std::vector<int> png{cv::IMWRITE_PNG_COMPRESSION, 1};
+    // Huffman-only for colour and run-length for depth: as small as deflate level 1, faster.
+    const std::vector<int> png_colour{cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
+                                      cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY};
+    const std::vector<int> png_depth{cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
+                                     cv::IMWRITE_PNG_STRATEGY_RLE};
+    internal::VisibilityBuffer visibility(rays, camera.intrinsics.width, camera.intrinsics.height);
     for (std::size_t k = next++; k < n_frames; k = next++) {
       try {
         const core::Pose3 T_W_camera = T_W_body0 * bodies[k] * camera.mounting.T_body_camera;
-        const auto frame = internal::RenderFrame(ctx, T_W_camera, FrameSeed(options.seed, k, 1));
+        const auto frame =
+            internal::RenderFrame(ctx, visibility, T_W_camera, FrameSeed(options.seed, k, 1));
         const std::string name = StampName(stamps[k]);
-        if (!cv::imwrite((dir / "rgb" / name).string(), frame.colour, png) ||
-            !cv::imwrite((dir / "depth" / name).string(), frame.depth, png)) {
+        if (!cv::imwrite((dir / "rgb" / name).string(), frame.colour, png_colour) ||
+            !cv::imwrite((dir / "depth" / name).string(), frame.depth, png_depth)) {
           throw std::runtime_error("cannot write images to " + dir.string());
         }
       } catch (...) {

@@ -2,11 +2,10 @@
 // A roadway's design: the midline polyline and the cross-section, in the map frame. What the
 // machine's deviation (chainage, lateral and vertical offset, heading error) is measured against.
 
+#include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace headway::core {
 
@@ -21,11 +20,11 @@ struct CrossSection {
 
 // Where a point lies relative to the midline.
 struct MidlineOffset {
-  double chainage = 0.0;   // metres along the midline from its first point
-  double lateral = 0.0;    // metres to the right of the midline (horizontal)
-  double vertical = 0.0;   // metres above the midline
-  double heading = 0.0;    // radians, yaw of the midline there (body-angle convention: 0 = +Y)
-  double grade = 0.0;      // radians, pitch of the midline there (> 0 rising)
+  double chainage = 0.0;  // metres along the midline from its first point
+  double lateral = 0.0;   // metres to the right of the midline (horizontal)
+  double vertical = 0.0;  // metres above the midline
+  double heading = 0.0;   // radians, yaw of the midline there (body-angle convention: 0 = +Y)
+  double grade = 0.0;     // radians, pitch of the midline there (> 0 rising)
 };
 
 class RoadwayDesign {

@@ -1,9 +1,8 @@
 #pragma once
 // The simulated roadway's midline and the roadheader's motion along it.
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "headway/core/pose.hpp"
 #include "headway/core/roadway.hpp"
@@ -44,7 +43,7 @@ class MotionPlan {
   MotionPlan(const Midline& midline, const MotionOptions& options, double drive_length);
 
   double Duration() const { return duration_; }  // seconds
-  double ChainageAt(double t) const;              // of the body origin
+  double ChainageAt(double t) const;             // of the body origin
   // T_map_body at time t (seconds from the start, clamped to [0, Duration]).
   core::Pose3 BodyAt(double t) const;
 

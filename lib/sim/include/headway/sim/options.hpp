@@ -14,11 +14,11 @@ struct RoadwayOptions {
   std::string shape = "rectangle";  // rectangle | arch
   double width = 4.5;
   double height = 3.5;
-  double arch_radius = 2.25;    // roof radius of an arch section (>= width / 2)
-  double drive_length = 60.0;   // how far the machine advances from its start
-  double behind = 10.0;         // roadway behind the start position
-  double face_margin = 6.0;     // from the furthest body position to the face
-  double curve_start = 20.0;    // chainage from the start where a curve begins
+  double arch_radius = 2.25;   // roof radius of an arch section (>= width / 2)
+  double drive_length = 60.0;  // how far the machine advances from its start
+  double behind = 10.0;        // roadway behind the start position
+  double face_margin = 6.0;    // from the furthest body position to the face
+  double curve_start = 20.0;   // chainage from the start where a curve begins
   double curve_length = 25.0;
   double curve_radius = 150.0;  // > 0 turns left, < 0 right, 0 = no curve
   double grade_pct = 3.0;       // rise of the floor along the roadway, percent
@@ -35,56 +35,56 @@ struct RoadwayOptions {
 };
 
 struct MotionOptions {
-  double speed = 0.3;               // advancing and reversing speed
-  double ramp = 1.0;                // seconds to reach full speed
-  double weave_amplitude = 0.1;     // lateral weaving: 0 to 2x this to the right
+  double speed = 0.3;            // advancing and reversing speed
+  double ramp = 1.0;             // seconds to reach full speed
+  double weave_amplitude = 0.1;  // lateral weaving: 0 to 2x this to the right
   double weave_wavelength = 12.0;
-  double yaw_amplitude = 0.8;       // degrees of yaw oscillation on top of the path heading
-  double pitch_amplitude = 0.5;     // degrees
-  double roll_amplitude = 1.0;      // degrees
+  double yaw_amplitude = 0.8;    // degrees of yaw oscillation on top of the path heading
+  double pitch_amplitude = 0.5;  // degrees
+  double roll_amplitude = 1.0;   // degrees
   std::vector<double> cut_stops{30.0, 60.0};  // chainages from the start where it stops to cut
-  double cut_duration = 20.0;       // seconds per stop
-  double cut_yaw = 3.0;             // degrees of body yaw while the boom sweeps
-  double start_time = 1000.0;       // stamp of the first frame
+  double cut_duration = 20.0;                 // seconds per stop
+  double cut_yaw = 3.0;                       // degrees of body yaw while the boom sweeps
+  double start_time = 1000.0;                 // stamp of the first frame
 };
 
 struct CameraOptions {
-  double rate = 15.0;  // frames per second
+  double rate = 15.0;                    // frames per second
   std::string intrinsics = "freiburg1";  // TUM preset (with its distortion) for the images
   int width = 640;
   int height = 480;
   std::vector<double> position{0.0, 2.0, 2.1};  // body frame
-  double tilt = -8.0;          // degrees of pitch (negative looks down)
-  double min_depth = 0.4;      // no reading closer
-  double max_depth = 8.0;      // no reading further
-  double depth_noise = 1.4e-3;  // sigma = depth_noise * z^2 (metres)
-  double dropout = 0.01;       // fraction of readings lost at random
-  double grazing = 80.0;       // degrees between ray and normal beyond which depth is lost
+  double tilt = -8.0;                           // degrees of pitch (negative looks down)
+  double min_depth = 0.4;                       // no reading closer
+  double max_depth = 8.0;                       // no reading further
+  double depth_noise = 1.4e-3;                  // sigma = depth_noise * z^2 (metres)
+  double dropout = 0.01;                        // fraction of readings lost at random
+  double grazing = 80.0;  // degrees between ray and normal beyond which depth is lost
 };
 
 struct LaserOptions {
   double rate = 20.0;
-  double fov = 270.0;          // degrees, centred on the forward direction
-  double resolution = 0.5;     // degrees between beams
+  double fov = 270.0;       // degrees, centred on the forward direction
+  double resolution = 0.5;  // degrees between beams
   double max_range = 30.0;
   double min_range = 0.05;
-  double noise = 0.01;         // sigma, metres
+  double noise = 0.01;                          // sigma, metres
   std::vector<double> position{0.0, 4.2, 0.9};  // body frame, scanning level
 };
 
 struct LightingOptions {
-  double lamp_power = 6.0;     // relative irradiance of each of the two lamps at 1 m
+  double lamp_power = 6.0;  // relative irradiance of each of the two lamps at 1 m
   double ambient = 0.02;
   double exposure = 1.0;
-  double dust = 0.0;           // extinction per metre (contrast loss)
-  double noise = 1.5;          // sensor noise sigma, 8-bit grey levels
+  double dust = 0.0;   // extinction per metre (contrast loss)
+  double noise = 1.5;  // sensor noise sigma, 8-bit grey levels
 };
 
 struct OdometryOptions {
-  double scale_error = 0.03;      // track slip: distance over-read by this fraction
-  double yaw_drift = 0.3;         // degrees of heading error per metre travelled
+  double scale_error = 0.03;         // track slip: distance over-read by this fraction
+  double yaw_drift = 0.3;            // degrees of heading error per metre travelled
   double translation_noise = 0.002;  // metres per frame, white
-  double yaw_noise = 0.05;        // degrees per frame, white
+  double yaw_noise = 0.05;           // degrees per frame, white
 };
 
 struct SimOptions {

@@ -2,12 +2,11 @@
 // The simulated roadway as triangles with materials, and a ray caster over them (a bounding
 // volume hierarchy built with the surface-area heuristic). World frame = the run's map frame.
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 namespace headway::sim {
 
@@ -41,6 +40,11 @@ class Scene {
   // Nearest hit along origin + t * direction (unit) for t in (min_distance, max_distance).
   std::optional<Hit> Cast(const Eigen::Vector3f& origin, const Eigen::Vector3f& direction,
                           float max_distance, float min_distance = 1e-4f) const;
+
+  // Nearest hit among the listed triangles only (for candidates from a visibility buffer).
+  std::optional<Hit> CastAgainst(const std::uint32_t* ids, int count, const Eigen::Vector3f& origin,
+                                 const Eigen::Vector3f& direction, float max_distance,
+                                 float min_distance = 1e-4f) const;
 
   const std::vector<Triangle>& triangles() const { return triangles_; }
   // Unit normal of a triangle (orientation as built: facing into the roadway).

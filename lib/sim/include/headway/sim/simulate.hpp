@@ -10,12 +10,12 @@
 namespace headway::sim {
 
 struct SimulationSummary {
-  std::size_t frames = 0;      // RGB-D frames
-  std::size_t scans = 0;       // laser scans
-  double duration = 0.0;       // seconds of simulated time
-  double path_length = 0.0;    // metres the body travelled
-  std::size_t triangles = 0;   // scene size
-  double render_seconds = 0.0; // wall time spent rendering and writing images
+  std::size_t frames = 0;       // RGB-D frames
+  std::size_t scans = 0;        // laser scans
+  double duration = 0.0;        // seconds of simulated time
+  double path_length = 0.0;     // metres the body travelled
+  std::size_t triangles = 0;    // scene size
+  double render_seconds = 0.0;  // wall time spent rendering and writing images
   double frames_per_second = 0.0;
   int threads = 1;
 };
