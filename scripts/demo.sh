@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# The main job on data at hand, after scripts/setup.sh has built headway: today the deepest stage
-# that exists, `headway evaluate`, on the real TUM fr1/desk and 7-Scenes reference pairs of the
-# shared data folder (HEADWAY_DATA, default ../shared/data). Outputs go to demo/.
+# The main job on data Headway makes itself, after scripts/setup.sh has built it: simulate the
+# `small` roadway (RGB-D, laser, track odometry, ground truth), then evaluate the deepest stage
+# that exists so far against the truth: today the track odometry. With the shared real data
+# (HEADWAY_DATA, default ../shared/data) it also evaluates the stored 7-Scenes reference estimate.
+# Outputs go to demo/ (or $1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 HEADWAY=${HEADWAY:-build/apps/headway}
@@ -9,16 +11,16 @@ DATA=${HEADWAY_DATA:-../shared/data}
 OUT=${1:-demo}
 mkdir -p "$OUT"
 
-if [ ! -d "$DATA/tum/reference_eval" ]; then
-  echo "demo: $DATA/tum/reference_eval not found; set HEADWAY_DATA to the shared data folder" >&2
-  exit 1
+echo "== simulate: the small roadway preset"
+"$HEADWAY" simulate --preset small --out "$OUT/small"
+echo "== evaluate: track odometry against the body ground truth"
+"$HEADWAY" evaluate --gt "$OUT/small/body_groundtruth.txt" --est "$OUT/small/odom.txt" \
+  --delta 1 --delta-unit metres --plot "$OUT/odometry_ate.png" --json "$OUT/odometry_eval.json"
+
+if [ -d "$DATA/tum/reference_eval" ]; then
+  echo "== evaluate: Open3D RGB-D odometry on real 7-Scenes frames against KinectFusion poses"
+  "$HEADWAY" evaluate --gt "$DATA/rgbd/7scenes_0000_0599/groundtruth.txt" \
+    --est "$DATA/tum/reference_eval/est_7scenes_0000_0599_open3d.txt" --delta 1 \
+    --delta-unit frames --plot "$OUT/ate_7scenes.png" --json "$OUT/eval_7scenes.json"
 fi
-REF=$DATA/tum/reference_eval
-echo "== 7-Scenes redkitchen 0-599: Open3D RGB-D odometry against KinectFusion ground truth"
-"$HEADWAY" evaluate --gt "$DATA/rgbd/7scenes_0000_0599/groundtruth.txt" \
-  --est "$REF/est_7scenes_0000_0599_open3d.txt" --delta 1 --delta-unit frames \
-  --plot "$OUT/ate_7scenes.png" --json "$OUT/eval_7scenes.json"
-echo "== TUM fr1/desk: a noisy, rigidly moved copy of the ground truth"
-"$HEADWAY" evaluate --gt "$DATA/tum/rgbd_dataset_freiburg1_desk_excerpt9/groundtruth.txt" \
-  --est "$REF/est_fr1desk_noisy.txt" --plot "$OUT/ate_fr1desk.png" --json "$OUT/eval_fr1desk.json"
-echo "demo: plots and JSON in $OUT/"
+echo "demo: sequence, plots and JSON in $OUT/"

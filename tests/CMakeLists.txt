@@ -32,4 +32,9 @@ headway_add_test(eval_test
           unit/eval/relations_test.cpp unit/eval/reference_eval_test.cpp
   DEPENDS headway::eval headway::io)
 
+headway_add_test(sim_test
+  SOURCES unit/sim/sim_test.cpp
+  DEPENDS headway::sim headway::io ${OpenCV_LIBS})
+
 add_subdirectory(regression)
+add_subdirectory(bench)

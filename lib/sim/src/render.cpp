@@ -93,8 +93,13 @@ RenderedFrame RenderFrame(const RenderContext& ctx, VisibilityBuffer& visibility
       const Eigen::Vector3f& ray_c = ctx.rays[pixel];
       const Eigen::Vector3f dir = R * ray_c;
       const int n_candidates = visibility.Candidates(pixel, candidates);
-      auto hit = ctx.scene.CastAgainst(candidates, n_candidates, origin, dir, max_cast);
-      if (!hit) hit = ctx.scene.Cast(origin, dir, max_cast);
+      // No candidate around the pixel: nothing lies within max_cast along it (a triangle would
+      // have to be smaller than a grid cell to slip between the 3 x 3 samples).
+      std::optional<Hit> hit;
+      if (n_candidates > 0) {
+        hit = ctx.scene.CastAgainst(candidates, n_candidates, origin, dir, max_cast);
+        if (!hit) hit = ctx.scene.Cast(origin, dir, max_cast);
+      }
       Eigen::Vector3f radiance = Eigen::Vector3f::Zero();
       std::uint16_t depth = 0;
       if (hit) {

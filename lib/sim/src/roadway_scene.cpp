@@ -157,10 +157,13 @@ std::vector<Triangle> BuildRoadwayTriangles(const Midline& midline, const Roadwa
     RoadwayOptions branch = o;
     branch.width = o.junction_width;
     const auto branch_profile = Profile(branch, o.mesh_step);
-    // Branch frame: forward = j_axis (to the left of the main roadway), right = -j_across.
+    // Branch frame: forward = j_axis (to the left of the main roadway), right = -j_across,
+    // sloped across with the main roadway's grade so that its floor and roof meet the main
+    // roadway's without a gap.
+    const Vec branch_right = -j_across - std::tan(midline.Grade()) * up;
     auto branch_frame = [&](double a, Vec& origin, Vec& right, Vec& u) {
       origin = j_origin + a * j_axis;
-      right = -j_across;
+      right = branch_right;
       u = up;
     };
     Sweep(b, branch_profile, hw, o.junction_length, o.mesh_step, branch_frame,

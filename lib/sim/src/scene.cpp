@@ -9,6 +9,8 @@ namespace headway::sim {
 namespace {
 
 constexpr int kBins = 12;
+// Barycentric tolerance: rays along a shared edge must not slip between two triangles.
+constexpr float kEdge = 1e-5f;
 constexpr std::uint32_t kLeafSize = 4;
 
 struct Box {
@@ -83,8 +85,10 @@ void Scene::BuildNode(std::uint32_t index, std::uint32_t begin, std::uint32_t en
     bounds.Grow(Eigen::Vector3f(p.a + p.e2));
     centroids.Grow(centroid(p));
   }
-  nodes_[index].lo = bounds.lo;
-  nodes_[index].hi = bounds.hi;
+  // Padded: an axis-aligned wall has a flat box, which float rounding in the slab test could
+  // otherwise miss.
+  nodes_[index].lo = bounds.lo - Eigen::Vector3f::Constant(1e-4f);
+  nodes_[index].hi = bounds.hi + Eigen::Vector3f::Constant(1e-4f);
   const std::uint32_t n = end - begin;
   const Eigen::Vector3f extent = centroids.hi - centroids.lo;
   if (n <= kLeafSize || depth > 60 || extent.maxCoeff() <= 1e-7f) {
@@ -220,10 +224,10 @@ std::optional<Hit> Scene::Cast(const Eigen::Vector3f& origin, const Eigen::Vecto
         const float inv_det = 1.0f / det;
         const float tx = ox - p.a.x(), ty = oy - p.a.y(), tz = oz - p.a.z();
         const float u = (tx * px + ty * py + tz * pz) * inv_det;
-        if (u < 0.0f || u > 1.0f) continue;
+        if (u < -kEdge || u > 1.0f + kEdge) continue;
         const float qx = ty * e1z - tz * e1y, qy = tz * e1x - tx * e1z, qz = tx * e1y - ty * e1x;
         const float v = (dx * qx + dy * qy + dz * qz) * inv_det;
-        if (v < 0.0f || u + v > 1.0f) continue;
+        if (v < -kEdge || u + v > 1.0f + kEdge) continue;
         const float t = (e2x * qx + e2y * qy + e2z * qz) * inv_det;
         if (t > min_distance && t < best) {
           best = t;
@@ -263,10 +267,10 @@ std::optional<Hit> Scene::CastAgainst(const std::uint32_t* ids, int count, const
     const float inv_det = 1.0f / det;
     const Eigen::Vector3f tv = o - tri.a;
     const float u = tv.dot(pv) * inv_det;
-    if (u < 0.0f || u > 1.0f) continue;
+    if (u < -kEdge || u > 1.0f + kEdge) continue;
     const Eigen::Vector3f qv = tv.cross(e1);
     const float v = d.dot(qv) * inv_det;
-    if (v < 0.0f || u + v > 1.0f) continue;
+    if (v < -kEdge || u + v > 1.0f + kEdge) continue;
     const float t = e2.dot(qv) * inv_det;
     if (t > min_distance && t < best) {
       best = t;

@@ -129,6 +129,11 @@ std::vector<core::Obstacle> PlanningObstacles(const Midline& midline, const Road
 
 }  // namespace
 
+Scene BuildScene(const SimOptions& options) {
+  const Midline midline(options.roadway);
+  return Scene(internal::BuildRoadwayTriangles(midline, options.roadway, options.seed));
+}
+
 SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
@@ -138,7 +143,7 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in) {
 
   const Midline midline(options.roadway);
   const MotionPlan plan(midline, options.motion, options.roadway.drive_length);
-  const Scene scene(internal::BuildRoadwayTriangles(midline, options.roadway, options.seed));
+  const Scene scene = BuildScene(options);
   const internal::Texturer texturer(options.seed);
 
   // Map frame = body frame at the first frame.

@@ -61,7 +61,7 @@ Eigen::Vector3f Texturer::Albedo(Material m, const Eigen::Vector3f& p) const {
       Eigen::Vector3f c =
           coal ? Eigen::Vector3f(0.07f, 0.07f, 0.08f) : Eigen::Vector3f(0.42f, 0.37f, 0.30f);
       if (m == Material::kRoofMesh) c = Eigen::Vector3f(0.48f, 0.47f, 0.45f);  // shotcrete
-      c *= 0.45f + 1.1f * n;
+      c *= (0.45f + 1.1f * n) * (0.8f + 0.4f * Noise(p * 13.0f));              // fine grain
       const float blot = Fbm(p * 1.7f + Eigen::Vector3f(3, 1, 7), 2);
       if (blot > 0.62f) c = coal ? Eigen::Vector3f(0.30f, 0.30f, 0.32f) : c * 1.6f;
       if (blot < 0.33f) c *= 0.45f;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "headway/sim/options.hpp"
+#include "headway/sim/scene.hpp"
 
 namespace headway::sim {
 
@@ -19,6 +20,10 @@ struct SimulationSummary {
   double frames_per_second = 0.0;
   int threads = 1;
 };
+
+// The scene Simulate renders for these options, in its gravity-aligned roadway frame W
+// (T_W_map = the first body pose of the motion plan).
+Scene BuildScene(const SimOptions& options);
 
 // Writes the whole sequence to `out` (through a temporary folder renamed at the end, so `out`
 // is complete or untouched). `out` must not exist or be a folder this function wrote before.
