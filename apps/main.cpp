@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "headway 0.1.0");
   headway::apps::AddSimulateCommand(app);
+  headway::apps::AddExtractCommand(app);
+  headway::apps::AddMatchCommand(app);
+  headway::apps::AddOdometryCommand(app);
   headway::apps::AddEvaluateCommand(app);
 
   auto command_name = [&app]() {

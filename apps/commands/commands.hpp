@@ -9,5 +9,8 @@ namespace headway::apps {
 
 void AddEvaluateCommand(CLI::App& root);
 void AddSimulateCommand(CLI::App& root);
+void AddExtractCommand(CLI::App& root);
+void AddMatchCommand(CLI::App& root);
+void AddOdometryCommand(CLI::App& root);
 
 }  // namespace headway::apps

@@ -1,5 +1,6 @@
 #include "headway/io/config.hpp"
 
+#include <cstdio>
 #include <optional>
 
 #include "headway/io/error.hpp"
@@ -128,6 +129,39 @@ std::string ConfigWriter::Text() const {
   // The root map is left open so that Text() can be called at any time; a block map's closing
   // adds no text.
   return std::string(impl_->out.c_str()) + "\n";
+}
+
+std::string ConfigFlattener::Name(const std::string& key) const {
+  std::string name;
+  for (const auto& p : prefix_) name += p + ".";
+  return name + key;
+}
+
+void ConfigFlattener::Field(const std::string& key, const double& value) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.10g", value);
+  values_[Name(key)] = buf;
+}
+void ConfigFlattener::Field(const std::string& key, const int& value) {
+  values_[Name(key)] = std::to_string(value);
+}
+void ConfigFlattener::Field(const std::string& key, const std::uint64_t& value) {
+  values_[Name(key)] = std::to_string(value);
+}
+void ConfigFlattener::Field(const std::string& key, const bool& value) {
+  values_[Name(key)] = value ? "true" : "false";
+}
+void ConfigFlattener::Field(const std::string& key, const std::string& value) {
+  values_[Name(key)] = value;
+}
+void ConfigFlattener::Field(const std::string& key, const std::vector<double>& value) {
+  std::string text = "[";
+  char buf[40];
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    std::snprintf(buf, sizeof(buf), "%s%.10g", i ? ", " : "", value[i]);
+    text += buf;
+  }
+  values_[Name(key)] = text + "]";
 }
 
 }  // namespace headway::io

@@ -130,4 +130,29 @@ void WriteManifest(const fs::path& workspace, const Manifest& m) {
   WriteAtomically(ManifestPath(workspace), [&](std::ostream& o) { o << text; });
 }
 
+Sequence ReadWorkspaceSequence(const Manifest& manifest) {
+  Sequence seq = ReadSequence(manifest.sequence);
+  seq.camera = manifest.camera;  // the camera the workspace was made with
+  return seq;
+}
+
+void RecordStage(const fs::path& workspace, const std::string& stage,
+                 const std::map<std::string, std::string>& options,
+                 const std::vector<fs::path>& inputs, const std::vector<std::string>& outputs) {
+  Manifest m = ReadManifest(workspace);
+  StageRecord record;
+  record.options = options;
+  const fs::path ws = fs::absolute(workspace).lexically_normal();
+  for (const auto& input : inputs) {
+    const fs::path abs = fs::absolute(input).lexically_normal();
+    const fs::path rel = abs.lexically_relative(ws);
+    const bool inside = !rel.empty() && *rel.begin() != "..";
+    record.inputs[(inside ? rel : abs).string()] = FileChecksum(abs);
+  }
+  record.outputs = outputs;
+  record.finished = UtcNow();
+  m.stages[stage] = record;
+  WriteManifest(workspace, m);
+}
+
 }  // namespace headway::io

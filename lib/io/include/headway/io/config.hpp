@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -65,6 +66,25 @@ class ConfigWriter {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+// Options as flat "section.key" -> text pairs, for the workspace manifest.
+class ConfigFlattener {
+ public:
+  void Section(const std::string& name) { prefix_.push_back(name); }
+  void EndSection() { prefix_.pop_back(); }
+  void Field(const std::string& key, const double& value);
+  void Field(const std::string& key, const int& value);
+  void Field(const std::string& key, const std::uint64_t& value);
+  void Field(const std::string& key, const bool& value);
+  void Field(const std::string& key, const std::string& value);
+  void Field(const std::string& key, const std::vector<double>& value);
+  const std::map<std::string, std::string>& values() const { return values_; }
+
+ private:
+  std::string Name(const std::string& key) const;
+  std::vector<std::string> prefix_;
+  std::map<std::string, std::string> values_;
 };
 
 }  // namespace headway::io

@@ -36,4 +36,14 @@ std::filesystem::path ManifestPath(const std::filesystem::path& workspace);
 Manifest ReadManifest(const std::filesystem::path& workspace);
 void WriteManifest(const std::filesystem::path& workspace, const Manifest& manifest);
 
+// The workspace's sequence, read again (its files as the manifest's camera describes them).
+Sequence ReadWorkspaceSequence(const Manifest& manifest);
+
+// Records a finished stage in WS/manifest.yaml: options, checksums of the inputs (paths
+// relative to the workspace where they lie inside it), outputs, time.
+void RecordStage(const std::filesystem::path& workspace, const std::string& stage,
+                 const std::map<std::string, std::string>& options,
+                 const std::vector<std::filesystem::path>& inputs,
+                 const std::vector<std::string>& outputs);
+
 }  // namespace headway::io

@@ -1,0 +1,63 @@
+// headway match WS: Hamming matches of each frame with the frames before it.
+
+#include <cstdio>
+#include <filesystem>
+
+#include "commands/commands.hpp"
+#include "commands/options_file.hpp"
+#include "headway/features/match.hpp"
+#include "headway/io/feature_io.hpp"
+#include "headway/io/manifest.hpp"
+
+namespace headway::apps {
+namespace {
+
+struct MatchArgs {
+  std::string workspace, config;
+  features::MatchOptions options;
+  bool dump_config = false, quiet = false;
+};
+
+void Run(MatchArgs& a) {
+  LoadOptions(a.config, a.options);
+  if (a.dump_config) return DumpOptions(a.options);
+  if (a.workspace.empty()) throw CLI::RequiredError("WS");
+  const std::filesystem::path ws = a.workspace;
+  io::ReadManifest(ws);  // a workspace made by extract
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto frames = io::ReadFeatures(ws / "features.hwf");
+  const auto pairs = features::MatchSequence(frames, a.options);
+  io::WriteMatches(ws / "matches.hwm", pairs);
+  io::RecordStage(ws, "match", FlattenOptions(a.options), {ws / "features.hwf"}, {"matches.hwm"});
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!a.quiet) {
+    std::size_t total = 0;
+    for (const auto& p : pairs) total += p.matches.size();
+    std::printf("match: %zu frame pairs (window %d), %.0f matches a pair; %.2f s, %.1f frames/s\n",
+                pairs.size(), a.options.window,
+                static_cast<double>(total) / std::max<std::size_t>(1, pairs.size()), s,
+                frames.size() / std::max(1e-9, s));
+  }
+}
+
+}  // namespace
+
+void AddMatchCommand(CLI::App& root) {
+  auto a = std::make_shared<MatchArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "match", "Brute-force Hamming matching of each frame with the previous one(s): mutual best, "
+               "distance < max(2 x the pair's minimum, a floor), optional ratio test");
+  cmd->add_option("WS", a->workspace, "Workspace made by extract");
+  cmd->add_option("--config", a->config, "YAML options (section match; see --dump-config)");
+  cmd->add_option("--window", a->options.window, "Match with this many previous frames")
+      ->capture_default_str();
+  cmd->add_option("--floor", a->options.distance_floor, "Distance floor of the filter, bits")
+      ->capture_default_str();
+  cmd->add_option("--ratio", a->options.ratio, "Ratio test (0: off)")->capture_default_str();
+  cmd->add_option("--threads", a->options.threads, "Worker threads (0: all cores)");
+  cmd->add_flag("--dump-config", a->dump_config, "Print the options and exit");
+  cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
+  cmd->callback([a]() { Run(*a); });
+}
+
+}  // namespace headway::apps

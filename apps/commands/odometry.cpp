@@ -1,0 +1,105 @@
+// headway odometry WS: camera trajectory from features, matches and depth; keyframes and graph.
+
+#include <cstdio>
+#include <filesystem>
+
+#include "commands/commands.hpp"
+#include "commands/options_file.hpp"
+#include "headway/io/atomic_file.hpp"
+#include "headway/io/error.hpp"
+#include "headway/io/feature_io.hpp"
+#include "headway/io/g2o.hpp"
+#include "headway/io/manifest.hpp"
+#include "headway/io/trajectory_io.hpp"
+#include "headway/odometry/rgbd_odometry.hpp"
+
+namespace headway::apps {
+namespace {
+
+struct OdometryArgs {
+  std::string workspace, config;
+  odometry::OdometryOptions options;
+  bool no_icp = false, dump_config = false, quiet = false;
+};
+
+std::string Summary(const odometry::OdometryResult& r, double read_seconds) {
+  std::size_t with_features = 0;
+  double inliers = 0, icp_rms = 0;
+  std::size_t icp_frames = 0;
+  std::string lost;
+  for (std::size_t k = 1; k < r.status.size(); ++k) {
+    const auto& s = r.status[k];
+    if (s.inliers > 0) ++with_features, inliers += s.inliers;
+    if (s.icp_points > 0) ++icp_frames, icp_rms += s.icp_rms;
+    if (s.lost) lost += " " + std::to_string(k);
+  }
+  const std::size_t n = r.trajectory.size();
+  char buf[1024];
+  std::snprintf(buf, sizeof(buf),
+                "frames: %zu\nkeyframes: %zu\nlost_frames: %zu\nregistered_by_features: %zu\n"
+                "mean_inliers: %.1f\nicp_frames: %zu\nmean_icp_normalised_residual: %.3f\n"
+                "seconds_reading_inputs: %.3f\nseconds_depth_wait: %.3f\nseconds_ransac: %.3f\n"
+                "seconds_icp: %.3f\nseconds_total: %.3f\nframes_per_second: %.1f\n",
+                n, r.keyframes.size(), r.lost_frames, with_features,
+                with_features ? inliers / with_features : 0.0, icp_frames,
+                icp_frames ? icp_rms / icp_frames : 0.0, read_seconds, r.times.depth,
+                r.times.ransac, r.times.icp, r.times.total, n / std::max(1e-9, r.times.total));
+  std::string text = buf;
+  if (!lost.empty()) text += "lost:" + lost + "\n";
+  return text;
+}
+
+void Run(OdometryArgs& a) {
+  LoadOptions(a.config, a.options);
+  if (a.no_icp) a.options.icp.enabled = false;
+  if (a.dump_config) return DumpOptions(a.options);
+  if (a.workspace.empty()) throw CLI::RequiredError("WS");
+  const std::filesystem::path ws = a.workspace;
+  const auto t0 = std::chrono::steady_clock::now();
+  const io::Manifest manifest = io::ReadManifest(ws);
+  const io::Sequence seq = io::ReadWorkspaceSequence(manifest);
+  const auto frames = io::ReadFeatures(ws / "features.hwf");
+  if (!std::filesystem::exists(ws / "matches.hwm")) {
+    throw io::DataError(ws / "matches.hwm", "", "missing: run `headway match WS` first");
+  }
+  const auto matches = io::ReadMatches(ws / "matches.hwm");
+  const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const odometry::OdometryResult r = odometry::RunOdometry(seq, frames, matches, a.options);
+  io::WriteTumTrajectory(ws / "odometry.txt", r.trajectory);
+  io::WriteKeyframes(ws / "keyframes.txt", r.keyframes);
+  io::WritePoseGraph3(ws / "graph.g2o", r.graph);
+  const std::string summary = Summary(r, read_s);
+  io::WriteAtomically(ws / "odometry_summary.txt", [&](std::ostream& o) { o << summary; });
+  io::RecordStage(ws, "odometry", FlattenOptions(a.options),
+                  {ws / "features.hwf", ws / "matches.hwm"},
+                  {"odometry.txt", "keyframes.txt", "graph.g2o", "odometry_summary.txt"});
+  if (!a.quiet) {
+    std::printf("odometry: %zu frames, %zu keyframes, %zu lost; %.2f s, %.1f frames/s\n",
+                r.trajectory.size(), r.keyframes.size(), r.lost_frames, r.times.total,
+                r.trajectory.size() / std::max(1e-9, r.times.total));
+    for (std::size_t k = 1; k < r.status.size(); ++k) {
+      if (r.status[k].lost) std::printf("odometry: frame %zu lost (constant-velocity guess)\n", k);
+    }
+  }
+}
+
+}  // namespace
+
+void AddOdometryCommand(CLI::App& root) {
+  auto a = std::make_shared<OdometryArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "odometry", "RGB-D odometry: RANSAC + SVD on feature matches, point-to-plane ICP on depth; "
+                  "keyframes by the motion index; writes odometry.txt, keyframes.txt, graph.g2o");
+  cmd->add_option("WS", a->workspace, "Workspace with features.hwf and matches.hwm");
+  cmd->add_option("--config", a->config, "YAML options (section odometry; see --dump-config)");
+  cmd->add_option("--keyframe-threshold", a->options.keyframes.threshold,
+                  "Motion index (w_t |t| + w_r angle) that makes a keyframe")
+      ->capture_default_str();
+  cmd->add_flag("--no-icp", a->no_icp, "Features only (RANSAC + SVD), no ICP refinement");
+  cmd->add_option("--seed", a->options.seed, "RANSAC seed")->capture_default_str();
+  cmd->add_flag("--dump-config", a->dump_config, "Print the options and exit");
+  cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
+  cmd->callback([a]() { Run(*a); });
+}
+
+}  // namespace headway::apps

@@ -1,0 +1,4 @@
+headway_add_library(features
+  SOURCES src/extract.cpp src/match.cpp
+  DEPENDS headway::core headway::io
+  PRIVATE_DEPENDS ${OpenCV_LIBS} Threads::Threads)

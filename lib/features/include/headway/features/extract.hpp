@@ -1,0 +1,59 @@
+#pragma once
+// `headway extract`: ORB keypoints spread over each colour image by grid bucketing, undistorted,
+// and lifted to 3D with the depth image.
+
+#include <string>
+#include <vector>
+
+#include "headway/core/features.hpp"
+#include "headway/io/sequence.hpp"
+
+namespace headway::features {
+
+struct ExtractOptions {
+  int features = 1000;         // keypoints kept per frame
+  int levels = 8;              // pyramid levels
+  double scale = 1.2;          // pyramid scale factor
+  int fast_threshold = 20;     // FAST threshold (grey levels)
+  int edge_threshold = 19;     // border without keypoints, pixels (and the descriptor patch)
+  int grid_cols = 8;           // bucketing grid: each cell keeps its share of the best
+  int grid_rows = 6;
+  double oversample = 2.0;     // ORB detects this many times `features` before bucketing
+  int depth_window = 2;        // radius (pixels) searched for the nearest valid depth
+  double min_depth = 0.1;      // metres; readings outside [min, max] are ignored
+  double max_depth = 10.0;
+  int threads = 0;             // 0 = all cores
+
+  bool IsValid(std::string* why) const;
+};
+
+struct ExtractResult {
+  std::vector<core::FrameFeatures> frames;  // one per sequence frame, in order
+  std::size_t keypoints = 0;                // over all frames
+  std::size_t with_depth = 0;               // keypoints with a 3D point
+  double seconds = 0.0;
+  int threads = 1;
+};
+
+// Throws io::DataError naming the image when one is unreadable or of the wrong type.
+ExtractResult ExtractFeatures(const io::Sequence& sequence, const ExtractOptions& options = {});
+
+template <typename Io>
+void Fields(Io& io, ExtractOptions& o) {
+  io.Section("extract");
+  io.Field("features", o.features);
+  io.Field("levels", o.levels);
+  io.Field("scale", o.scale);
+  io.Field("fast_threshold", o.fast_threshold);
+  io.Field("edge_threshold", o.edge_threshold);
+  io.Field("grid_cols", o.grid_cols);
+  io.Field("grid_rows", o.grid_rows);
+  io.Field("oversample", o.oversample);
+  io.Field("depth_window", o.depth_window);
+  io.Field("min_depth", o.min_depth);
+  io.Field("max_depth", o.max_depth);
+  io.Field("threads", o.threads);
+  io.EndSection();
+}
+
+}  // namespace headway::features

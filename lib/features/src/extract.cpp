@@ -1,0 +1,220 @@
+#include "headway/features/extract.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <thread>
+
+#include "headway/io/error.hpp"
+
+namespace headway::features {
+namespace {
+
+// Keeps the strongest keypoints of each grid cell (its share of `wanted`), then fills up with
+// the strongest of the rest; ties broken by position so the choice is deterministic.
+std::vector<cv::KeyPoint> Bucket(std::vector<cv::KeyPoint> kps, const cv::Size& size,
+                                 const ExtractOptions& o) {
+  const auto wanted = static_cast<std::size_t>(o.features);
+  auto stronger = [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+    if (a.response != b.response) return a.response > b.response;
+    if (a.pt.y != b.pt.y) return a.pt.y < b.pt.y;
+    if (a.pt.x != b.pt.x) return a.pt.x < b.pt.x;
+    return a.octave < b.octave;
+  };
+  std::sort(kps.begin(), kps.end(), stronger);
+  if (kps.size() <= wanted) return kps;
+  const int cells = o.grid_cols * o.grid_rows;
+  const std::size_t quota = std::max<std::size_t>(1, wanted / static_cast<std::size_t>(cells));
+  std::vector<std::size_t> used(static_cast<std::size_t>(cells), 0);
+  std::vector<cv::KeyPoint> kept, rest;
+  kept.reserve(wanted);
+  for (const auto& k : kps) {
+    const int cx = std::min(o.grid_cols - 1, static_cast<int>(k.pt.x * o.grid_cols / size.width));
+    const int cy = std::min(o.grid_rows - 1, static_cast<int>(k.pt.y * o.grid_rows / size.height));
+    auto& n = used[static_cast<std::size_t>(cy * o.grid_cols + cx)];
+    if (n < quota && kept.size() < wanted) {
+      ++n;
+      kept.push_back(k);
+    } else {
+      rest.push_back(k);
+    }
+  }
+  for (const auto& k : rest) {
+    if (kept.size() >= wanted) break;
+    kept.push_back(k);
+  }
+  std::sort(kept.begin(), kept.end(), stronger);
+  return kept;
+}
+
+class FrameExtractor {
+ public:
+  FrameExtractor(const core::CameraIntrinsics& k, const ExtractOptions& o)
+      : k_(k),
+        o_(o),
+        K_(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1),
+        dist_(k.distortion.begin(), k.distortion.end()),
+        orb_(cv::ORB::create(static_cast<int>(o.features * o.oversample),
+                             static_cast<float>(o.scale), o.levels, o.edge_threshold, 0, 2,
+                             cv::ORB::HARRIS_SCORE, 31, o.fast_threshold)) {}
+
+  core::FrameFeatures Extract(const io::RgbdFrame& frame, std::uint32_t index) const {
+    const cv::Mat gray = cv::imread(frame.rgb.string(), cv::IMREAD_GRAYSCALE);
+    if (gray.empty()) throw io::DataError(frame.rgb, "", "cannot read the colour image");
+    const cv::Mat depth = cv::imread(frame.depth.string(), cv::IMREAD_UNCHANGED);
+    if (depth.empty()) throw io::DataError(frame.depth, "", "cannot read the depth image");
+    if (depth.type() != CV_16UC1) {
+      throw io::DataError(frame.depth, "", "depth must be a 16-bit single-channel image");
+    }
+    if (depth.size() != gray.size()) {
+      throw io::DataError(frame.depth, "", "depth and colour images differ in size");
+    }
+    std::vector<cv::KeyPoint> kps;
+    orb_->detect(gray, kps);
+    kps = Bucket(std::move(kps), gray.size(), o_);
+    cv::Mat descriptors;
+    orb_->compute(gray, kps, descriptors);
+
+    core::FrameFeatures out;
+    out.frame = index;
+    out.stamp = frame.rgb_stamp;
+    if (kps.empty()) return out;
+    std::vector<cv::Point2f> raw, undistorted;
+    for (const auto& k : kps) raw.push_back(k.pt);
+    if (k_.HasDistortion()) {
+      cv::undistortPoints(raw, undistorted, K_, dist_, cv::noArray(), K_);
+    } else {
+      undistorted = raw;
+    }
+    out.keypoints.resize(kps.size());
+    for (std::size_t i = 0; i < kps.size(); ++i) {
+      auto& kp = out.keypoints[i];
+      kp.u = undistorted[i].x;
+      kp.v = undistorted[i].y;
+      kp.octave = kps[i].octave;
+      kp.angle = kps[i].angle;
+      kp.response = kps[i].response;
+      std::copy_n(descriptors.ptr<std::uint8_t>(static_cast<int>(i)), 32, kp.descriptor.begin());
+      // Depth is registered to the (distorted) colour image: look it up at the raw position.
+      const double z = NearestDepth(depth, kps[i].pt);
+      if (z > 0) {
+        kp.point = Eigen::Vector3f(static_cast<float>((kp.u - k_.cx) / k_.fx * z),
+                                   static_cast<float>((kp.v - k_.cy) / k_.fy * z),
+                                   static_cast<float>(z));
+      } else {
+        kp.point = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+      }
+    }
+    return out;
+  }
+
+ private:
+  // Depth (metres) at `pt`: bilinear between the four surrounding readings when they are valid
+  // and on one surface (a sloping floor changes by centimetres per pixel), else the valid
+  // reading nearest to `pt` within the window; 0 when none.
+  double NearestDepth(const cv::Mat& depth, const cv::Point2f& pt) const {
+    const int ub = static_cast<int>(std::floor(pt.x)), vb = static_cast<int>(std::floor(pt.y));
+    if (ub >= 0 && vb >= 0 && ub + 1 < depth.cols && vb + 1 < depth.rows) {
+      const double s = 1.0 / k_.depth_scale;
+      const double z00 = depth.at<std::uint16_t>(vb, ub) * s, z10 = depth.at<std::uint16_t>(vb, ub + 1) * s;
+      const double z01 = depth.at<std::uint16_t>(vb + 1, ub) * s,
+                   z11 = depth.at<std::uint16_t>(vb + 1, ub + 1) * s;
+      const double lo = std::min({z00, z10, z01, z11}), hi = std::max({z00, z10, z01, z11});
+      if (lo >= o_.min_depth && hi <= o_.max_depth && hi - lo < 0.03 * lo) {
+        const double fx = pt.x - ub, fy = pt.y - vb;
+        return (1 - fy) * ((1 - fx) * z00 + fx * z10) + fy * ((1 - fx) * z01 + fx * z11);
+      }
+    }
+    const int u0 = static_cast<int>(std::lround(pt.x)), v0 = static_cast<int>(std::lround(pt.y));
+    const int r = o_.depth_window;
+    double best_d2 = 1e9, z = 0.0;
+    for (int dv = -r; dv <= r; ++dv) {
+      for (int du = -r; du <= r; ++du) {
+        const int u = u0 + du, v = v0 + dv;
+        if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) continue;
+        const double value = depth.at<std::uint16_t>(v, u) / k_.depth_scale;
+        if (value < o_.min_depth || value > o_.max_depth) continue;
+        const double d2 = du * du + dv * dv;
+        if (d2 < best_d2) {
+          best_d2 = d2;
+          z = value;
+        }
+      }
+    }
+    return z;
+  }
+
+  core::CameraIntrinsics k_;
+  ExtractOptions o_;
+  cv::Matx33d K_;
+  std::vector<double> dist_;
+  cv::Ptr<cv::ORB> orb_;
+};
+
+}  // namespace
+
+bool ExtractOptions::IsValid(std::string* why) const {
+  auto fail = [&](const char* msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  if (features < 10 || features > 100000) return fail("extract.features in [10, 100000]");
+  if (levels < 1 || levels > 16) return fail("extract.levels in [1, 16]");
+  if (!(scale > 1.0 && scale <= 2.0)) return fail("extract.scale in (1, 2]");
+  if (fast_threshold < 1 || edge_threshold < 3) return fail("extract thresholds too small");
+  if (grid_cols < 1 || grid_rows < 1) return fail("extract.grid_cols/grid_rows >= 1");
+  if (!(oversample >= 1.0)) return fail("extract.oversample >= 1");
+  if (depth_window < 0 || depth_window > 10) return fail("extract.depth_window in [0, 10]");
+  if (!(min_depth >= 0 && max_depth > min_depth)) return fail("extract: 0 <= min_depth < max_depth");
+  if (threads < 0) return fail("extract.threads >= 0");
+  return true;
+}
+
+ExtractResult ExtractFeatures(const io::Sequence& seq, const ExtractOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  const auto start = std::chrono::steady_clock::now();
+  ExtractResult result;
+  result.frames.resize(seq.frames.size());
+  const int threads = options.threads > 0
+                          ? options.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  result.threads = threads;
+  // OpenCV's own parallelism would fight the frame workers; results do not depend on it.
+  const int cv_threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&]() {
+    const FrameExtractor extractor(seq.camera.intrinsics, options);  // one ORB per thread
+    for (std::size_t i = next++; i < seq.frames.size(); i = next++) {
+      try {
+        result.frames[i] = extractor.Extract(seq.frames[i], static_cast<std::uint32_t>(i));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error) error = std::current_exception();
+        next = seq.frames.size();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  cv::setNumThreads(cv_threads);
+  if (error) std::rethrow_exception(error);
+  for (const auto& f : result.frames) {
+    result.keypoints += f.keypoints.size();
+    for (const auto& k : f.keypoints) result.with_depth += std::isfinite(k.point.z());
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace headway::features

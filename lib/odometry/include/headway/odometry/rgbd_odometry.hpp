@@ -1,0 +1,125 @@
+#pragma once
+// `headway odometry`: the paper's positioning front end. Per frame pair: RANSAC over 3D-3D
+// feature matches (3-point samples, depth-dependent inlier threshold, adaptive iterations,
+// seeded), Kabsch on all inliers, then point-to-plane ICP on the depth clouds initialised by it.
+// Keyframes by the motion index w_t * |t| + w_r * angle; a pose graph of keyframes.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "headway/core/features.hpp"
+#include "headway/core/pose_graph.hpp"
+#include "headway/core/trajectory.hpp"
+#include "headway/io/sequence.hpp"
+#include "headway/io/trajectory_io.hpp"
+
+namespace headway::odometry {
+
+struct RansacOptions {
+  int max_iterations = 300;
+  double confidence = 0.999;
+  double threshold = 0.015;           // metres at zero depth ...
+  double threshold_per_m2 = 0.004;    // ... plus this times depth^2 (the depth noise grows so)
+  double reprojection_threshold = 3.0;  // pixels in the reference image
+  int min_inliers = 15;
+};
+
+struct IcpOptions {
+  bool enabled = true;
+  int iterations = 15;
+  double voxel = 0.025;               // source cloud voxel size, metres
+  double max_distance = 0.08;         // correspondence distance, first iteration, metres
+  double min_distance = 0.02;         // ... shrinking to this in the last iteration
+  double max_normal_angle = 30.0;     // degrees between a point's and its match's normals
+  double huber = 2.0;                 // Huber threshold, in units of the residual's noise sigma
+  double depth_noise = 1.4e-3;        // sigma = depth_noise * z^2, widens the gates with depth
+  int min_correspondences = 300;
+  double effective_points = 50.0;     // the depth cloud weighs as much as this many points
+  double feature_pixel_sigma = 1.0;   // keypoint position noise, pixels
+  double max_depth = 4.0;             // metres; farther depth is too noisy for ICP
+};
+
+struct KeyframeOptions {
+  double weight_translation = 1.0;    // per metre
+  double weight_rotation = 1.0;       // per radian
+  double threshold = 0.1;             // motion index that makes a new keyframe
+};
+
+struct OdometryOptions {
+  RansacOptions ransac;
+  IcpOptions icp;
+  KeyframeOptions keyframes;
+  // Register against the latest keyframe when it is within the matches' window (needs
+  // `match --window` >= 2) and has at least ransac.min_inliers inliers; else the previous frame.
+  bool keyframe_tracking = true;
+  std::uint64_t seed = 1;
+
+  bool IsValid(std::string* why) const;
+};
+
+struct FrameStatus {
+  std::size_t reference = 0;   // frame it was registered against
+  int matches = 0;             // 3D-3D feature matches with the reference
+  int inliers = 0;             // RANSAC inliers (0 when RANSAC failed)
+  int icp_points = 0;          // ICP correspondences in the last iteration
+  double icp_rms = 0.0;        // ICP residual in units of the depth noise model
+  bool lost = false;           // neither features nor ICP could register it
+};
+
+struct StageTimes {
+  double depth = 0.0, ransac = 0.0, icp = 0.0, total = 0.0;  // seconds
+};
+
+struct OdometryResult {
+  core::Trajectory trajectory;                // T_map_camera of every frame
+  std::vector<io::KeyframeEntry> keyframes;
+  core::PoseGraph3 graph;                     // keyframe vertices (T_map_camera), odometry edges
+  std::vector<FrameStatus> status;            // per frame (frame 0: reference 0, not lost)
+  std::size_t lost_frames = 0;
+  StageTimes times;
+};
+
+// `frames` and `matches` as `extract` and `match` wrote them for `sequence`. Throws io::DataError
+// for an unreadable depth image, std::invalid_argument for inconsistent inputs.
+OdometryResult RunOdometry(const io::Sequence& sequence,
+                           const std::vector<core::FrameFeatures>& frames,
+                           const std::vector<core::FrameMatches>& matches,
+                           const OdometryOptions& options = {});
+
+template <typename Io>
+void Fields(Io& io, OdometryOptions& o) {
+  io.Section("odometry");
+  io.Field("keyframe_tracking", o.keyframe_tracking);
+  io.Field("seed", o.seed);
+  io.Section("ransac");
+  io.Field("max_iterations", o.ransac.max_iterations);
+  io.Field("confidence", o.ransac.confidence);
+  io.Field("threshold", o.ransac.threshold);
+  io.Field("threshold_per_m2", o.ransac.threshold_per_m2);
+  io.Field("reprojection_threshold", o.ransac.reprojection_threshold);
+  io.Field("min_inliers", o.ransac.min_inliers);
+  io.EndSection();
+  io.Section("icp");
+  io.Field("enabled", o.icp.enabled);
+  io.Field("iterations", o.icp.iterations);
+  io.Field("voxel", o.icp.voxel);
+  io.Field("max_distance", o.icp.max_distance);
+  io.Field("min_distance", o.icp.min_distance);
+  io.Field("max_normal_angle", o.icp.max_normal_angle);
+  io.Field("huber", o.icp.huber);
+  io.Field("depth_noise", o.icp.depth_noise);
+  io.Field("min_correspondences", o.icp.min_correspondences);
+  io.Field("effective_points", o.icp.effective_points);
+  io.Field("feature_pixel_sigma", o.icp.feature_pixel_sigma);
+  io.Field("max_depth", o.icp.max_depth);
+  io.EndSection();
+  io.Section("keyframes");
+  io.Field("weight_translation", o.keyframes.weight_translation);
+  io.Field("weight_rotation", o.keyframes.weight_rotation);
+  io.Field("threshold", o.keyframes.threshold);
+  io.EndSection();
+  io.EndSection();
+}
+
+}  // namespace headway::odometry

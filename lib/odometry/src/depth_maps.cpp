@@ -1,0 +1,104 @@
+#include "depth_maps.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <unordered_set>
+
+#include "headway/io/error.hpp"
+
+namespace headway::odometry::internal {
+
+DepthLoader::DepthLoader(const core::CameraIntrinsics& k, double voxel, double max_depth,
+                         double depth_noise)
+    : k_(k), voxel_(voxel), max_depth_(max_depth), depth_noise_(depth_noise) {
+  if (k.HasDistortion()) {
+    const cv::Matx33d K(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+    const std::vector<double> dist(k.distortion.begin(), k.distortion.end());
+    cv::initUndistortRectifyMap(K, dist, cv::noArray(), K, cv::Size(k.width, k.height), CV_32FC1,
+                                map_x_, map_y_);
+  }
+}
+
+DepthMaps DepthLoader::Load(const std::filesystem::path& file) const {
+  cv::Mat raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  if (raw.empty()) throw io::DataError(file, "", "cannot read the depth image");
+  if (raw.type() != CV_16UC1) {
+    throw io::DataError(file, "", "depth must be a 16-bit single-channel image");
+  }
+  cv::Mat depth = raw;
+  if (!map_x_.empty() && raw.size() == map_x_.size()) {
+    cv::remap(raw, depth, map_x_, map_y_, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
+  }
+  DepthMaps m;
+  const int w = depth.cols / 2, h = depth.rows / 2;
+  m.camera = {static_cast<float>(k_.fx / 2), static_cast<float>(k_.fy / 2),
+              static_cast<float>(k_.cx / 2), static_cast<float>(k_.cy / 2), w, h};
+  m.vertices.assign(static_cast<std::size_t>(w) * h, Eigen::Vector3f::Zero());
+  m.normals.assign(m.vertices.size(), Eigen::Vector3f::Zero());
+  const float scale = static_cast<float>(1.0 / k_.depth_scale);
+  std::vector<float> raw_z(m.vertices.size(), 0.0f);
+  for (int v = 0; v < h; ++v) {
+    const auto* row = depth.ptr<std::uint16_t>(2 * v);
+    for (int u = 0; u < w; ++u) {
+      const float z = row[2 * u] * scale;
+      if (z > 0.1f && z <= max_depth_) raw_z[static_cast<std::size_t>(v) * w + u] = z;
+    }
+  }
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      const std::size_t i = static_cast<std::size_t>(v) * w + u;
+      const float z = raw_z[i];
+      if (z == 0.0f) continue;
+      m.vertices[i] = Eigen::Vector3f((u - m.camera.cx) / m.camera.fx * z,
+                                      (v - m.camera.cy) / m.camera.fy * z, z);
+    }
+  }
+  // Normals by central differences two pixels apart (exact on planes, halving the noise of
+  // neighbours one pixel apart); none across depth discontinuities.
+  constexpr int kStep = 2;
+  auto at = [&](int u, int v) -> const Eigen::Vector3f& {
+    return m.vertices[static_cast<std::size_t>(v) * w + u];
+  };
+  for (int v = kStep; v + kStep < h; ++v) {
+    for (int u = kStep; u + kStep < w; ++u) {
+      const auto& c = at(u, v);
+      if (c.z() == 0) continue;
+      const auto &l = at(u - kStep, v), &r = at(u + kStep, v), &d = at(u, v - kStep),
+                 &b = at(u, v + kStep);
+      if (l.z() == 0 || r.z() == 0 || d.z() == 0 || b.z() == 0) continue;
+      const float jump = 0.05f * c.z();  // a depth discontinuity, not a slope
+      if (std::abs(l.z() - c.z()) > jump || std::abs(r.z() - c.z()) > jump ||
+          std::abs(d.z() - c.z()) > jump || std::abs(b.z() - c.z()) > jump) {
+        continue;
+      }
+      Eigen::Vector3f n = (r - l).cross(b - d);
+      const float norm = n.norm();
+      if (norm <= 0) continue;
+      n /= norm;
+      if (n.dot(c) > 0) n = -n;
+      m.normals[static_cast<std::size_t>(v) * w + u] = n;
+    }
+  }
+  // Source cloud: the first valid vertex (with a normal) of each voxel, in pixel order.
+  std::unordered_set<std::uint64_t> seen;
+  const float inv = static_cast<float>(1.0 / voxel_);
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) {
+    if (m.normals[i].isZero()) continue;
+    const Eigen::Vector3f& p = m.vertices[i];
+    const auto kx = static_cast<std::int64_t>(std::floor(p.x() * inv)) + (1 << 20);
+    const auto ky = static_cast<std::int64_t>(std::floor(p.y() * inv)) + (1 << 20);
+    const auto kz = static_cast<std::int64_t>(std::floor(p.z() * inv));
+    const std::uint64_t key = (static_cast<std::uint64_t>(kx) << 42) ^
+                              (static_cast<std::uint64_t>(ky) << 21) ^ static_cast<std::uint64_t>(kz);
+    if (seen.insert(key).second) {
+      m.cloud.push_back(p);
+      m.cloud_normals.push_back(m.normals[i]);
+    }
+  }
+  return m;
+}
+
+}  // namespace headway::odometry::internal

@@ -1,0 +1,44 @@
+#pragma once
+// A depth image prepared for ICP: undistorted, at half resolution, as vertex and normal maps,
+// plus the voxel-downsampled cloud used as ICP source.
+
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "headway/core/camera.hpp"
+
+namespace headway::odometry::internal {
+
+// Pinhole model of the half-resolution maps (the undistorted image's intrinsics halved).
+struct HalfCamera {
+  float fx, fy, cx, cy;
+  int width, height;
+};
+
+struct DepthMaps {
+  HalfCamera camera;
+  std::vector<Eigen::Vector3f> vertices;  // camera frame, metres; z = 0 where invalid
+  std::vector<Eigen::Vector3f> normals;   // unit, facing the camera; zero where invalid
+  std::vector<Eigen::Vector3f> cloud;          // voxel-downsampled valid vertices
+  std::vector<Eigen::Vector3f> cloud_normals;  // their normals
+};
+
+class DepthLoader {
+ public:
+  // depth_noise: sigma = depth_noise * z^2 (metres), for judging plane fits.
+  DepthLoader(const core::CameraIntrinsics& intrinsics, double voxel, double max_depth,
+              double depth_noise);
+  // Throws io::DataError for a missing, unreadable or non-16-bit depth image.
+  DepthMaps Load(const std::filesystem::path& depth_image) const;
+
+ private:
+  core::CameraIntrinsics k_;
+  double voxel_, max_depth_, depth_noise_;
+  cv::Mat map_x_, map_y_;  // undistortion remap (empty without distortion)
+};
+
+}  // namespace headway::odometry::internal

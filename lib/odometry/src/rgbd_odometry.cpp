@@ -1,0 +1,258 @@
+#include "headway/odometry/rgbd_odometry.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <map>
+#include <stdexcept>
+
+#include "depth_maps.hpp"
+#include "icp.hpp"
+#include "ransac.hpp"
+
+namespace headway::odometry {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Covariance of a registration found by features alone: isotropic, shrinking with inliers.
+core::Matrix6d FeatureCovariance(int inliers) {
+  core::Matrix6d c = core::Matrix6d::Zero();
+  const double scale = 20.0 / std::max(20, inliers);
+  c.diagonal() << 1e-4, 1e-4, 1e-4, 3e-5, 3e-5, 3e-5;
+  return c * scale;
+}
+
+// A lost frame's edge: barely constrains anything.
+core::Matrix6d WeakCovariance() {
+  core::Matrix6d c = core::Matrix6d::Zero();
+  c.diagonal() << 1.0, 1.0, 1.0, 0.1, 0.1, 0.1;
+  return c;
+}
+
+struct Registration {
+  bool ok = false;
+  core::Pose3 T_ref_cur;
+  core::Matrix6d covariance = WeakCovariance();
+  FrameStatus status;
+};
+
+}  // namespace
+
+bool OdometryOptions::IsValid(std::string* why) const {
+  auto fail = [&](const char* msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  if (ransac.max_iterations < 1) return fail("odometry.ransac.max_iterations >= 1");
+  if (!(ransac.confidence > 0 && ransac.confidence < 1)) {
+    return fail("odometry.ransac.confidence in (0, 1)");
+  }
+  if (!(ransac.threshold > 0 && ransac.threshold_per_m2 >= 0)) {
+    return fail("odometry.ransac thresholds must be positive");
+  }
+  if (ransac.min_inliers < 3) return fail("odometry.ransac.min_inliers >= 3");
+  if (icp.iterations < 1 || !(icp.voxel > 0) || !(icp.min_distance > 0) ||
+      icp.max_distance < icp.min_distance || !(icp.huber > 0) || icp.min_correspondences < 6 ||
+      !(icp.max_depth > 0)) {
+    return fail("odometry.icp: iterations >= 1, voxel > 0, 0 < min_distance <= max_distance, "
+                "huber > 0, min_correspondences >= 6, max_depth > 0");
+  }
+  if (!(keyframes.threshold > 0) || keyframes.weight_translation < 0 ||
+      keyframes.weight_rotation < 0) {
+    return fail("odometry.keyframes: threshold > 0, weights >= 0");
+  }
+  return true;
+}
+
+OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::FrameFeatures>& frames,
+                           const std::vector<core::FrameMatches>& matches,
+                           const OdometryOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw std::invalid_argument(why);
+  const std::size_t n = seq.frames.size();
+  if (frames.size() != n) {
+    throw std::invalid_argument("the features hold " + std::to_string(frames.size()) +
+                                " frames, the sequence " + std::to_string(n) +
+                                ": run extract again");
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (frames[i].frame != i) throw std::invalid_argument("features out of frame order");
+  }
+  std::map<std::pair<std::size_t, std::size_t>, const core::FrameMatches*> by_pair;
+  for (const auto& m : matches) {
+    if (m.frame_a >= n || m.frame_b >= n || m.frame_a >= m.frame_b) {
+      throw std::invalid_argument("matches name frames the features do not have");
+    }
+    for (const auto& x : m.matches) {
+      if (x.query >= frames[m.frame_a].keypoints.size() ||
+          x.train >= frames[m.frame_b].keypoints.size()) {
+        throw std::invalid_argument("a match names a keypoint the features do not have");
+      }
+    }
+    by_pair[{m.frame_a, m.frame_b}] = &m;
+  }
+
+  const auto start = Clock::now();
+  const double focal = 0.5 * (seq.camera.intrinsics.fx + seq.camera.intrinsics.fy);
+  OdometryResult result;
+  result.status.resize(n);
+  const internal::DepthLoader loader(seq.camera.intrinsics, o.icp.voxel, o.icp.max_depth,
+                                     o.icp.depth_noise);
+  // Depth maps are prepared ahead on another thread while frames are registered.
+  std::vector<std::shared_future<internal::DepthMaps>> maps(n);
+  auto launch = [&](std::size_t i) {
+    if (i < n && !maps[i].valid()) {
+      maps[i] = std::async(std::launch::async, [&loader, &seq, i] {
+                  return loader.Load(seq.frames[i].depth);
+                }).share();
+    }
+  };
+  constexpr std::size_t kAhead = 3;
+  for (std::size_t i = 0; i < std::min(n, kAhead); ++i) launch(i);
+
+  // 3D-3D pairs of a frame pair, with each pair's keypoint noise in pixels (a keypoint found at
+  // pyramid level l is located to about scale^l pixels).
+  const double level_scale = 1.2;
+  auto correspondences = [&](std::size_t ref, std::size_t cur, std::vector<Eigen::Vector3d>& pr,
+                             std::vector<Eigen::Vector3d>& pc, std::vector<double>& px) {
+    pr.clear();
+    pc.clear();
+    px.clear();
+    const auto it = by_pair.find({ref, cur});
+    if (it == by_pair.end()) return false;
+    for (const auto& m : it->second->matches) {
+      const Eigen::Vector3f& a = frames[ref].keypoints[m.query].point;
+      const Eigen::Vector3f& b = frames[cur].keypoints[m.train].point;
+      if (a.allFinite() && b.allFinite()) {
+        pr.push_back(a.cast<double>());
+        pc.push_back(b.cast<double>());
+        const int level = std::max(frames[ref].keypoints[m.query].octave,
+                                   frames[cur].keypoints[m.train].octave);
+        px.push_back(o.icp.feature_pixel_sigma * std::pow(level_scale, level));
+      }
+    }
+    return true;
+  };
+
+  auto get_maps = [&](std::size_t i) -> const internal::DepthMaps& {
+    const auto t0 = Clock::now();
+    const internal::DepthMaps& m = maps[i].get();
+    result.times.depth += Since(t0);
+    return m;
+  };
+
+  auto register_pair = [&](std::size_t ref, std::size_t cur, const core::Pose3& guess) {
+    Registration r;
+    r.status.reference = ref;
+    std::vector<Eigen::Vector3d> pr, pc;
+    std::vector<double> px;
+    correspondences(ref, cur, pr, pc, px);
+    r.status.matches = static_cast<int>(pr.size());
+    auto t0 = Clock::now();
+    const internal::RansacResult ransac =
+        internal::EstimateRigidRansac(pr, pc, o.ransac, focal,
+                                      o.seed * 1000003ULL + cur * 131ULL + ref);
+    result.times.ransac += Since(t0);
+    core::Pose3 init = guess;
+    if (ransac.ok) {
+      r.status.inliers = static_cast<int>(ransac.inliers.size());
+      init = ransac.T_ref_cur;
+      r.ok = true;
+      r.T_ref_cur = ransac.T_ref_cur;
+      r.covariance = FeatureCovariance(r.status.inliers);
+    }
+    // Refinement: the inlier features (whitened by their noise) and, with ICP, the depth.
+    internal::FeaturePairs pairs;
+    pairs.focal = focal;
+    for (int i : ransac.inliers) {
+      pairs.ref.push_back(pr[static_cast<std::size_t>(i)]);
+      pairs.cur.push_back(pc[static_cast<std::size_t>(i)]);
+      pairs.pixel_sigma.push_back(px[static_cast<std::size_t>(i)]);
+    }
+    if (o.icp.enabled || ransac.ok) {
+      t0 = Clock::now();
+      const internal::IcpResult icp =
+          o.icp.enabled ? internal::RefineIcp(&get_maps(ref), &get_maps(cur), init, pairs, o.icp)
+                        : internal::RefineIcp(nullptr, nullptr, init, pairs, o.icp);
+      result.times.icp += Since(t0);
+      if (icp.ok) {
+        // ICP may slide along a corridor's symmetry: it must stay near the features' answer.
+        const core::Pose3 change = init.Inverse() * icp.T_ref_cur;
+        const bool near = !ransac.ok ||
+                          (change.translation().norm() < 0.05 && change.Angle() < 3.0 * M_PI / 180);
+        if (near) {
+          r.ok = true;
+          r.T_ref_cur = icp.T_ref_cur;
+          r.status.icp_points = icp.correspondences;
+          r.status.icp_rms = icp.rms;
+          const Eigen::LDLT<core::Matrix6d> ldlt(icp.information);
+          if (ldlt.info() == Eigen::Success && icp.information.determinant() > 0) {
+            r.covariance = ldlt.solve(core::Matrix6d::Identity());
+          }
+        }
+      }
+    }
+    return r;
+  };
+
+  std::vector<core::Pose3> T_c0(n);  // camera k in camera 0's frame
+  std::vector<core::Matrix6d> cov_since_kf(n, core::Matrix6d::Zero());
+  std::size_t kf = 0;
+  result.keyframes.push_back({0, seq.frames[0].rgb_stamp});
+  result.status[0].reference = 0;
+  core::Pose3 velocity;  // last frame-to-frame motion
+  for (std::size_t k = 1; k < n; ++k) {
+    launch(k + kAhead - 1);
+    const core::Pose3 predicted = T_c0[k - 1] * velocity;
+    Registration reg;
+    if (o.keyframe_tracking && kf + 1 < k && by_pair.count({kf, k})) {
+      reg = register_pair(kf, k, T_c0[kf].Inverse() * predicted);
+      if (reg.status.inliers < o.ransac.min_inliers) reg.ok = false;  // features must agree
+    }
+    if (!reg.ok) reg = register_pair(k - 1, k, velocity);
+    if (!reg.ok) {
+      reg.status.lost = true;
+      reg.T_ref_cur = T_c0[reg.status.reference].Inverse() * predicted;
+      reg.covariance = WeakCovariance();
+      ++result.lost_frames;
+    }
+    const std::size_t ref = reg.status.reference;
+    T_c0[k] = T_c0[ref] * reg.T_ref_cur;
+    cov_since_kf[k] = (ref == kf ? core::Matrix6d::Zero() : cov_since_kf[ref]) + reg.covariance;
+    result.status[k] = reg.status;
+    velocity = T_c0[k - 1].Inverse() * T_c0[k];
+    // Release depth maps no longer needed (neither the keyframe nor the previous frame).
+    if (k >= 2 && k - 2 != kf) maps[k - 2] = {};
+
+    const core::Pose3 since = T_c0[kf].Inverse() * T_c0[k];
+    const double index = o.keyframes.weight_translation * since.translation().norm() +
+                         o.keyframes.weight_rotation * since.Angle();
+    if (index >= o.keyframes.threshold) {
+      core::Edge3 e;
+      e.from = static_cast<int>(kf);
+      e.to = static_cast<int>(k);
+      e.T_from_to = since;
+      e.information = cov_since_kf[k].inverse();
+      result.graph.edges.push_back(e);
+      if (kf + 1 < k) maps[kf] = {};
+      kf = k;
+      cov_since_kf[k].setZero();
+      result.keyframes.push_back({k, seq.frames[k].rgb_stamp});
+    }
+  }
+  const core::Pose3& T_body_camera = seq.camera.mounting.T_body_camera;
+  for (std::size_t k = 0; k < n; ++k) {
+    result.trajectory.Add(seq.frames[k].rgb_stamp, T_body_camera * T_c0[k]);
+  }
+  for (const auto& kfe : result.keyframes) {
+    result.graph.vertices[static_cast<int>(kfe.frame)] = T_body_camera * T_c0[kfe.frame];
+  }
+  result.graph.fixed.insert(0);
+  result.times.total = Since(start);
+  return result;
+}
+
+}  // namespace headway::odometry
