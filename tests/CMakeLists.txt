@@ -36,5 +36,13 @@ headway_add_test(sim_test
   SOURCES unit/sim/sim_test.cpp
   DEPENDS headway::sim headway::io ${OpenCV_LIBS})
 
+headway_add_test(features_test
+  SOURCES unit/features/features_test.cpp
+  DEPENDS headway::features headway::io ${OpenCV_LIBS})
+
+headway_add_test(odometry_test
+  SOURCES unit/odometry/odometry_test.cpp
+  DEPENDS headway::odometry headway::features headway::eval headway::sim headway::io)
+
 add_subdirectory(regression)
 add_subdirectory(bench)

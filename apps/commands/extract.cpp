@@ -1,11 +1,12 @@
 // headway extract SEQ --out WS: ORB features of every frame, lifted to 3D.
 
+#include "headway/features/extract.hpp"
+
 #include <cstdio>
 #include <filesystem>
 
 #include "commands/commands.hpp"
 #include "commands/options_file.hpp"
-#include "headway/features/extract.hpp"
 #include "headway/io/feature_io.hpp"
 #include "headway/io/manifest.hpp"
 
@@ -39,11 +40,13 @@ void Run(ExtractArgs& a) {
   }
   io::RecordStage(ws, "extract", FlattenOptions(a.options), inputs, {"features.hwf"});
   if (!a.quiet) {
-    std::printf("extract: %zu frames, %.0f keypoints a frame, %.1f %% with depth; camera from %s\n"
-                "extract: %.2f s, %.1f frames/s on %d threads\n",
-                r.frames.size(), static_cast<double>(r.keypoints) / std::max<std::size_t>(1, r.frames.size()),
-                100.0 * r.with_depth / std::max<std::size_t>(1, r.keypoints), seq.camera_source.c_str(),
-                r.seconds, r.frames.size() / std::max(1e-9, r.seconds), r.threads);
+    std::printf(
+        "extract: %zu frames, %.0f keypoints a frame, %.1f %% with depth; camera from %s\n"
+        "extract: %.2f s, %.1f frames/s on %d threads\n",
+        r.frames.size(),
+        static_cast<double>(r.keypoints) / std::max<std::size_t>(1, r.frames.size()),
+        100.0 * r.with_depth / std::max<std::size_t>(1, r.keypoints), seq.camera_source.c_str(),
+        r.seconds, r.frames.size() / std::max(1e-9, r.seconds), r.threads);
   }
 }
 
@@ -52,8 +55,9 @@ void Run(ExtractArgs& a) {
 void AddExtractCommand(CLI::App& root) {
   auto a = std::make_shared<ExtractArgs>();
   CLI::App* cmd = root.add_subcommand(
-      "extract", "ORB features of every frame of a sequence (TUM layout), bucketed over the image, "
-                 "undistorted and lifted to 3D with the depth image; starts a workspace");
+      "extract",
+      "ORB features of every frame of a sequence (TUM layout), bucketed over the image, "
+      "undistorted and lifted to 3D with the depth image; starts a workspace");
   cmd->add_option("SEQ", a->sequence, "Sequence folder (rgb.txt, depth.txt, ...)");
   cmd->add_option("--out", a->out, "Workspace folder to create or update");
   cmd->add_option("--config", a->config, "YAML options (section extract; see --dump-config)");
@@ -63,7 +67,9 @@ void AddExtractCommand(CLI::App& root) {
   cmd->add_option("--fast-threshold", a->options.fast_threshold, "FAST threshold")
       ->capture_default_str();
   cmd->add_option("--grid", a->options.grid_cols, "Bucketing grid columns (rows = 3/4 of it)")
-      ->each([a](const std::string&) { a->options.grid_rows = std::max(1, a->options.grid_cols * 3 / 4); });
+      ->each([a](const std::string&) {
+        a->options.grid_rows = std::max(1, a->options.grid_cols * 3 / 4);
+      });
   cmd->add_option("--threads", a->options.threads, "Worker threads (0: all cores)");
   cmd->add_flag("--dump-config", a->dump_config, "Print the options and exit");
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");

@@ -1,11 +1,12 @@
 // headway match WS: Hamming matches of each frame with the frames before it.
 
+#include "headway/features/match.hpp"
+
 #include <cstdio>
 #include <filesystem>
 
 #include "commands/commands.hpp"
 #include "commands/options_file.hpp"
-#include "headway/features/match.hpp"
 #include "headway/io/feature_io.hpp"
 #include "headway/io/manifest.hpp"
 
@@ -45,8 +46,9 @@ void Run(MatchArgs& a) {
 void AddMatchCommand(CLI::App& root) {
   auto a = std::make_shared<MatchArgs>();
   CLI::App* cmd = root.add_subcommand(
-      "match", "Brute-force Hamming matching of each frame with the previous one(s): mutual best, "
-               "distance < max(2 x the pair's minimum, a floor), optional ratio test");
+      "match",
+      "Brute-force Hamming matching of each frame with the previous one(s): mutual best, "
+      "distance < max(2 x the pair's minimum, a floor), optional ratio test");
   cmd->add_option("WS", a->workspace, "Workspace made by extract");
   cmd->add_option("--config", a->config, "YAML options (section match; see --dump-config)");
   cmd->add_option("--window", a->options.window, "Match with this many previous frames")

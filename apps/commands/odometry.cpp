@@ -63,7 +63,8 @@ void Run(OdometryArgs& a) {
     throw io::DataError(ws / "matches.hwm", "", "missing: run `headway match WS` first");
   }
   const auto matches = io::ReadMatches(ws / "matches.hwm");
-  const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double read_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const odometry::OdometryResult r = odometry::RunOdometry(seq, frames, matches, a.options);
   io::WriteTumTrajectory(ws / "odometry.txt", r.trajectory);
   io::WriteKeyframes(ws / "keyframes.txt", r.keyframes);
@@ -88,8 +89,9 @@ void Run(OdometryArgs& a) {
 void AddOdometryCommand(CLI::App& root) {
   auto a = std::make_shared<OdometryArgs>();
   CLI::App* cmd = root.add_subcommand(
-      "odometry", "RGB-D odometry: RANSAC + SVD on feature matches, point-to-plane ICP on depth; "
-                  "keyframes by the motion index; writes odometry.txt, keyframes.txt, graph.g2o");
+      "odometry",
+      "RGB-D odometry: RANSAC + SVD on feature matches, point-to-plane ICP on depth; "
+      "keyframes by the motion index; writes odometry.txt, keyframes.txt, graph.g2o");
   cmd->add_option("WS", a->workspace, "Workspace with features.hwf and matches.hwm");
   cmd->add_option("--config", a->config, "YAML options (section odometry; see --dump-config)");
   cmd->add_option("--keyframe-threshold", a->options.keyframes.threshold,

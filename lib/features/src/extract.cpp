@@ -62,7 +62,10 @@ class FrameExtractor {
         dist_(k.distortion.begin(), k.distortion.end()),
         orb_(cv::ORB::create(static_cast<int>(o.features * o.oversample),
                              static_cast<float>(o.scale), o.levels, o.edge_threshold, 0, 2,
-                             cv::ORB::HARRIS_SCORE, 31, o.fast_threshold)) {}
+                             cv::ORB::HARRIS_SCORE, 31, o.fast_threshold)),
+        weak_orb_(cv::ORB::create(static_cast<int>(o.features * o.oversample),
+                                  static_cast<float>(o.scale), o.levels, o.edge_threshold, 0, 2,
+                                  cv::ORB::HARRIS_SCORE, 31, o.min_fast_threshold)) {}
 
   core::FrameFeatures Extract(const io::RgbdFrame& frame, std::uint32_t index) const {
     const cv::Mat gray = cv::imread(frame.rgb.string(), cv::IMREAD_GRAYSCALE);
@@ -77,6 +80,18 @@ class FrameExtractor {
     }
     std::vector<cv::KeyPoint> kps;
     orb_->detect(gray, kps);
+    if (kps.size() < static_cast<std::size_t>(o_.features) * 2 &&
+        o_.min_fast_threshold < o_.fast_threshold) {
+      // Dim or dusty frames: candidates from a lower FAST threshold fill up (ORB-SLAM's idea),
+      // ranked after the strong ones.
+      std::vector<cv::KeyPoint> weak;
+      weak_orb_->detect(gray, weak);
+      float floor = 0.0f;
+      for (const auto& k : kps) floor = std::min(floor, k.response);
+      for (auto& k : weak) k.response = floor - 1e-6f + 1e-9f * k.response;
+      kps.insert(kps.end(), weak.begin(), weak.end());
+      cv::KeyPointsFilter::removeDuplicated(kps);
+    }
     kps = Bucket(std::move(kps), gray.size(), o_);
     cv::Mat descriptors;
     orb_->compute(gray, kps, descriptors);
@@ -104,9 +119,9 @@ class FrameExtractor {
       // Depth is registered to the (distorted) colour image: look it up at the raw position.
       const double z = NearestDepth(depth, kps[i].pt);
       if (z > 0) {
-        kp.point = Eigen::Vector3f(static_cast<float>((kp.u - k_.cx) / k_.fx * z),
-                                   static_cast<float>((kp.v - k_.cy) / k_.fy * z),
-                                   static_cast<float>(z));
+        kp.point =
+            Eigen::Vector3f(static_cast<float>((kp.u - k_.cx) / k_.fx * z),
+                            static_cast<float>((kp.v - k_.cy) / k_.fy * z), static_cast<float>(z));
       } else {
         kp.point = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
       }
@@ -122,7 +137,8 @@ class FrameExtractor {
     const int ub = static_cast<int>(std::floor(pt.x)), vb = static_cast<int>(std::floor(pt.y));
     if (ub >= 0 && vb >= 0 && ub + 1 < depth.cols && vb + 1 < depth.rows) {
       const double s = 1.0 / k_.depth_scale;
-      const double z00 = depth.at<std::uint16_t>(vb, ub) * s, z10 = depth.at<std::uint16_t>(vb, ub + 1) * s;
+      const double z00 = depth.at<std::uint16_t>(vb, ub) * s,
+                   z10 = depth.at<std::uint16_t>(vb, ub + 1) * s;
       const double z01 = depth.at<std::uint16_t>(vb + 1, ub) * s,
                    z11 = depth.at<std::uint16_t>(vb + 1, ub + 1) * s;
       const double lo = std::min({z00, z10, z01, z11}), hi = std::max({z00, z10, z01, z11});
@@ -155,6 +171,7 @@ class FrameExtractor {
   cv::Matx33d K_;
   std::vector<double> dist_;
   cv::Ptr<cv::ORB> orb_;
+  cv::Ptr<cv::ORB> weak_orb_;
 };
 
 }  // namespace
@@ -167,11 +184,14 @@ bool ExtractOptions::IsValid(std::string* why) const {
   if (features < 10 || features > 100000) return fail("extract.features in [10, 100000]");
   if (levels < 1 || levels > 16) return fail("extract.levels in [1, 16]");
   if (!(scale > 1.0 && scale <= 2.0)) return fail("extract.scale in (1, 2]");
-  if (fast_threshold < 1 || edge_threshold < 3) return fail("extract thresholds too small");
+  if (fast_threshold < 1 || min_fast_threshold < 1 || edge_threshold < 3) {
+    return fail("extract thresholds too small");
+  }
   if (grid_cols < 1 || grid_rows < 1) return fail("extract.grid_cols/grid_rows >= 1");
   if (!(oversample >= 1.0)) return fail("extract.oversample >= 1");
   if (depth_window < 0 || depth_window > 10) return fail("extract.depth_window in [0, 10]");
-  if (!(min_depth >= 0 && max_depth > min_depth)) return fail("extract: 0 <= min_depth < max_depth");
+  if (!(min_depth >= 0 && max_depth > min_depth))
+    return fail("extract: 0 <= min_depth < max_depth");
   if (threads < 0) return fail("extract.threads >= 0");
   return true;
 }

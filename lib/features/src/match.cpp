@@ -50,8 +50,9 @@ core::FrameMatches MatchPair(const core::FrameFeatures& a, const core::FrameFeat
     for (const auto& m : ab) {
       if (m.empty()) continue;
       if (m.size() == 2 && m[0].distance >= o.ratio * m[1].distance) continue;
-      if (o.cross_check && (ba[static_cast<std::size_t>(m[0].trainIdx)].empty() ||
-                            ba[static_cast<std::size_t>(m[0].trainIdx)][0].trainIdx != m[0].queryIdx)) {
+      if (o.cross_check &&
+          (ba[static_cast<std::size_t>(m[0].trainIdx)].empty() ||
+           ba[static_cast<std::size_t>(m[0].trainIdx)][0].trainIdx != m[0].queryIdx)) {
         continue;
       }
       matches.push_back(m[0]);
@@ -88,8 +89,9 @@ std::vector<core::FrameMatches> MatchSequence(const std::vector<core::FrameFeatu
     for (std::size_t j = first; j < k; ++j) pairs.emplace_back(j, k);
   }
   std::vector<core::FrameMatches> out(pairs.size());
-  const int threads =
-      o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = o.threads > 0
+                          ? o.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const int cv_threads = cv::getNumThreads();
   cv::setNumThreads(1);
   std::atomic<std::size_t> next{0};

@@ -34,8 +34,12 @@ DepthMaps DepthLoader::Load(const std::filesystem::path& file) const {
   }
   DepthMaps m;
   const int w = depth.cols / 2, h = depth.rows / 2;
-  m.camera = {static_cast<float>(k_.fx / 2), static_cast<float>(k_.fy / 2),
-              static_cast<float>(k_.cx / 2), static_cast<float>(k_.cy / 2), w, h};
+  m.camera = {static_cast<float>(k_.fx / 2),
+              static_cast<float>(k_.fy / 2),
+              static_cast<float>(k_.cx / 2),
+              static_cast<float>(k_.cy / 2),
+              w,
+              h};
   m.vertices.assign(static_cast<std::size_t>(w) * h, Eigen::Vector3f::Zero());
   m.normals.assign(m.vertices.size(), Eigen::Vector3f::Zero());
   const float scale = static_cast<float>(1.0 / k_.depth_scale);
@@ -92,7 +96,8 @@ DepthMaps DepthLoader::Load(const std::filesystem::path& file) const {
     const auto ky = static_cast<std::int64_t>(std::floor(p.y() * inv)) + (1 << 20);
     const auto kz = static_cast<std::int64_t>(std::floor(p.z() * inv));
     const std::uint64_t key = (static_cast<std::uint64_t>(kx) << 42) ^
-                              (static_cast<std::uint64_t>(ky) << 21) ^ static_cast<std::uint64_t>(kz);
+                              (static_cast<std::uint64_t>(ky) << 21) ^
+                              static_cast<std::uint64_t>(kz);
     if (seen.insert(key).second) {
       m.cloud.push_back(p);
       m.cloud_normals.push_back(m.normals[i]);

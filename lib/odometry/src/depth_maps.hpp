@@ -2,12 +2,11 @@
 // A depth image prepared for ICP: undistorted, at half resolution, as vertex and normal maps,
 // plus the voxel-downsampled cloud used as ICP source.
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "headway/core/camera.hpp"
 
@@ -21,8 +20,8 @@ struct HalfCamera {
 
 struct DepthMaps {
   HalfCamera camera;
-  std::vector<Eigen::Vector3f> vertices;  // camera frame, metres; z = 0 where invalid
-  std::vector<Eigen::Vector3f> normals;   // unit, facing the camera; zero where invalid
+  std::vector<Eigen::Vector3f> vertices;       // camera frame, metres; z = 0 where invalid
+  std::vector<Eigen::Vector3f> normals;        // unit, facing the camera; zero where invalid
   std::vector<Eigen::Vector3f> cloud;          // voxel-downsampled valid vertices
   std::vector<Eigen::Vector3f> cloud_normals;  // their normals
 };

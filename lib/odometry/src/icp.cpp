@@ -6,7 +6,7 @@
 namespace headway::odometry::internal {
 
 IcpResult RefineIcp(const DepthMaps* ref_maps, const DepthMaps* cur_maps, const core::Pose3& init,
-                    const FeaturePairs& features, const IcpOptions& o) {
+                    const FeaturePairs& features, const IcpOptions& o, const MotionPrior& prior) {
   const bool use_depth = ref_maps != nullptr && cur_maps != nullptr;
   IcpResult result;
   core::Pose3 T = init;
@@ -25,7 +25,8 @@ IcpResult RefineIcp(const DepthMaps* ref_maps, const DepthMaps* cur_maps, const 
   for (int it = 0; it < iterations; ++it) {
     // Correspondence distance shrinks geometrically from max to min over the iterations.
     const double f = iterations > 1 ? static_cast<double>(it) / (iterations - 1) : 1.0;
-    const float max_d = static_cast<float>(o.max_distance * std::pow(o.min_distance / o.max_distance, f));
+    const float max_d =
+        static_cast<float>(o.max_distance * std::pow(o.min_distance / o.max_distance, f));
     const Eigen::Matrix3f R = T.RotationMatrix().cast<float>();
     const Eigen::Vector3f t = T.translation().cast<float>();
     Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
@@ -92,6 +93,13 @@ IcpResult RefineIcp(const DepthMaps* ref_maps, const DepthMaps* cur_maps, const 
       g.noalias() += w * J.transpose() * e;
       sum_r2 += w * e.squaredNorm();
       count_features += 3;
+    }
+    if (prior.enabled) {
+      // e = log(T T_prior^-1); under T <- exp(d) T it moves by d to first order.
+      const core::Vector6d e = (T * prior.T_ref_cur.Inverse()).Log();
+      H += prior.information;
+      g += prior.information * e;
+      sum_r2 += e.dot(prior.information * e);
     }
     const Eigen::Matrix<double, 6, 1> delta = H.ldlt().solve(-g);
     if (!delta.allFinite()) return result;

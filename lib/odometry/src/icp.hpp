@@ -27,9 +27,18 @@ struct FeaturePairs {
 // Minimises, over T_ref_cur, the point-to-plane distances of the current cloud to the reference
 // maps plus the point-to-point distances of the feature pairs, each divided by its depth noise
 // (sigma = depth_noise * z^2, floored), with a Huber loss.
+// A prior on T_ref_cur (e.g. the constant-velocity prediction) with its information, for when
+// no features constrain the motion: along a corridor the depth alone cannot.
+struct MotionPrior {
+  bool enabled = false;
+  core::Pose3 T_ref_cur;
+  core::Matrix6d information = core::Matrix6d::Zero();
+};
+
 // Without depth maps (null), the feature pairs alone are refined (Gauss-Newton on the same
 // whitened residuals).
 IcpResult RefineIcp(const DepthMaps* reference, const DepthMaps* current, const core::Pose3& init,
-                    const FeaturePairs& features, const IcpOptions& options);
+                    const FeaturePairs& features, const IcpOptions& options,
+                    const MotionPrior& prior = {});
 
 }  // namespace headway::odometry::internal

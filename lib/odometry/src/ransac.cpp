@@ -7,7 +7,8 @@
 
 namespace headway::odometry::internal {
 
-core::Pose3 Kabsch(const std::vector<Eigen::Vector3d>& ref, const std::vector<Eigen::Vector3d>& cur) {
+core::Pose3 Kabsch(const std::vector<Eigen::Vector3d>& ref,
+                   const std::vector<Eigen::Vector3d>& cur) {
   Eigen::Matrix3Xd src(3, static_cast<Eigen::Index>(cur.size())), dst(3, src.cols());
   for (std::size_t i = 0; i < cur.size(); ++i) {
     src.col(static_cast<Eigen::Index>(i)) = cur[i];
@@ -86,7 +87,8 @@ RansacResult EstimateRigidRansac(const std::vector<Eigen::Vector3d>& ref,
     for (int i = 0; i < 3 && consistent; ++i) {
       const int j = (i + 1) % 3;
       const double dr = (sr[i] - sr[j]).norm(), dc = (sc[i] - sc[j]).norm();
-      consistent = std::abs(dr - dc) < 2.0 * (o.threshold + o.threshold_per_m2 * sr[i].z() * sr[i].z());
+      consistent =
+          std::abs(dr - dc) < 2.0 * (o.threshold + o.threshold_per_m2 * sr[i].z() * sr[i].z());
     }
     if (!consistent) continue;
     const core::Pose3 T = Kabsch(sr, sc);
@@ -96,9 +98,9 @@ RansacResult EstimateRigidRansac(const std::vector<Eigen::Vector3d>& ref,
       best.T_ref_cur = T;
       const double w = static_cast<double>(best.inliers.size()) / n;
       const double fail = 1.0 - w * w * w;
-      needed = fail <= 1e-12 ? 0
-                             : static_cast<int>(std::ceil(std::log(1.0 - o.confidence) /
-                                                          std::log(fail)));
+      needed = fail <= 1e-12
+                   ? 0
+                   : static_cast<int>(std::ceil(std::log(1.0 - o.confidence) / std::log(fail)));
     }
   }
   if (static_cast<int>(best.inliers.size()) < o.min_inliers) return RansacResult{};

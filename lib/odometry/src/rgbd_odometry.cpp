@@ -15,7 +15,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 // Covariance of a registration found by features alone: isotropic, shrinking with inliers.
 core::Matrix6d FeatureCovariance(int inliers) {
@@ -57,8 +59,9 @@ bool OdometryOptions::IsValid(std::string* why) const {
   if (icp.iterations < 1 || !(icp.voxel > 0) || !(icp.min_distance > 0) ||
       icp.max_distance < icp.min_distance || !(icp.huber > 0) || icp.min_correspondences < 6 ||
       !(icp.max_depth > 0)) {
-    return fail("odometry.icp: iterations >= 1, voxel > 0, 0 < min_distance <= max_distance, "
-                "huber > 0, min_correspondences >= 6, max_depth > 0");
+    return fail(
+        "odometry.icp: iterations >= 1, voxel > 0, 0 < min_distance <= max_distance, "
+        "huber > 0, min_correspondences >= 6, max_depth > 0");
   }
   if (!(keyframes.threshold > 0) || keyframes.weight_translation < 0 ||
       keyframes.weight_rotation < 0) {
@@ -129,8 +132,8 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
       if (a.allFinite() && b.allFinite()) {
         pr.push_back(a.cast<double>());
         pc.push_back(b.cast<double>());
-        const int level = std::max(frames[ref].keypoints[m.query].octave,
-                                   frames[cur].keypoints[m.train].octave);
+        const int level =
+            std::max(frames[ref].keypoints[m.query].octave, frames[cur].keypoints[m.train].octave);
         px.push_back(o.icp.feature_pixel_sigma * std::pow(level_scale, level));
       }
     }
@@ -152,9 +155,8 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
     correspondences(ref, cur, pr, pc, px);
     r.status.matches = static_cast<int>(pr.size());
     auto t0 = Clock::now();
-    const internal::RansacResult ransac =
-        internal::EstimateRigidRansac(pr, pc, o.ransac, focal,
-                                      o.seed * 1000003ULL + cur * 131ULL + ref);
+    const internal::RansacResult ransac = internal::EstimateRigidRansac(
+        pr, pc, o.ransac, focal, o.seed * 1000003ULL + cur * 131ULL + ref);
     result.times.ransac += Since(t0);
     core::Pose3 init = guess;
     if (ransac.ok) {
@@ -172,17 +174,27 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
       pairs.cur.push_back(pc[static_cast<std::size_t>(i)]);
       pairs.pixel_sigma.push_back(px[static_cast<std::size_t>(i)]);
     }
-    if (o.icp.enabled || ransac.ok) {
+    if ((o.icp.enabled && ref + 1 == cur) || ransac.ok) {
       t0 = Clock::now();
+      // Without features, the constant-velocity guess holds what the depth leaves free.
+      internal::MotionPrior prior;
+      if (!ransac.ok) {
+        prior.enabled = true;
+        prior.T_ref_cur = guess;
+        prior.information.diagonal() << 1.0 / (0.02 * 0.02), 1.0 / (0.02 * 0.02),
+            1.0 / (0.02 * 0.02), 1.0 / (0.017 * 0.017), 1.0 / (0.017 * 0.017),
+            1.0 / (0.017 * 0.017);
+      }
       const internal::IcpResult icp =
-          o.icp.enabled ? internal::RefineIcp(&get_maps(ref), &get_maps(cur), init, pairs, o.icp)
-                        : internal::RefineIcp(nullptr, nullptr, init, pairs, o.icp);
+          o.icp.enabled
+              ? internal::RefineIcp(&get_maps(ref), &get_maps(cur), init, pairs, o.icp, prior)
+              : internal::RefineIcp(nullptr, nullptr, init, pairs, o.icp);
       result.times.icp += Since(t0);
       if (icp.ok) {
         // ICP may slide along a corridor's symmetry: it must stay near the features' answer.
         const core::Pose3 change = init.Inverse() * icp.T_ref_cur;
-        const bool near = !ransac.ok ||
-                          (change.translation().norm() < 0.05 && change.Angle() < 3.0 * M_PI / 180);
+        const bool near =
+            !ransac.ok || (change.translation().norm() < 0.05 && change.Angle() < 3.0 * M_PI / 180);
         if (near) {
           r.ok = true;
           r.T_ref_cur = icp.T_ref_cur;

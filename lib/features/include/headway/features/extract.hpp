@@ -15,14 +15,15 @@ struct ExtractOptions {
   int levels = 8;              // pyramid levels
   double scale = 1.2;          // pyramid scale factor
   int fast_threshold = 20;     // FAST threshold (grey levels)
+  int min_fast_threshold = 7;  // fallback threshold when too few keypoints pass the first
   int edge_threshold = 19;     // border without keypoints, pixels (and the descriptor patch)
   int grid_cols = 8;           // bucketing grid: each cell keeps its share of the best
   int grid_rows = 6;
-  double oversample = 2.0;     // ORB detects this many times `features` before bucketing
-  int depth_window = 2;        // radius (pixels) searched for the nearest valid depth
-  double min_depth = 0.1;      // metres; readings outside [min, max] are ignored
+  double oversample = 2.0;  // ORB detects this many times `features` before bucketing
+  int depth_window = 2;     // radius (pixels) searched for the nearest valid depth
+  double min_depth = 0.1;   // metres; readings outside [min, max] are ignored
   double max_depth = 10.0;
-  int threads = 0;             // 0 = all cores
+  int threads = 0;  // 0 = all cores
 
   bool IsValid(std::string* why) const;
 };
@@ -45,6 +46,7 @@ void Fields(Io& io, ExtractOptions& o) {
   io.Field("levels", o.levels);
   io.Field("scale", o.scale);
   io.Field("fast_threshold", o.fast_threshold);
+  io.Field("min_fast_threshold", o.min_fast_threshold);
   io.Field("edge_threshold", o.edge_threshold);
   io.Field("grid_cols", o.grid_cols);
   io.Field("grid_rows", o.grid_rows);

@@ -9,12 +9,12 @@
 namespace headway::features {
 
 struct MatchOptions {
-  int window = 1;             // match each frame with this many previous frames
-  double min_factor = 2.0;    // keep a match when distance < max(min_factor * min distance, floor)
-  int distance_floor = 30;    // bits
-  bool cross_check = true;    // mutual best matches only
-  double ratio = 0.0;         // Lowe's ratio test on the two best (0 = off)
-  int threads = 0;            // 0 = all cores
+  int window = 1;           // match each frame with this many previous frames
+  double min_factor = 2.0;  // keep a match when distance < max(min_factor * min distance, floor)
+  int distance_floor = 30;  // bits
+  bool cross_check = true;  // mutual best matches only
+  double ratio = 0.0;       // Lowe's ratio test on the two best (0 = off)
+  int threads = 0;          // 0 = all cores
 
   bool IsValid(std::string* why) const;
 };

@@ -19,8 +19,8 @@ namespace headway::odometry {
 struct RansacOptions {
   int max_iterations = 300;
   double confidence = 0.999;
-  double threshold = 0.015;           // metres at zero depth ...
-  double threshold_per_m2 = 0.004;    // ... plus this times depth^2 (the depth noise grows so)
+  double threshold = 0.015;             // metres at zero depth ...
+  double threshold_per_m2 = 0.004;      // ... plus this times depth^2 (the depth noise grows so)
   double reprojection_threshold = 3.0;  // pixels in the reference image
   int min_inliers = 15;
 };
@@ -28,22 +28,22 @@ struct RansacOptions {
 struct IcpOptions {
   bool enabled = true;
   int iterations = 15;
-  double voxel = 0.025;               // source cloud voxel size, metres
-  double max_distance = 0.08;         // correspondence distance, first iteration, metres
-  double min_distance = 0.02;         // ... shrinking to this in the last iteration
-  double max_normal_angle = 30.0;     // degrees between a point's and its match's normals
-  double huber = 2.0;                 // Huber threshold, in units of the residual's noise sigma
-  double depth_noise = 1.4e-3;        // sigma = depth_noise * z^2, widens the gates with depth
+  double voxel = 0.025;            // source cloud voxel size, metres
+  double max_distance = 0.08;      // correspondence distance, first iteration, metres
+  double min_distance = 0.02;      // ... shrinking to this in the last iteration
+  double max_normal_angle = 30.0;  // degrees between a point's and its match's normals
+  double huber = 2.0;              // Huber threshold, in units of the residual's noise sigma
+  double depth_noise = 1.4e-3;     // sigma = depth_noise * z^2, widens the gates with depth
   int min_correspondences = 300;
-  double effective_points = 50.0;     // the depth cloud weighs as much as this many points
-  double feature_pixel_sigma = 1.0;   // keypoint position noise, pixels
-  double max_depth = 4.0;             // metres; farther depth is too noisy for ICP
+  double effective_points = 50.0;    // the depth cloud weighs as much as this many points
+  double feature_pixel_sigma = 1.0;  // keypoint position noise, pixels
+  double max_depth = 4.0;            // metres; farther depth is too noisy for ICP
 };
 
 struct KeyframeOptions {
-  double weight_translation = 1.0;    // per metre
-  double weight_rotation = 1.0;       // per radian
-  double threshold = 0.1;             // motion index that makes a new keyframe
+  double weight_translation = 1.0;  // per metre
+  double weight_rotation = 1.0;     // per radian
+  double threshold = 0.1;           // motion index that makes a new keyframe
 };
 
 struct OdometryOptions {
@@ -59,12 +59,12 @@ struct OdometryOptions {
 };
 
 struct FrameStatus {
-  std::size_t reference = 0;   // frame it was registered against
-  int matches = 0;             // 3D-3D feature matches with the reference
-  int inliers = 0;             // RANSAC inliers (0 when RANSAC failed)
-  int icp_points = 0;          // ICP correspondences in the last iteration
-  double icp_rms = 0.0;        // ICP residual in units of the depth noise model
-  bool lost = false;           // neither features nor ICP could register it
+  std::size_t reference = 0;  // frame it was registered against
+  int matches = 0;            // 3D-3D feature matches with the reference
+  int inliers = 0;            // RANSAC inliers (0 when RANSAC failed)
+  int icp_points = 0;         // ICP correspondences in the last iteration
+  double icp_rms = 0.0;       // ICP residual in units of the depth noise model
+  bool lost = false;          // neither features nor ICP could register it
 };
 
 struct StageTimes {
@@ -72,10 +72,10 @@ struct StageTimes {
 };
 
 struct OdometryResult {
-  core::Trajectory trajectory;                // T_map_camera of every frame
+  core::Trajectory trajectory;  // T_map_camera of every frame
   std::vector<io::KeyframeEntry> keyframes;
-  core::PoseGraph3 graph;                     // keyframe vertices (T_map_camera), odometry edges
-  std::vector<FrameStatus> status;            // per frame (frame 0: reference 0, not lost)
+  core::PoseGraph3 graph;           // keyframe vertices (T_map_camera), odometry edges
+  std::vector<FrameStatus> status;  // per frame (frame 0: reference 0, not lost)
   std::size_t lost_frames = 0;
   StageTimes times;
 };

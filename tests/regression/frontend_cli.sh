@@ -1,0 +1,54 @@
+# extract -> match -> odometry end to end on real data, with regression bounds (measured values
+# are in docs/odometry.md): TUM fr1/desk excerpt RPE per frame, 7-Scenes ATE; bad input.
+source "$(dirname "$0")/common.sh"
+require_data tum/rgbd_dataset_freiburg1_desk_excerpt9
+TUM=$DATA/tum/rgbd_dataset_freiburg1_desk_excerpt9
+SEVEN=$DATA/rgbd/7scenes_0000_0599
+
+run_frontend() {  # SEQ WS [match options]
+  local seq=$1 ws=$2
+  shift 2
+  "$HEADWAY" extract "$seq" --out "$ws" -q
+  "$HEADWAY" match "$ws" -q "$@"
+  "$HEADWAY" odometry "$ws"
+}
+
+# value KEY FILE: the number after KEY in evaluate's text output.
+value() { awk -v k="$1" '$1 == k { print $2; exit }' "$2"; }
+below() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a < b) }'; }
+
+run_frontend "$TUM" "$WORK/tum"
+"$HEADWAY" evaluate --gt "$TUM/groundtruth.txt" --est "$WORK/tum/odometry.txt" --delta 1 \
+  --delta-unit frames >"$WORK/tum.txt"
+t=$(value translational_error.rmse "$WORK/tum.txt")
+r=$(value rotational_error.rmse "$WORK/tum.txt")
+echo "TUM fr1/desk excerpt: RPE per frame $t m, $r deg"
+below "$t" 0.01 || fail "TUM RPE translation $t m >= 1 cm"
+below "$r" 1.0 || fail "TUM RPE rotation $r deg >= 1 deg"
+for f in manifest.yaml features.hwf matches.hwm odometry.txt keyframes.txt graph.g2o \
+  odometry_summary.txt; do
+  [ -s "$WORK/tum/$f" ] || fail "missing $f"
+done
+grep -q "odometry:" "$WORK/tum/manifest.yaml" || fail "manifest lacks the odometry stage"
+
+if [ -d "$SEVEN" ]; then
+  run_frontend "$SEVEN" "$WORK/seven"
+  "$HEADWAY" evaluate --gt "$SEVEN/groundtruth.txt" --est "$WORK/seven/odometry.txt" --delta 1 \
+    --delta-unit frames >"$WORK/seven.txt"
+  ate=$(value absolute_translational_error.rmse "$WORK/seven.txt")
+  rpe=$(value translational_error.rmse "$WORK/seven.txt")
+  echo "7-Scenes 0-599: ATE $ate m, RPE per frame $rpe m"
+  below "$ate" 0.065 || fail "7-Scenes ATE $ate m above the regression bound 0.065"
+  below "$rpe" 0.006 || fail "7-Scenes RPE $rpe m above the regression bound 0.006"
+fi
+
+# Bad input: a missing depth image, a features file of another version, no workspace.
+mkdir -p "$WORK/broken" && cp -r "$TUM"/rgb "$TUM"/rgb.txt "$TUM"/depth.txt "$WORK/broken/"
+mkdir -p "$WORK/broken/depth"
+mv "$WORK/broken" "$WORK/fr1_broken"
+expect_exit 1 "^headway extract: .*depth.txt:[0-9]+: image depth/.* does not exist" \
+  "$HEADWAY" extract "$WORK/fr1_broken" --out "$WORK/ws_broken"
+printf 'HWFEAT\0\1\7\0\0\0\0\0\0\0\0\0\0\0' >"$WORK/tum/features.hwf"
+expect_exit 1 "features.hwf:byte 12: format version 7" "$HEADWAY" match "$WORK/tum"
+expect_exit 1 "manifest.yaml: missing: run .headway extract" "$HEADWAY" odometry "$WORK/none"
+finish

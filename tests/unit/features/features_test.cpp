@@ -1,0 +1,131 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+
+#include "headway/features/extract.hpp"
+#include "headway/features/match.hpp"
+#include "headway/io/error.hpp"
+#include "headway/io/sequence.hpp"
+#include "test_helpers.hpp"
+
+namespace headway::features {
+namespace {
+
+core::Descriptor RandomDescriptor(std::mt19937& rng) {
+  core::Descriptor d;
+  for (auto& b : d) b = static_cast<std::uint8_t>(rng() & 0xff);
+  return d;
+}
+
+TEST(Match, MutualBestWithThePapersDistanceFilter) {
+  std::mt19937 rng(3);
+  core::FrameFeatures a, b;
+  a.frame = 0;
+  b.frame = 1;
+  // 50 keypoints of b are copies of a's with 0..9 flipped bits, in reverse order; 30 more in b
+  // are random (distance ~128 to everything).
+  for (int i = 0; i < 50; ++i) {
+    core::Keypoint k;
+    k.descriptor = RandomDescriptor(rng);
+    a.keypoints.push_back(k);
+  }
+  for (int i = 49; i >= 0; --i) {
+    core::Keypoint k = a.keypoints[static_cast<std::size_t>(i)];
+    for (int f = 0; f < i % 10; ++f) k.descriptor[static_cast<std::size_t>(f)] ^= 1;
+    b.keypoints.push_back(k);
+  }
+  for (int i = 0; i < 30; ++i) {
+    core::Keypoint k;
+    k.descriptor = RandomDescriptor(rng);
+    b.keypoints.push_back(k);
+  }
+  MatchOptions o;
+  const core::FrameMatches m = MatchPair(a, b, o);
+  ASSERT_EQ(m.matches.size(), 50u);  // min distance 0: the floor (30 bits) decides
+  for (const auto& x : m.matches) {
+    EXPECT_EQ(x.train, 49 - x.query);
+    EXPECT_EQ(x.distance, x.query % 10);
+  }
+  o.distance_floor = 0;  // now 2 x min (= 0) rejects all but exact copies
+  EXPECT_EQ(MatchPair(a, b, o).matches.size(), 0u);
+  o.distance_floor = 5;
+  EXPECT_EQ(MatchPair(a, b, o).matches.size(), 25u);  // distances 0..4
+  o = MatchOptions();
+  o.ratio = 0.8;
+  EXPECT_EQ(MatchPair(a, b, o).matches.size(), 50u);
+}
+
+TEST(Match, WindowPairsEachFrameWithItsPredecessors) {
+  std::vector<core::FrameFeatures> frames(5);
+  for (std::uint32_t i = 0; i < 5; ++i) frames[i].frame = i;
+  MatchOptions o;
+  o.window = 2;
+  const auto pairs = MatchSequence(frames, o);
+  ASSERT_EQ(pairs.size(), 7u);  // (0,1) (0,2) (1,2) (1,3) (2,3) (2,4) (3,4)
+  EXPECT_EQ(pairs[1].frame_a, 0u);
+  EXPECT_EQ(pairs[1].frame_b, 2u);
+  o.window = 0;
+  EXPECT_THROW(MatchSequence(frames, o), std::invalid_argument);
+}
+
+TEST(Extract, RealTumFramesAreBucketedAndLifted) {
+  HEADWAY_REQUIRE_DATA(root, "tum/rgbd_dataset_freiburg1_desk_excerpt9");
+  const io::Sequence seq = io::ReadSequence(root);
+  ExtractOptions o;
+  o.threads = 2;
+  const ExtractResult r = ExtractFeatures(seq, o);
+  ASSERT_EQ(r.frames.size(), 9u);
+  for (const auto& f : r.frames) {
+    EXPECT_GE(f.keypoints.size(), 900u);
+    EXPECT_LE(f.keypoints.size(), 1000u);
+    // Spread: every column of the 8 x 6 grid holds keypoints.
+    std::vector<int> columns(8, 0);
+    for (const auto& k : f.keypoints) {
+      ++columns[static_cast<std::size_t>(std::min(7, std::max(0, static_cast<int>(k.u / 80))))];
+    }
+    for (int c : columns) EXPECT_GT(c, 10);
+  }
+  EXPECT_GT(static_cast<double>(r.with_depth) / r.keypoints, 0.6);
+  // Lifted points project back to their undistorted keypoints.
+  const auto& k = seq.camera.intrinsics;
+  for (const auto& kp : r.frames[0].keypoints) {
+    if (!std::isfinite(kp.point.z())) continue;
+    EXPECT_NEAR(k.fx * kp.point.x() / kp.point.z() + k.cx, kp.u, 1e-3);
+    EXPECT_NEAR(k.fy * kp.point.y() / kp.point.z() + k.cy, kp.v, 1e-3);
+    EXPECT_GT(kp.point.z(), 0.1f);
+  }
+  // Same output whatever the thread count.
+  o.threads = 1;
+  const ExtractResult one = ExtractFeatures(seq, o);
+  for (std::size_t i = 0; i < 9; ++i) {
+    ASSERT_EQ(one.frames[i].keypoints.size(), r.frames[i].keypoints.size());
+    for (std::size_t j = 0; j < one.frames[i].keypoints.size(); ++j) {
+      EXPECT_EQ(one.frames[i].keypoints[j].descriptor, r.frames[i].keypoints[j].descriptor);
+      EXPECT_EQ(one.frames[i].keypoints[j].u, r.frames[i].keypoints[j].u);
+    }
+  }
+}
+
+TEST(Extract, UnreadableOrWrongTypeImagesAreClearErrors) {
+  testing::TempDir dir;
+  const auto root = dir / "fr1_bad";
+  std::filesystem::create_directories(root / "rgb");
+  std::filesystem::create_directories(root / "depth");
+  cv::imwrite((root / "rgb/1.png").string(), cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 90, 90)));
+  cv::imwrite((root / "depth/1.png").string(), cv::Mat(48, 64, CV_8UC1, cv::Scalar(9)));
+  testing::WriteText(root / "rgb/2.png", "not a png");
+  cv::imwrite((root / "depth/2.png").string(), cv::Mat(48, 64, CV_16UC1, cv::Scalar(9000)));
+  testing::WriteText(root / "rgb.txt", "1.0 rgb/1.png\n");
+  testing::WriteText(root / "depth.txt", "1.0 depth/1.png\n");
+  testing::ExpectErrorContaining<io::DataError>([&] { ExtractFeatures(io::ReadSequence(root)); },
+                                                "depth must be a 16-bit");
+  testing::WriteText(root / "rgb.txt", "2.0 rgb/2.png\n");
+  testing::WriteText(root / "depth.txt", "2.0 depth/2.png\n");
+  testing::ExpectErrorContaining<io::DataError>([&] { ExtractFeatures(io::ReadSequence(root)); },
+                                                "rgb/2.png: cannot read the colour image");
+}
+
+}  // namespace
+}  // namespace headway::features

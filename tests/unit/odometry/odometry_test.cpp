@@ -1,0 +1,91 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "../../../lib/odometry/src/ransac.hpp"
+#include "headway/eval/ate.hpp"
+#include "headway/eval/drift.hpp"
+#include "headway/features/extract.hpp"
+#include "headway/features/match.hpp"
+#include "headway/odometry/rgbd_odometry.hpp"
+#include "headway/sim/simulate.hpp"
+#include "test_helpers.hpp"
+
+namespace headway::odometry {
+namespace {
+
+TEST(Ransac, RecoversAMotionAmongOutliersAndIsSeeded) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.5, 1.5), z(1.0, 4.0);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  const core::Pose3 T(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.2, 1, 0.1).normalized())),
+      Eigen::Vector3d(0.03, -0.01, 0.05));
+  std::vector<Eigen::Vector3d> ref, cur;
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Vector3d p(u(rng), u(rng), z(rng));
+    cur.push_back(p);
+    ref.push_back(T * p + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+  }
+  for (int i = 0; i < 120; ++i) ref[static_cast<std::size_t>(i)] += Eigen::Vector3d(0.3, 0.2, -0.4);
+  RansacOptions o;
+  const auto a = internal::EstimateRigidRansac(ref, cur, o, 525.0, 7);
+  ASSERT_TRUE(a.ok);
+  EXPECT_NEAR(static_cast<double>(a.inliers.size()), 180.0, 5.0);
+  testing::ExpectPoseNear(a.T_ref_cur, T, 2e-3, 2e-3);
+  const auto b = internal::EstimateRigidRansac(ref, cur, o, 525.0, 7);
+  EXPECT_EQ(a.inliers, b.inliers);
+  // Too few correspondences: no estimate rather than a guess.
+  ref.resize(10);
+  cur.resize(10);
+  EXPECT_FALSE(internal::EstimateRigidRansac(ref, cur, o, 525.0, 7).ok);
+}
+
+TEST(Kabsch, WeightedAndReflectionFree) {
+  const core::Pose3 T(Eigen::Quaterniond(Eigen::AngleAxisd(2.5, Eigen::Vector3d::UnitZ())),
+                      Eigen::Vector3d(1, 2, 3));
+  // Planar points: the SVD could return a reflection without the determinant fix.
+  std::vector<Eigen::Vector3d> cur{{0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}, {0.5, 0.2, 1}};
+  std::vector<Eigen::Vector3d> ref;
+  for (const auto& p : cur) ref.push_back(T * p);
+  const core::Pose3 R = internal::WeightedKabsch(ref, cur, {1, 2, 3, 4, 5});
+  testing::ExpectPoseNear(R, T, 1e-9, 1e-9);
+  EXPECT_GT(R.RotationMatrix().determinant(), 0.0);
+}
+
+// The whole front end on a simulated sequence; drift per distance as a regression bound.
+void RunSimulated(const std::string& preset, double max_drift_pct, std::size_t* lost) {
+  testing::TempDir dir;
+  sim::SimOptions s = sim::Preset(preset);
+  sim::Simulate(s, dir / "seq");
+  const io::Sequence seq = io::ReadSequence(dir / "seq");
+  const auto frames = features::ExtractFeatures(seq).frames;
+  const auto matches = features::MatchSequence(frames);
+  const OdometryResult r = RunOdometry(seq, frames, matches);
+  ASSERT_EQ(r.trajectory.size(), seq.frames.size());
+  EXPECT_GT(r.keyframes.size(), 10u);
+  EXPECT_EQ(r.graph.edges.size() + 1, r.keyframes.size());
+  const auto ate = eval::ComputeAte(*seq.groundtruth, r.trajectory);
+  eval::DriftOptions d;
+  d.lengths = {5.0};
+  const auto drift = eval::ComputeDrift(*seq.groundtruth, r.trajectory, ate.pairs, d);
+  ASSERT_EQ(drift.size(), 1u);
+  EXPECT_LT(drift[0].trans_pct, max_drift_pct) << preset << ": ATE " << ate.error.rmse;
+  *lost = r.lost_frames;
+}
+
+// Regression bounds, not targets: measured 3.1 % (small) and 12.4 % (dark) over 5 m.
+TEST(Odometry, SimulatedSmallRoadway) {
+  std::size_t lost = 0;
+  RunSimulated("small", 4.5, &lost);
+  EXPECT_EQ(lost, 0u);
+}
+
+TEST(Odometry, SimulatedDarkRoadwayCompletes) {
+  std::size_t lost = 0;
+  RunSimulated("dark", 20.0, &lost);
+  EXPECT_LE(lost, 10u);
+}
+
+}  // namespace
+}  // namespace headway::odometry
