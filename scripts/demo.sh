@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main job on data Headway makes itself, after scripts/setup.sh has built it: simulate the
-# `small` roadway (RGB-D, laser, track odometry, ground truth), then evaluate the deepest stage
-# that exists so far against the truth: today the track odometry. With the shared real data
-# (HEADWAY_DATA, default ../shared/data) it also evaluates the stored 7-Scenes reference estimate.
+# `small` roadway (RGB-D, laser, track odometry, ground truth), run the visual front end on it
+# (extract, match, odometry: the deepest stages that exist so far) and evaluate the trajectory
+# and the track odometry against the truth. With the shared real data (HEADWAY_DATA, default
+# ../shared/data) it also runs the front end on the real 7-Scenes frames.
 # Outputs go to demo/ (or $1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,14 +14,24 @@ mkdir -p "$OUT"
 
 echo "== simulate: the small roadway preset"
 "$HEADWAY" simulate --preset small --out "$OUT/small"
+echo "== extract, match, odometry"
+"$HEADWAY" extract "$OUT/small" --out "$OUT/ws"
+"$HEADWAY" match "$OUT/ws"
+"$HEADWAY" odometry "$OUT/ws"
+echo "== evaluate: visual odometry against the camera ground truth"
+"$HEADWAY" evaluate --gt "$OUT/small/groundtruth.txt" --est "$OUT/ws/odometry.txt" \
+  --plot "$OUT/odometry_ate.png" --json "$OUT/odometry_eval.json"
 echo "== evaluate: track odometry against the body ground truth"
 "$HEADWAY" evaluate --gt "$OUT/small/body_groundtruth.txt" --est "$OUT/small/odom.txt" \
-  --delta 1 --delta-unit metres --plot "$OUT/odometry_ate.png" --json "$OUT/odometry_eval.json"
+  --delta 1 --delta-unit metres --json "$OUT/track_odometry_eval.json"
 
-if [ -d "$DATA/tum/reference_eval" ]; then
-  echo "== evaluate: Open3D RGB-D odometry on real 7-Scenes frames against KinectFusion poses"
-  "$HEADWAY" evaluate --gt "$DATA/rgbd/7scenes_0000_0599/groundtruth.txt" \
-    --est "$DATA/tum/reference_eval/est_7scenes_0000_0599_open3d.txt" --delta 1 \
-    --delta-unit frames --plot "$OUT/ate_7scenes.png" --json "$OUT/eval_7scenes.json"
+SEVEN=$DATA/rgbd/7scenes_0000_0599
+if [ -d "$SEVEN" ]; then
+  echo "== the front end on real 7-Scenes frames"
+  "$HEADWAY" extract "$SEVEN" --out "$OUT/ws_7scenes" -q
+  "$HEADWAY" match "$OUT/ws_7scenes" -q
+  "$HEADWAY" odometry "$OUT/ws_7scenes"
+  "$HEADWAY" evaluate --gt "$SEVEN/groundtruth.txt" --est "$OUT/ws_7scenes/odometry.txt" \
+    --delta 1 --delta-unit frames --plot "$OUT/ate_7scenes.png" --json "$OUT/eval_7scenes.json"
 fi
-echo "demo: sequence, plots and JSON in $OUT/"
+echo "demo: sequence, workspaces, plots and JSON in $OUT/"
