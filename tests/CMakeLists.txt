@@ -44,5 +44,9 @@ headway_add_test(odometry_test
   SOURCES unit/odometry/odometry_test.cpp
   DEPENDS headway::odometry headway::features headway::eval headway::sim headway::io)
 
+headway_add_test(backend_test
+  SOURCES unit/backend/optimize_test.cpp
+  DEPENDS headway::backend headway::io)
+
 add_subdirectory(regression)
 add_subdirectory(bench)

@@ -12,5 +12,6 @@ void AddSimulateCommand(CLI::App& root);
 void AddExtractCommand(CLI::App& root);
 void AddMatchCommand(CLI::App& root);
 void AddOdometryCommand(CLI::App& root);
+void AddOptimizeCommand(CLI::App& root);
 
 }  // namespace headway::apps

@@ -1,0 +1,4 @@
+headway_add_library(backend
+  SOURCES src/optimize.cpp src/chordal.cpp
+  DEPENDS headway::core
+  PRIVATE_DEPENDS Ceres::ceres)

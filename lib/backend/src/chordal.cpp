@@ -1,0 +1,192 @@
+#include <Eigen/SVD>
+#include <Eigen/SparseCholesky>
+#include <map>
+#include <vector>
+
+#include "headway/backend/optimize.hpp"
+#include "weights.hpp"
+
+namespace headway::backend {
+namespace {
+
+using Triplets = std::vector<Eigen::Triplet<double>>;
+
+// Solves min sum w |A x - b|^2 over the free blocks (normal equations, sparse LDL^T); a tiny
+// ridge keeps vertices no edge reaches at their value.
+Eigen::VectorXd SolveNormal(const Triplets& a, const std::vector<double>& b, int rows, int cols) {
+  Eigen::SparseMatrix<double> A(rows, cols);
+  A.setFromTriplets(a.begin(), a.end());
+  const Eigen::Map<const Eigen::VectorXd> B(b.data(), rows);
+  Eigen::SparseMatrix<double> N = A.transpose() * A;
+  Eigen::SparseMatrix<double> ridge(cols, cols);
+  ridge.setIdentity();
+  N += 1e-10 * ridge;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(N);
+  return ldlt.solve(A.transpose() * B);
+}
+
+template <typename Graph>
+std::map<int, int> FreeIndex(const Graph& g) {
+  std::map<int, int> index;
+  const bool none_fixed = g.fixed.empty();
+  for (const auto& [id, pose] : g.vertices) {
+    const bool fixed = none_fixed ? id == g.vertices.begin()->first : g.fixed.count(id) > 0;
+    if (!fixed) index[id] = static_cast<int>(index.size());
+  }
+  return index;
+}
+
+Eigen::Matrix3d ProjectToSO3(const Eigen::Matrix3d& M) {
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) S(2, 2) = -1;
+  return svd.matrixU() * S * svd.matrixV().transpose();
+}
+
+}  // namespace
+
+core::PoseGraph3 ChordalInitialization(const core::PoseGraph3& g) {
+  core::PoseGraph3 out = g;
+  const auto index = FreeIndex(g);
+  const int n = static_cast<int>(index.size());
+  if (n == 0) return out;
+  // Rotations: unknowns are the 9 entries of each free R (row-major); R_j - R_i R_ij = 0.
+  Triplets a;
+  std::vector<double> b;
+  int row = 0;
+  for (const auto& e : g.edges) {
+    if (!g.vertices.count(e.from) || !g.vertices.count(e.to)) continue;
+    const double w = std::sqrt(internal::IsotropicWeights(e.information).kappa);
+    const Eigen::Matrix3d Rij = e.T_from_to.RotationMatrix();
+    const auto fi = index.find(e.from), fj = index.find(e.to);
+    const Eigen::Matrix3d Ri_fixed = g.vertices.at(e.from).RotationMatrix();
+    const Eigen::Matrix3d Rj_fixed = g.vertices.at(e.to).RotationMatrix();
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c, ++row) {
+        double rhs = 0.0;
+        if (fj != index.end()) {
+          a.emplace_back(row, 9 * fj->second + 3 * r + c, w);
+        } else {
+          rhs -= w * Rj_fixed(r, c);
+        }
+        for (int k = 0; k < 3; ++k) {
+          // - (R_i)_{rk} (R_ij)_{kc}
+          if (fi != index.end()) {
+            a.emplace_back(row, 9 * fi->second + 3 * r + k, -w * Rij(k, c));
+          } else {
+            rhs += w * Ri_fixed(r, k) * Rij(k, c);
+          }
+        }
+        b.push_back(rhs);
+      }
+    }
+  }
+  const Eigen::VectorXd x = SolveNormal(a, b, row, 9 * n);
+  for (const auto& [id, k] : index) {
+    Eigen::Matrix3d R;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) R(r, c) = x(9 * k + 3 * r + c);
+    }
+    out.vertices[id] = core::Pose3(ProjectToSO3(R), g.vertices.at(id).translation());
+  }
+  // Translations with the rotations fixed: t_j - t_i = R_i t_ij.
+  a.clear();
+  b.clear();
+  row = 0;
+  for (const auto& e : g.edges) {
+    if (!g.vertices.count(e.from) || !g.vertices.count(e.to)) continue;
+    const double w = std::sqrt(internal::IsotropicWeights(e.information).tau);
+    const Eigen::Vector3d d = out.vertices.at(e.from).RotationMatrix() * e.T_from_to.translation();
+    const auto fi = index.find(e.from), fj = index.find(e.to);
+    for (int r = 0; r < 3; ++r, ++row) {
+      double rhs = w * d(r);
+      if (fj != index.end()) {
+        a.emplace_back(row, 3 * fj->second + r, w);
+      } else {
+        rhs -= w * out.vertices.at(e.to).translation()(r);
+      }
+      if (fi != index.end()) {
+        a.emplace_back(row, 3 * fi->second + r, -w);
+      } else {
+        rhs += w * out.vertices.at(e.from).translation()(r);
+      }
+      b.push_back(rhs);
+    }
+  }
+  const Eigen::VectorXd t = SolveNormal(a, b, row, 3 * n);
+  for (const auto& [id, k] : index) {
+    out.vertices[id] = core::Pose3(out.vertices[id].rotation(), t.segment<3>(3 * k));
+  }
+  return out;
+}
+
+core::PoseGraph2 ChordalInitialization(const core::PoseGraph2& g) {
+  core::PoseGraph2 out = g;
+  const auto index = FreeIndex(g);
+  const int n = static_cast<int>(index.size());
+  if (n == 0) return out;
+  // Rotations as (cos, sin): c_j = c_i cos a - s_i sin a, s_j = s_i cos a + c_i sin a.
+  Triplets a;
+  std::vector<double> b;
+  int row = 0;
+  for (const auto& e : g.edges) {
+    if (!g.vertices.count(e.from) || !g.vertices.count(e.to)) continue;
+    const double w = std::sqrt(internal::IsotropicWeights(e.information).kappa);
+    const double ca = std::cos(e.T_from_to.theta()), sa = std::sin(e.T_from_to.theta());
+    const auto fi = index.find(e.from), fj = index.find(e.to);
+    const double ti = g.vertices.at(e.from).theta(), tj = g.vertices.at(e.to).theta();
+    // Two equations: [c_j; s_j] - [[ca, -sa], [sa, ca]] [c_i; s_i] = 0.
+    for (int r = 0; r < 2; ++r, ++row) {
+      double rhs = 0.0;
+      if (fj != index.end()) {
+        a.emplace_back(row, 2 * fj->second + r, w);
+      } else {
+        rhs -= w * (r == 0 ? std::cos(tj) : std::sin(tj));
+      }
+      const double m0 = r == 0 ? ca : sa, m1 = r == 0 ? -sa : ca;
+      if (fi != index.end()) {
+        a.emplace_back(row, 2 * fi->second, -w * m0);
+        a.emplace_back(row, 2 * fi->second + 1, -w * m1);
+      } else {
+        rhs += w * (m0 * std::cos(ti) + m1 * std::sin(ti));
+      }
+      b.push_back(rhs);
+    }
+  }
+  const Eigen::VectorXd x = SolveNormal(a, b, row, 2 * n);
+  for (const auto& [id, k] : index) {
+    const auto& v = g.vertices.at(id);
+    out.vertices[id] = core::Pose2(v.x(), v.y(), std::atan2(x(2 * k + 1), x(2 * k)));
+  }
+  a.clear();
+  b.clear();
+  row = 0;
+  for (const auto& e : g.edges) {
+    if (!g.vertices.count(e.from) || !g.vertices.count(e.to)) continue;
+    const double w = std::sqrt(internal::IsotropicWeights(e.information).tau);
+    const double th = out.vertices.at(e.from).theta();
+    const Eigen::Vector2d d = Eigen::Rotation2Dd(th) * e.T_from_to.translation();
+    const auto fi = index.find(e.from), fj = index.find(e.to);
+    for (int r = 0; r < 2; ++r, ++row) {
+      double rhs = w * d(r);
+      if (fj != index.end()) {
+        a.emplace_back(row, 2 * fj->second + r, w);
+      } else {
+        rhs -= w * out.vertices.at(e.to).translation()(r);
+      }
+      if (fi != index.end()) {
+        a.emplace_back(row, 2 * fi->second + r, -w);
+      } else {
+        rhs += w * out.vertices.at(e.from).translation()(r);
+      }
+      b.push_back(rhs);
+    }
+  }
+  const Eigen::VectorXd t = SolveNormal(a, b, row, 2 * n);
+  for (const auto& [id, k] : index) {
+    out.vertices[id] = core::Pose2(t(2 * k), t(2 * k + 1), out.vertices[id].theta());
+  }
+  return out;
+}
+
+}  // namespace headway::backend

@@ -1,0 +1,346 @@
+#include "headway/backend/optimize.hpp"
+
+#include <ceres/ceres.h>
+#include <ceres/product_manifold.h>
+#include <ceres/rotation.h>
+
+#include <Eigen/Cholesky>
+#include <chrono>
+#include <cmath>
+
+#include "weights.hpp"
+
+namespace headway::backend {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Upper-triangular square root of an information matrix (LLT; falls back to the diagonal).
+template <int N>
+Eigen::Matrix<double, N, N> SqrtInformation(const Eigen::Matrix<double, N, N>& info) {
+  const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(info);
+  if (llt.info() == Eigen::Success) return llt.matrixU();
+  return info.diagonal().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+}
+
+// e = log(T_ij^-1 T_i^-1 T_j)^v = (rho, phi), rho = J_l(phi)^-1 t.
+struct FullError3 {
+  FullError3(const core::Pose3& T_ij, const core::Matrix6d& sqrt_info)
+      : q_ij_inv(T_ij.rotation().conjugate()), t_ij(T_ij.translation()), sqrt_info(sqrt_info) {}
+
+  // Each pose is one block: quaternion (x, y, z, w), then translation.
+  template <typename T>
+  bool operator()(const T* pi, const T* pj, T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> qi(pi), qj(pj);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> ti(pi + 4), tj(pj + 4);
+    const Eigen::Quaternion<T> qi_inv = qi.conjugate();
+    // T_i^-1 T_j
+    const Eigen::Quaternion<T> q_rel = qi_inv * qj;
+    const Eigen::Matrix<T, 3, 1> t_rel = qi_inv * (tj - ti);
+    // T_ij^-1 (T_i^-1 T_j)
+    const Eigen::Quaternion<T> qe = q_ij_inv.template cast<T>() * q_rel;
+    const Eigen::Matrix<T, 3, 1> te =
+        q_ij_inv.template cast<T>() * (t_rel - t_ij.template cast<T>());
+    const T q_wxyz[4] = {qe.w(), qe.x(), qe.y(), qe.z()};
+    T phi_[3];
+    ceres::QuaternionToAngleAxis(q_wxyz, phi_);
+    const Eigen::Matrix<T, 3, 1> phi(phi_[0], phi_[1], phi_[2]);
+    const T theta2 = phi.squaredNorm();
+    Eigen::Matrix<T, 3, 3> W;
+    W << T(0), -phi(2), phi(1), phi(2), T(0), -phi(0), -phi(1), phi(0), T(0);
+    T c;
+    if (theta2 < T(1e-10)) {
+      c = T(1.0 / 12.0);
+    } else {
+      const T theta = ceres::sqrt(theta2);
+      c = (T(1) - theta * ceres::sin(theta) / (T(2) * (T(1) - ceres::cos(theta)))) / theta2;
+    }
+    const Eigen::Matrix<T, 3, 1> rho = te - T(0.5) * (W * te) + c * (W * (W * te));
+    Eigen::Matrix<T, 6, 1> e;
+    e << rho, phi;
+    Eigen::Map<Eigen::Matrix<T, 6, 1>> r(residual);
+    r = sqrt_info.template cast<T>() * e;
+    return true;
+  }
+
+  Eigen::Quaterniond q_ij_inv;
+  Eigen::Vector3d t_ij;
+  core::Matrix6d sqrt_info;
+};
+
+// SE-Sync's terms: sqrt(kappa) vec(R_j - R_i R_ij), sqrt(tau) (t_j - t_i - R_i t_ij).
+struct IsotropicError3 {
+  IsotropicError3(const core::Pose3& T_ij, double kappa, double tau)
+      : R_ij(T_ij.RotationMatrix()),
+        t_ij(T_ij.translation()),
+        sk(std::sqrt(kappa)),
+        st(std::sqrt(tau)) {}
+
+  template <typename T>
+  bool operator()(const T* pi, const T* pj, T* residual) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> qi(pi), qj(pj);
+    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> ti(pi + 4), tj(pj + 4);
+    const Eigen::Matrix<T, 3, 3> Ri = qi.toRotationMatrix(), Rj = qj.toRotationMatrix();
+    const Eigen::Matrix<T, 3, 3> D = Rj - Ri * R_ij.template cast<T>();
+    for (int k = 0; k < 9; ++k) residual[k] = T(sk) * D(k % 3, k / 3);
+    const Eigen::Matrix<T, 3, 1> dt = tj - ti - Ri * t_ij.template cast<T>();
+    for (int k = 0; k < 3; ++k) residual[9 + k] = T(st) * dt(k);
+    return true;
+  }
+
+  Eigen::Matrix3d R_ij;
+  Eigen::Vector3d t_ij;
+  double sk, st;
+};
+
+template <typename T>
+T Wrap(const T& a) {
+  // Shift by whole turns, decided on the value (the derivative is unchanged).
+  const double v = ceres::internal::AsScalar(a);  // NOLINT
+  return a - T(2.0 * M_PI * std::floor((v + M_PI) / (2.0 * M_PI)));
+}
+
+// SE(2): e = log(T_ij^-1 T_i^-1 T_j)^v = (V(theta)^-1 d, theta).
+struct FullError2 {
+  FullError2(const core::Pose2& T_ij, const Eigen::Matrix3d& sqrt_info)
+      : x(T_ij.x()), y(T_ij.y()), th(T_ij.theta()), sqrt_info(sqrt_info) {}
+
+  template <typename T>
+  bool operator()(const T* pi, const T* pj, T* residual) const {
+    const T ci = ceres::cos(pi[2]), si = ceres::sin(pi[2]);
+    const T dx = pj[0] - pi[0], dy = pj[1] - pi[1];
+    const T rx = ci * dx + si * dy - T(x), ry = -si * dx + ci * dy - T(y);  // R_i^T d - t_ij
+    const T ca = T(std::cos(th)), sa = T(std::sin(th));
+    const T ex = ca * rx + sa * ry, ey = -sa * rx + ca * ry;  // R_ij^T (...)
+    const T theta = Wrap(pj[2] - pi[2] - T(th));
+    T a, b;
+    if (ceres::abs(theta) < T(1e-6)) {
+      a = T(1) - theta * theta / T(6);
+      b = theta / T(2);
+    } else {
+      a = ceres::sin(theta) / theta;
+      b = (T(1) - ceres::cos(theta)) / theta;
+    }
+    const T det = a * a + b * b;
+    const Eigen::Matrix<T, 3, 1> e((a * ex + b * ey) / det, (-b * ex + a * ey) / det, theta);
+    Eigen::Map<Eigen::Matrix<T, 3, 1>> r(residual);
+    r = sqrt_info.template cast<T>() * e;
+    return true;
+  }
+
+  double x, y, th;
+  Eigen::Matrix3d sqrt_info;
+};
+
+struct IsotropicError2 {
+  IsotropicError2(const core::Pose2& T_ij, double kappa, double tau)
+      : x(T_ij.x()),
+        y(T_ij.y()),
+        th(T_ij.theta()),
+        sk(std::sqrt(2.0 * kappa)),
+        st(std::sqrt(tau)) {}
+
+  template <typename T>
+  bool operator()(const T* pi, const T* pj, T* residual) const {
+    // |R(a) - R(b)|_F^2 = 2 ((cos a - cos b)^2 + (sin a - sin b)^2).
+    const T a = pi[2] + T(th);
+    residual[0] = T(sk) * (ceres::cos(pj[2]) - ceres::cos(a));
+    residual[1] = T(sk) * (ceres::sin(pj[2]) - ceres::sin(a));
+    const T ci = ceres::cos(pi[2]), si = ceres::sin(pi[2]);
+    residual[2] = T(st) * (pj[0] - pi[0] - (ci * T(x) - si * T(y)));
+    residual[3] = T(st) * (pj[1] - pi[1] - (si * T(x) + ci * T(y)));
+    return true;
+  }
+
+  double x, y, th, sk, st;
+};
+
+template <typename Graph>
+bool IsLoop(const Graph& g, int from, int to) {
+  auto it = g.vertices.find(std::min(from, to));
+  if (it == g.vertices.end()) return true;
+  ++it;
+  return it == g.vertices.end() || it->first != std::max(from, to);
+}
+
+ceres::LossFunction* MakeLoss(const OptimizeOptions& o) {
+  switch (o.loop_loss) {
+    case Loss::kHuber:
+      return new ceres::HuberLoss(o.loss_scale);
+    case Loss::kCauchy:
+      return new ceres::CauchyLoss(o.loss_scale);
+    case Loss::kNone:
+      return nullptr;
+  }
+  return nullptr;
+}
+
+ceres::Solver::Options SolverOptions(const OptimizeOptions& o) {
+  ceres::Solver::Options s;
+  s.minimizer_type = ceres::TRUST_REGION;
+  s.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  s.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  s.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
+  s.max_num_iterations = o.max_iterations;
+  s.function_tolerance = o.function_tolerance;
+  s.gradient_tolerance = o.gradient_tolerance;
+  s.parameter_tolerance = o.parameter_tolerance;
+  s.num_threads = o.threads;
+  s.logging_type = ceres::SILENT;
+  return s;
+}
+
+void Fill(OptimizeSummary& out, const ceres::Solver::Summary& s) {
+  out.initial_cost = s.initial_cost;
+  out.final_cost = s.final_cost;
+  out.iterations = static_cast<int>(s.iterations.size()) - 1;
+  out.converged = s.termination_type == ceres::CONVERGENCE;
+  out.termination = s.message;
+  out.solve_seconds = s.total_time_in_seconds;
+  out.full_report = s.FullReport();
+}
+
+}  // namespace
+
+bool OptimizeOptions::IsValid(std::string* why) const {
+  auto fail = [&](const char* msg) {
+    if (why) *why = msg;
+    return false;
+  };
+  if (max_iterations < 0) return fail("optimize.max_iterations >= 0");
+  if (!(loss_scale > 0)) return fail("optimize.loss_scale > 0");
+  if (!(function_tolerance >= 0 && gradient_tolerance >= 0 && parameter_tolerance >= 0)) {
+    return fail("optimize tolerances must not be negative");
+  }
+  if (threads < 1) return fail("optimize.threads >= 1");
+  return true;
+}
+
+double SeSyncObjective(const core::PoseGraph3& g) {
+  double f = 0.0;
+  for (const auto& e : g.edges) {
+    const auto w = internal::IsotropicWeights(e.information);
+    const auto& Ti = g.vertices.at(e.from);
+    const auto& Tj = g.vertices.at(e.to);
+    const Eigen::Matrix3d Ri = Ti.RotationMatrix();
+    f += w.kappa * (Tj.RotationMatrix() - Ri * e.T_from_to.RotationMatrix()).squaredNorm() +
+         w.tau *
+             (Tj.translation() - Ti.translation() - Ri * e.T_from_to.translation()).squaredNorm();
+  }
+  return f;
+}
+
+double SeSyncObjective(const core::PoseGraph2& g) {
+  double f = 0.0;
+  for (const auto& e : g.edges) {
+    const auto w = internal::IsotropicWeights(e.information);
+    const auto& Ti = g.vertices.at(e.from);
+    const auto& Tj = g.vertices.at(e.to);
+    const Eigen::Matrix2d Ri = Eigen::Rotation2Dd(Ti.theta()).toRotationMatrix();
+    const Eigen::Matrix2d Rij = Eigen::Rotation2Dd(e.T_from_to.theta()).toRotationMatrix();
+    const Eigen::Matrix2d Rj = Eigen::Rotation2Dd(Tj.theta()).toRotationMatrix();
+    f += w.kappa * (Rj - Ri * Rij).squaredNorm() +
+         w.tau *
+             (Tj.translation() - Ti.translation() - Ri * e.T_from_to.translation()).squaredNorm();
+  }
+  return f;
+}
+
+OptimizeResult<core::PoseGraph3> OptimizePoseGraph(const core::PoseGraph3& input,
+                                                   const OptimizeOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw std::invalid_argument(why);
+  OptimizeResult<core::PoseGraph3> result;
+  const auto t0 = Clock::now();
+  result.graph = o.init == Init::kChordal ? ChordalInitialization(input) : input;
+  result.summary.init_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  result.summary.initial_objective = SeSyncObjective(input);
+  // Parameter blocks: quaternion (x, y, z, w) and translation per vertex.
+  std::map<int, std::array<double, 7>> params;
+  for (const auto& [id, T] : result.graph.vertices) {
+    const auto& q = T.rotation();
+    const auto& t = T.translation();
+    params[id] = {q.x(), q.y(), q.z(), q.w(), t.x(), t.y(), t.z()};
+  }
+  ceres::Problem problem;
+  for (const auto& e : input.edges) {
+    double* qi = params.at(e.from).data();
+    double* qj = params.at(e.to).data();
+    ceres::CostFunction* cost = nullptr;
+    if (o.weights == Weights::kIsotropic) {
+      const auto w = internal::IsotropicWeights(e.information);
+      cost = new ceres::AutoDiffCostFunction<IsotropicError3, 12, 7, 7>(
+          new IsotropicError3(e.T_from_to, w.kappa, w.tau));
+    } else {
+      cost = new ceres::AutoDiffCostFunction<FullError3, 6, 7, 7>(
+          new FullError3(e.T_from_to, SqrtInformation<6>(e.information)));
+    }
+    ceres::LossFunction* loss = IsLoop(input, e.from, e.to) ? MakeLoss(o) : nullptr;
+    problem.AddResidualBlock(cost, loss, qi, qj);
+  }
+  for (auto& [id, p] : params) {
+    if (!problem.HasParameterBlock(p.data())) continue;
+    problem.SetManifold(
+        p.data(),
+        new ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>>());
+  }
+  const std::set<int> fixed =
+      input.fixed.empty() ? std::set<int>{input.vertices.begin()->first} : input.fixed;
+  for (int id : fixed) {
+    auto it = params.find(id);
+    if (it == params.end() || !problem.HasParameterBlock(it->second.data())) continue;
+    problem.SetParameterBlockConstant(it->second.data());
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(SolverOptions(o), &problem, &summary);
+  Fill(result.summary, summary);
+  for (const auto& [id, p] : params) {
+    result.graph.vertices[id] =
+        core::Pose3(Eigen::Quaterniond(p[3], p[0], p[1], p[2]), Eigen::Vector3d(p[4], p[5], p[6]));
+  }
+  result.summary.final_objective = SeSyncObjective(result.graph);
+  return result;
+}
+
+OptimizeResult<core::PoseGraph2> OptimizePoseGraph(const core::PoseGraph2& input,
+                                                   const OptimizeOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw std::invalid_argument(why);
+  OptimizeResult<core::PoseGraph2> result;
+  const auto t0 = Clock::now();
+  result.graph = o.init == Init::kChordal ? ChordalInitialization(input) : input;
+  result.summary.init_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  result.summary.initial_objective = SeSyncObjective(input);
+  std::map<int, std::array<double, 3>> params;
+  for (const auto& [id, T] : result.graph.vertices) params[id] = {T.x(), T.y(), T.theta()};
+  ceres::Problem problem;
+  for (const auto& e : input.edges) {
+    ceres::CostFunction* cost = nullptr;
+    if (o.weights == Weights::kIsotropic) {
+      const auto w = internal::IsotropicWeights(e.information);
+      cost = new ceres::AutoDiffCostFunction<IsotropicError2, 4, 3, 3>(
+          new IsotropicError2(e.T_from_to, w.kappa, w.tau));
+    } else {
+      cost = new ceres::AutoDiffCostFunction<FullError2, 3, 3, 3>(
+          new FullError2(e.T_from_to, SqrtInformation<3>(e.information)));
+    }
+    ceres::LossFunction* loss = IsLoop(input, e.from, e.to) ? MakeLoss(o) : nullptr;
+    problem.AddResidualBlock(cost, loss, params.at(e.from).data(), params.at(e.to).data());
+  }
+  const std::set<int> fixed =
+      input.fixed.empty() ? std::set<int>{input.vertices.begin()->first} : input.fixed;
+  for (int id : fixed) {
+    auto it = params.find(id);
+    if (it != params.end() && problem.HasParameterBlock(it->second.data())) {
+      problem.SetParameterBlockConstant(it->second.data());
+    }
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(SolverOptions(o), &problem, &summary);
+  Fill(result.summary, summary);
+  for (const auto& [id, p] : params) result.graph.vertices[id] = core::Pose2(p[0], p[1], p[2]);
+  result.summary.final_objective = SeSyncObjective(result.graph);
+  return result;
+}
+
+}  // namespace headway::backend

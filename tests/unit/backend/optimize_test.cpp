@@ -1,0 +1,136 @@
+#include "headway/backend/optimize.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "headway/io/g2o.hpp"
+#include "test_helpers.hpp"
+
+namespace headway::backend {
+namespace {
+
+// A loop of poses with exact edges plus one perturbed vertex guess: the optimum is the truth.
+core::PoseGraph3 SquareLoop3(std::mt19937& rng) {
+  core::PoseGraph3 g;
+  const auto truth = testing::MakeTrajectory(40, 2.0);
+  std::normal_distribution<double> n(0.0, 0.05);
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    core::Vector6d xi;
+    for (int k = 0; k < 6; ++k) xi[k] = i == 0 ? 0.0 : n(rng);
+    g.vertices[static_cast<int>(i)] = truth[i].pose * core::Pose3::Exp(xi);
+  }
+  core::Matrix6d info = core::Matrix6d::Identity();
+  info.topLeftCorner<3, 3>() *= 100.0;
+  info.bottomRightCorner<3, 3>() *= 400.0;
+  for (std::size_t i = 0; i + 1 < truth.size(); ++i) {
+    g.edges.push_back({static_cast<int>(i), static_cast<int>(i + 1),
+                       truth[i].pose.Inverse() * truth[i + 1].pose, info});
+  }
+  g.edges.push_back({39, 0, truth[39].pose.Inverse() * truth[0].pose, info});
+  g.edges.push_back({10, 30, truth[10].pose.Inverse() * truth[30].pose, info});
+  return g;
+}
+
+TEST(Optimize, ExactEdgesRecoverTheTruth3D) {
+  std::mt19937 rng(1);
+  const auto g = SquareLoop3(rng);
+  const auto truth = testing::MakeTrajectory(40, 2.0);
+  for (auto weights : {Weights::kFull, Weights::kIsotropic}) {
+    for (auto init : {Init::kFile, Init::kChordal}) {
+      OptimizeOptions o;
+      o.weights = weights;
+      o.init = init;
+      const auto r = OptimizePoseGraph(g, o);
+      EXPECT_LT(r.summary.final_objective, 1e-8);
+      EXPECT_LT(r.summary.final_cost, 1e-8);
+      for (int i : {5, 20, 39}) {
+        testing::ExpectPoseNear(r.graph.vertices.at(i), truth[static_cast<std::size_t>(i)].pose,
+                                1e-5, 1e-5);
+      }
+    }
+  }
+}
+
+TEST(Optimize, ChordalInitialisationIsExactForConsistentRotations) {
+  std::mt19937 rng(2);
+  const auto g = SquareLoop3(rng);
+  const auto init = ChordalInitialization(g);
+  EXPECT_LT(SeSyncObjective(init), 1e-12);
+}
+
+TEST(Optimize, TwoDimensionalGraphs) {
+  core::PoseGraph2 g;
+  std::vector<core::Pose2> truth;
+  for (int i = 0; i < 30; ++i) {
+    const double a = 2 * M_PI * i / 30;
+    truth.emplace_back(5 * std::cos(a), 5 * std::sin(a), a + M_PI / 2);
+    g.vertices[i] = core::Pose2(truth.back().x() + 0.2 * (i % 3), truth.back().y(),
+                                truth.back().theta() + 0.1 * (i % 2));
+  }
+  g.vertices[0] = truth[0];
+  for (int i = 0; i < 30; ++i) {
+    const int j = (i + 1) % 30;
+    g.edges.push_back(
+        {i, j, truth[static_cast<std::size_t>(i)].Inverse() * truth[static_cast<std::size_t>(j)],
+         Eigen::Vector3d(50, 50, 200).asDiagonal()});
+  }
+  for (auto weights : {Weights::kFull, Weights::kIsotropic}) {
+    OptimizeOptions o;
+    o.weights = weights;
+    const auto r = OptimizePoseGraph(g, o);
+    EXPECT_LT(r.summary.final_objective, 1e-8);
+    EXPECT_NEAR(r.graph.vertices.at(17).x(), truth[17].x(), 1e-5);
+    EXPECT_NEAR(r.graph.vertices.at(17).theta(), truth[17].theta(), 1e-6);
+  }
+}
+
+TEST(Optimize, RobustLossOnLoopsResistsAFalseLoop) {
+  std::mt19937 rng(3);
+  auto g = SquareLoop3(rng);
+  const auto truth = testing::MakeTrajectory(40, 2.0);
+  g.edges.push_back({5, 25, core::Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(3, 0, 0)),
+                     core::Matrix6d::Identity() * 100});
+  OptimizeOptions o;
+  o.loop_loss = Loss::kCauchy;
+  o.loss_scale = 1.0;
+  const auto r = OptimizePoseGraph(g, o);
+  testing::ExpectPoseNear(r.graph.vertices.at(25), truth[25].pose, 0.05, 0.02);
+}
+
+// The published SE-Sync optima (sesync_fstar.tsv): with isotropic weights the final objective
+// must come within 0.1 %.
+TEST(Optimize, ReachesTheSeSyncOptimaOnSmallBenchmarks) {
+  HEADWAY_REQUIRE_DATA(tsv, "g2o/sesync_fstar.tsv");
+  std::ifstream in(tsv);
+  std::string line;
+  std::map<std::string, double> fstar;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("dataset", 0) == 0) continue;
+    std::istringstream ss(line);
+    std::string dataset, file, dim;
+    double poses, measurements, f_pdlgn, t_pdlgn, f_sesync;
+    ss >> dataset >> file >> dim >> poses >> measurements >> f_pdlgn >> t_pdlgn >> f_sesync;
+    fstar[file] = f_sesync;
+  }
+  OptimizeOptions o;
+  o.weights = Weights::kIsotropic;
+  for (const std::string file : {"intel.g2o", "CSAIL.g2o", "parking-garage.g2o"}) {
+    ASSERT_TRUE(fstar.count(file)) << file;
+    const auto path = tsv.parent_path() / file;
+    double f = 0.0;
+    if (io::DetectG2oDimension(path) == io::G2oDimension::k3D) {
+      f = OptimizePoseGraph(io::ReadPoseGraph3(path).graph, o).summary.final_objective;
+    } else {
+      f = OptimizePoseGraph(io::ReadPoseGraph2(path).graph, o).summary.final_objective;
+    }
+    // f* is published to 4 significant digits.
+    EXPECT_LT(f, fstar[file] * 1.001 + 5e-4 * fstar[file]) << file << ": " << f;
+    EXPECT_GT(f, fstar[file] * 0.999 - 5e-4 * fstar[file]) << file << ": " << f;
+  }
+}
+
+}  // namespace
+}  // namespace headway::backend
