@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   headway::apps::AddMatchCommand(app);
   headway::apps::AddOdometryCommand(app);
   headway::apps::AddOptimizeCommand(app);
+  headway::apps::AddPoseCommand(app);
   headway::apps::AddEvaluateCommand(app);
 
   auto command_name = [&app]() {

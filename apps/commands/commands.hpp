@@ -13,5 +13,6 @@ void AddExtractCommand(CLI::App& root);
 void AddMatchCommand(CLI::App& root);
 void AddOdometryCommand(CLI::App& root);
 void AddOptimizeCommand(CLI::App& root);
+void AddPoseCommand(CLI::App& root);
 
 }  // namespace headway::apps

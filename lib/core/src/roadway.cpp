@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "headway/core/frames.hpp"
+
 namespace headway::core {
 
 RoadwayDesign::RoadwayDesign(std::vector<Eigen::Vector3d> midline, CrossSection section)
@@ -58,6 +60,22 @@ MidlineOffset RoadwayDesign::Locate(const Eigen::Vector3d& p) const {
     }
   }
   return out;
+}
+
+BodyPoseReport ReportBodyPose(const Pose3& T_map_body, const RoadwayDesign* design) {
+  constexpr double kDeg = 180.0 / M_PI;
+  const BodyAngles a = BodyAnglesFromRotation(T_map_body.RotationMatrix());
+  BodyPoseReport r;
+  r.yaw_deg = a.yaw * kDeg;
+  r.pitch_deg = a.pitch * kDeg;
+  r.roll_deg = a.roll * kDeg;
+  r.position = T_map_body.translation();
+  if (design != nullptr) {
+    r.has_deviation = true;
+    r.offset = design->Locate(r.position);
+    r.heading_error_deg = NormalizeAngle(a.yaw - r.offset.heading) * kDeg;
+  }
+  return r;
 }
 
 std::string SectionShapeName(SectionShape shape) {

@@ -150,6 +150,34 @@ void WriteObstacles(const fs::path& file, const std::vector<core::Obstacle>& lis
   WriteYamlText(file, out);
 }
 
+BodyPoseRow ToBodyPoseRow(double stamp, const core::BodyPoseReport& r) {
+  BodyPoseRow row;
+  row.stamp = stamp;
+  row.yaw_deg = r.yaw_deg;
+  row.pitch_deg = r.pitch_deg;
+  row.roll_deg = r.roll_deg;
+  row.x = r.position.x();
+  row.y = r.position.y();
+  row.z = r.position.z();
+  if (r.has_deviation) {
+    row.deviation = BodyPoseDeviation{r.offset.chainage, r.offset.lateral, r.offset.vertical,
+                                      r.heading_error_deg};
+  }
+  return row;
+}
+
+std::vector<ControlPoint> ReadControlPoints(const fs::path& file) {
+  std::vector<ControlPoint> points;
+  for (const auto& line : internal::ReadTokenizedLines(file)) {
+    internal::LineParser p(file, line);
+    p.ExpectCount(6, "map_x map_y map_z mine_x mine_y mine_z");
+    points.push_back(
+        {{p.Double(0), p.Double(1), p.Double(2)}, {p.Double(3), p.Double(4), p.Double(5)}});
+  }
+  if (points.size() < 3) throw DataError(file, "", "needs at least 3 control points");
+  return points;
+}
+
 std::vector<BodyPoseRow> ReadBodyPoseCsv(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw DataError(file, "", "cannot open");

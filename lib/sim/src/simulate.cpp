@@ -190,18 +190,8 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in) {
     rgb_list.emplace_back(stamps[k], "rgb/" + StampName(stamps[k]));
     depth_list.emplace_back(stamps[k], "depth/" + StampName(stamps[k]));
     if (k > 0) path_length += (bodies[k].translation() - bodies[k - 1].translation()).norm();
-    const core::BodyAngles a = core::BodyAnglesFromRotation(bodies[k].RotationMatrix());
-    io::BodyPoseRow row;
-    row.stamp = stamps[k];
-    row.yaw_deg = a.yaw * kRadToDeg;
-    row.pitch_deg = a.pitch * kRadToDeg;
-    row.roll_deg = a.roll * kRadToDeg;
-    row.x = bodies[k].translation().x();
-    row.y = bodies[k].translation().y();
-    row.z = bodies[k].translation().z();
-    const core::MidlineOffset off = design.Locate(bodies[k].translation());
-    row.deviation = io::BodyPoseDeviation{off.chainage, off.lateral, off.vertical,
-                                          core::NormalizeAngle(a.yaw - off.heading) * kRadToDeg};
+    const io::BodyPoseRow row =
+        io::ToBodyPoseRow(stamps[k], core::ReportBodyPose(bodies[k], &design));
     truth.push_back(row);
   }
 

@@ -134,3 +134,27 @@ TEST(Optimize, ReachesTheSeSyncOptimaOnSmallBenchmarks) {
 
 }  // namespace
 }  // namespace headway::backend
+
+#include "headway/backend/control_fit.hpp"
+
+namespace headway::backend {
+namespace {
+
+TEST(ControlFit, RecoversARigidMotionAndReportsResiduals) {
+  const core::Pose3 T(Eigen::Quaterniond(Eigen::AngleAxisd(1.2, Eigen::Vector3d::UnitZ())),
+                      Eigen::Vector3d(500, -20, 3));
+  std::vector<Eigen::Vector3d> map{{0, 0, 0}, {10, 0, 0}, {0, 5, 1}, {3, 3, 2}};
+  std::vector<Eigen::Vector3d> mine;
+  for (const auto& p : map) mine.push_back(T * p);
+  const ControlFit fit = FitControlPoints(map, mine);
+  testing::ExpectPoseNear(fit.T_mine_map, T, 1e-9, 1e-9);
+  EXPECT_LT(fit.rms, 1e-9);
+  mine[3].x() += 0.1;
+  EXPECT_GT(FitControlPoints(map, mine).max, 0.01);
+  EXPECT_THROW(
+      FitControlPoints({{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}, {{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}),
+      std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace headway::backend

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "headway/core/pose.hpp"
+
 namespace headway::core {
 
 enum class SectionShape { kRectangle, kArch };
@@ -51,6 +53,19 @@ class RoadwayDesign {
   std::vector<double> chainage_;  // cumulative length at each midline point
   CrossSection section_;
 };
+
+// The body pose as the paper reports it: yaw, pitch, roll (degrees; R = Rz(yaw) Rx(pitch)
+// Ry(roll)) and position, and, with a design, the deviation from the midline.
+struct BodyPoseReport {
+  double yaw_deg = 0.0, pitch_deg = 0.0, roll_deg = 0.0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // metres
+  bool has_deviation = false;
+  MidlineOffset offset;            // chainage, lateral, vertical (metres) and midline heading
+  double heading_error_deg = 0.0;  // body yaw minus the midline's heading, (-180, 180]
+};
+
+// `design` may be null (no deviation).
+BodyPoseReport ReportBodyPose(const Pose3& T_map_body, const RoadwayDesign* design);
 
 std::string SectionShapeName(SectionShape shape);
 std::optional<SectionShape> ParseSectionShape(const std::string& name);

@@ -32,6 +32,14 @@ struct BodyPoseRow {
   std::optional<BodyPoseDeviation> deviation;             // with a roadway design
 };
 
+BodyPoseRow ToBodyPoseRow(double stamp, const core::BodyPoseReport& report);
+
+// Surveyed control points: lines `map_x map_y map_z mine_x mine_y mine_z` (metres); at least 3.
+struct ControlPoint {
+  Eigen::Vector3d map, mine;
+};
+std::vector<ControlPoint> ReadControlPoints(const std::filesystem::path& file);
+
 // Header `timestamp,yaw_deg,pitch_deg,roll_deg,x,y,z,chainage,lateral,vertical,heading_error_deg`.
 std::vector<BodyPoseRow> ReadBodyPoseCsv(const std::filesystem::path& file);
 void WriteBodyPoseCsv(const std::filesystem::path& file, const std::vector<BodyPoseRow>& rows);
