@@ -43,6 +43,38 @@ Eigen::Matrix3d ProjectToSO3(const Eigen::Matrix3d& M) {
   return svd.matrixU() * S * svd.matrixV().transpose();
 }
 
+// Translations with the rotations fixed: t_j - t_i = R_i t_ij, weighted by sqrt(tau), for a
+// graph whose vertices already carry their final rotations. `rotated(e)` is R_i t_ij and
+// `translation(id)` a vertex's current translation, both of dimension D.
+template <int D, typename Graph, typename Rotated, typename Translation>
+Eigen::VectorXd SolveTranslations(const Graph& g, const std::map<int, int>& index, Rotated rotated,
+                                  Translation translation) {
+  Triplets a;
+  std::vector<double> b;
+  int row = 0;
+  for (const auto& e : g.edges) {
+    if (!g.vertices.count(e.from) || !g.vertices.count(e.to)) continue;
+    const double w = std::sqrt(internal::IsotropicWeights(e.information).tau);
+    const Eigen::Matrix<double, D, 1> d = rotated(e);
+    const auto fi = index.find(e.from), fj = index.find(e.to);
+    for (int r = 0; r < D; ++r, ++row) {
+      double rhs = w * d(r);
+      if (fj != index.end()) {
+        a.emplace_back(row, D * fj->second + r, w);
+      } else {
+        rhs -= w * translation(e.to)(r);
+      }
+      if (fi != index.end()) {
+        a.emplace_back(row, D * fi->second + r, -w);
+      } else {
+        rhs += w * translation(e.from)(r);
+      }
+      b.push_back(rhs);
+    }
+  }
+  return SolveNormal(a, b, row, D * static_cast<int>(index.size()));
+}
+
 }  // namespace
 
 core::PoseGraph3 ChordalInitialization(const core::PoseGraph3& g) {
@@ -89,31 +121,13 @@ core::PoseGraph3 ChordalInitialization(const core::PoseGraph3& g) {
     }
     out.vertices[id] = core::Pose3(ProjectToSO3(R), g.vertices.at(id).translation());
   }
-  // Translations with the rotations fixed: t_j - t_i = R_i t_ij.
-  a.clear();
-  b.clear();
-  row = 0;
-  for (const auto& e : g.edges) {
-    if (!g.vertices.count(e.from) || !g.vertices.count(e.to)) continue;
-    const double w = std::sqrt(internal::IsotropicWeights(e.information).tau);
-    const Eigen::Vector3d d = out.vertices.at(e.from).RotationMatrix() * e.T_from_to.translation();
-    const auto fi = index.find(e.from), fj = index.find(e.to);
-    for (int r = 0; r < 3; ++r, ++row) {
-      double rhs = w * d(r);
-      if (fj != index.end()) {
-        a.emplace_back(row, 3 * fj->second + r, w);
-      } else {
-        rhs -= w * out.vertices.at(e.to).translation()(r);
-      }
-      if (fi != index.end()) {
-        a.emplace_back(row, 3 * fi->second + r, -w);
-      } else {
-        rhs += w * out.vertices.at(e.from).translation()(r);
-      }
-      b.push_back(rhs);
-    }
-  }
-  const Eigen::VectorXd t = SolveNormal(a, b, row, 3 * n);
+  const Eigen::VectorXd t = SolveTranslations<3>(
+      g, index,
+      [&](const core::Edge3& e) {
+        return Eigen::Vector3d(out.vertices.at(e.from).RotationMatrix() *
+                               e.T_from_to.translation());
+      },
+      [&](int id) { return out.vertices.at(id).translation(); });
   for (const auto& [id, k] : index) {
     out.vertices[id] = core::Pose3(out.vertices[id].rotation(), t.segment<3>(3 * k));
   }
@@ -158,31 +172,13 @@ core::PoseGraph2 ChordalInitialization(const core::PoseGraph2& g) {
     const auto& v = g.vertices.at(id);
     out.vertices[id] = core::Pose2(v.x(), v.y(), std::atan2(x(2 * k + 1), x(2 * k)));
   }
-  a.clear();
-  b.clear();
-  row = 0;
-  for (const auto& e : g.edges) {
-    if (!g.vertices.count(e.from) || !g.vertices.count(e.to)) continue;
-    const double w = std::sqrt(internal::IsotropicWeights(e.information).tau);
-    const double th = out.vertices.at(e.from).theta();
-    const Eigen::Vector2d d = Eigen::Rotation2Dd(th) * e.T_from_to.translation();
-    const auto fi = index.find(e.from), fj = index.find(e.to);
-    for (int r = 0; r < 2; ++r, ++row) {
-      double rhs = w * d(r);
-      if (fj != index.end()) {
-        a.emplace_back(row, 2 * fj->second + r, w);
-      } else {
-        rhs -= w * out.vertices.at(e.to).translation()(r);
-      }
-      if (fi != index.end()) {
-        a.emplace_back(row, 2 * fi->second + r, -w);
-      } else {
-        rhs += w * out.vertices.at(e.from).translation()(r);
-      }
-      b.push_back(rhs);
-    }
-  }
-  const Eigen::VectorXd t = SolveNormal(a, b, row, 2 * n);
+  const Eigen::VectorXd t = SolveTranslations<2>(
+      g, index,
+      [&](const core::Edge2& e) {
+        return Eigen::Vector2d(Eigen::Rotation2Dd(out.vertices.at(e.from).theta()) *
+                               e.T_from_to.translation());
+      },
+      [&](int id) { return out.vertices.at(id).translation(); });
   for (const auto& [id, k] : index) {
     out.vertices[id] = core::Pose2(t(2 * k), t(2 * k + 1), out.vertices[id].theta());
   }
