@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   headway::apps::AddExtractCommand(app);
   headway::apps::AddMatchCommand(app);
   headway::apps::AddOdometryCommand(app);
+  headway::apps::AddLoopcloseCommand(app);
   headway::apps::AddOptimizeCommand(app);
   headway::apps::AddPoseCommand(app);
   headway::apps::AddEvaluateCommand(app);

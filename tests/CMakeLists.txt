@@ -48,5 +48,10 @@ headway_add_test(backend_test
   SOURCES unit/backend/optimize_test.cpp
   DEPENDS headway::backend headway::io)
 
+headway_add_test(loopclose_test
+  SOURCES unit/loopclose/loopclose_test.cpp
+  DEPENDS headway::loopclose headway::backend headway::features headway::odometry headway::eval
+          headway::sim headway::io)
+
 add_subdirectory(regression)
 add_subdirectory(bench)

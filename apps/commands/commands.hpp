@@ -14,5 +14,6 @@ void AddMatchCommand(CLI::App& root);
 void AddOdometryCommand(CLI::App& root);
 void AddOptimizeCommand(CLI::App& root);
 void AddPoseCommand(CLI::App& root);
+void AddLoopcloseCommand(CLI::App& root);
 
 }  // namespace headway::apps

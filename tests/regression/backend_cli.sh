@@ -6,7 +6,17 @@ SEQ=$WORK/small
 "$HEADWAY" extract "$SEQ" --out "$WORK/ws" -q
 "$HEADWAY" match "$WORK/ws" -q
 "$HEADWAY" odometry "$WORK/ws" -q
+"$HEADWAY" loopclose "$WORK/ws" >"$WORK/loops.out"
+cat "$WORK/loops.out"
+[ "$(grep -vc '^#' "$WORK/ws/loops.txt")" -ge 5 ] || fail "fewer than 5 loops on the way back"
 "$HEADWAY" optimize "$WORK/ws" -q
+"$HEADWAY" evaluate --gt "$SEQ/groundtruth.txt" --est "$WORK/ws/odometry.txt" >"$WORK/odo.txt"
+"$HEADWAY" evaluate --gt "$SEQ/groundtruth.txt" --est "$WORK/ws/trajectory.txt" >"$WORK/opt.txt"
+before=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/odo.txt")
+after=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/opt.txt")
+echo "ATE odometry $before m, after loopclose + optimize $after m"
+awk -v a="$after" -v b="$before" 'BEGIN { exit !(3 * a < b) }' ||
+  fail "optimize with loops did not cut the ATE 3-fold ($before -> $after)"
 for f in optimized.g2o trajectory.txt optimize_summary.txt; do
   [ -s "$WORK/ws/$f" ] || fail "optimize left no $f"
 done

@@ -15,6 +15,7 @@ namespace {
 
 constexpr char kFeatureMagic[8] = {'H', 'W', 'F', 'E', 'A', 'T', '\0', '\1'};
 constexpr char kMatchMagic[8] = {'H', 'W', 'M', 'T', 'C', 'H', '\0', '\1'};
+constexpr char kVocabularyMagic[8] = {'H', 'W', 'V', 'O', 'C', 'B', '\0', '\1'};
 constexpr std::size_t kHeaderBytes = 8 + 4 + 8;
 // u, v, octave, angle, response, descriptor, x, y, z
 constexpr std::size_t kKeypointBytes = 4 + 4 + 4 + 4 + 4 + 32 + 12;
@@ -187,6 +188,69 @@ void WriteMatches(const std::filesystem::path& file, const std::vector<core::Fra
       w.Put(m.distance);
     }
   }
+  WriteBytesAtomically(file, w.bytes());
+}
+
+core::Vocabulary ReadVocabulary(const std::filesystem::path& file) {
+  ByteReader r(file, Slurp(file));
+  char got[8];
+  if (r.remaining() < 8 + 4 + 4 + 4 + 8) r.Fail("too short for a vocabulary file");
+  r.GetRaw(got, 8);
+  if (std::memcmp(got, kVocabularyMagic, 8) != 0) r.Fail("not a vocabulary file (bad magic)");
+  const auto version = r.Get<std::uint32_t>();
+  if (version != kVocabularyFormatVersion) {
+    r.Fail("format version " + std::to_string(version) + ", this build reads " +
+           std::to_string(kVocabularyFormatVersion));
+  }
+  core::Vocabulary v;
+  v.branching = static_cast<int>(r.Get<std::uint32_t>());
+  v.levels = static_cast<int>(r.Get<std::uint32_t>());
+  if (v.branching < 2 || v.branching > 64 || v.levels < 1 || v.levels > 8) {
+    r.Fail("implausible branching or levels");
+  }
+  const auto n = r.Get<std::uint64_t>();
+  if (n == 0 || n > r.remaining() / 40) r.Fail("node count exceeds the file size");
+  v.nodes.resize(n);
+  for (std::uint64_t i = 0; i < n; ++i) {
+    r.set_record(i);
+    auto& node = v.nodes[i];
+    r.GetRaw(node.centroid.data(), 32);
+    node.first_child = r.Get<std::int32_t>();
+    node.word = r.Get<std::int32_t>();
+    if (node.first_child >= 0 &&
+        static_cast<std::uint64_t>(node.first_child) + static_cast<std::uint64_t>(v.branching) >
+            n) {
+      r.Fail("child index out of range");
+    }
+  }
+  r.set_record(ByteReader::kNoRecord);
+  const auto words = r.Get<std::uint64_t>();
+  if (words > r.remaining() / 4) r.Fail("word count exceeds the file size");
+  v.idf.resize(words);
+  for (auto& w : v.idf) w = r.Get<float>();
+  for (const auto& node : v.nodes) {
+    if (node.first_child < 0 && (node.word < 0 || static_cast<std::uint64_t>(node.word) >= words)) {
+      r.Fail("a leaf names a word the file does not have");
+    }
+  }
+  if (r.remaining() != 0) r.Fail("trailing bytes after the last record");
+  return v;
+}
+
+void WriteVocabulary(const std::filesystem::path& file, const core::Vocabulary& v) {
+  ByteWriter w;
+  w.PutRaw(kVocabularyMagic, 8);
+  w.Put(kVocabularyFormatVersion);
+  w.Put(static_cast<std::uint32_t>(v.branching));
+  w.Put(static_cast<std::uint32_t>(v.levels));
+  w.Put(static_cast<std::uint64_t>(v.nodes.size()));
+  for (const auto& node : v.nodes) {
+    w.PutRaw(node.centroid.data(), 32);
+    w.Put(node.first_child);
+    w.Put(node.word);
+  }
+  w.Put(static_cast<std::uint64_t>(v.idf.size()));
+  for (float x : v.idf) w.Put(x);
   WriteBytesAtomically(file, w.bytes());
 }
 

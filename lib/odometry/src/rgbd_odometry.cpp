@@ -267,4 +267,46 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
   return result;
 }
 
+PairRegistration RegisterFramePair(const io::Sequence& seq, const core::FrameFeatures& a,
+                                   const core::FrameFeatures& b, const core::FrameMatches& m,
+                                   const OdometryOptions& o) {
+  PairRegistration out;
+  std::vector<Eigen::Vector3d> pa, pb;
+  std::vector<double> px;
+  for (const auto& x : m.matches) {
+    if (x.query >= a.keypoints.size() || x.train >= b.keypoints.size()) continue;
+    const auto& ka = a.keypoints[x.query];
+    const auto& kb = b.keypoints[x.train];
+    if (!ka.point.allFinite() || !kb.point.allFinite()) continue;
+    pa.push_back(ka.point.cast<double>());
+    pb.push_back(kb.point.cast<double>());
+    px.push_back(o.icp.feature_pixel_sigma * std::pow(1.2, std::max(ka.octave, kb.octave)));
+  }
+  const double focal = 0.5 * (seq.camera.intrinsics.fx + seq.camera.intrinsics.fy);
+  const auto ransac = internal::EstimateRigidRansac(pa, pb, o.ransac, focal,
+                                                    o.seed * 7919ULL + a.frame * 31ULL + b.frame);
+  if (!ransac.ok) return out;
+  internal::FeaturePairs pairs;
+  pairs.focal = focal;
+  for (int i : ransac.inliers) {
+    pairs.ref.push_back(pa[static_cast<std::size_t>(i)]);
+    pairs.cur.push_back(pb[static_cast<std::size_t>(i)]);
+    pairs.pixel_sigma.push_back(px[static_cast<std::size_t>(i)]);
+  }
+  internal::IcpResult refined;
+  if (o.icp.enabled && a.frame < seq.frames.size() && b.frame < seq.frames.size()) {
+    const internal::DepthLoader loader(seq.camera.intrinsics, o.icp.voxel, o.icp.max_depth,
+                                       o.icp.depth_noise);
+    const auto ma = loader.Load(seq.frames[a.frame].depth);
+    const auto mb = loader.Load(seq.frames[b.frame].depth);
+    refined = internal::RefineIcp(&ma, &mb, ransac.T_ref_cur, pairs, o.icp);
+  }
+  if (!refined.ok) refined = internal::RefineIcp(nullptr, nullptr, ransac.T_ref_cur, pairs, o.icp);
+  out.ok = true;
+  out.inliers = static_cast<int>(ransac.inliers.size());
+  out.T_a_b = refined.ok ? refined.T_ref_cur : ransac.T_ref_cur;
+  out.information = refined.ok ? refined.information : FeatureCovariance(out.inliers).inverse();
+  return out;
+}
+
 }  // namespace headway::odometry

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "headway/core/features.hpp"
+#include "headway/core/vocabulary.hpp"
 
 namespace headway::io {
 
@@ -20,5 +21,12 @@ void WriteFeatures(const std::filesystem::path& file,
 
 std::vector<core::FrameMatches> ReadMatches(const std::filesystem::path& file);
 void WriteMatches(const std::filesystem::path& file, const std::vector<core::FrameMatches>& pairs);
+
+// Vocabulary files (.hwv): magic HWVOCB\0\1, uint32 version, uint32 branching, uint32 levels,
+// uint64 node count, per node: uint8[32] centroid, int32 first child, int32 word; uint64 word
+// count, float32 idf per word.
+constexpr std::uint32_t kVocabularyFormatVersion = 1;
+core::Vocabulary ReadVocabulary(const std::filesystem::path& file);
+void WriteVocabulary(const std::filesystem::path& file, const core::Vocabulary& vocabulary);
 
 }  // namespace headway::io

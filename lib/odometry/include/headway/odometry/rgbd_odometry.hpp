@@ -87,6 +87,18 @@ OdometryResult RunOdometry(const io::Sequence& sequence,
                            const std::vector<core::FrameMatches>& matches,
                            const OdometryOptions& options = {});
 
+// Registration of two arbitrary frames (loop verification): RANSAC + weighted Kabsch on the
+// matches, then the joint feature/ICP refinement; `ok` needs ransac.min_inliers inliers.
+struct PairRegistration {
+  bool ok = false;
+  core::Pose3 T_a_b;  // frame b's camera in frame a's camera frame
+  int inliers = 0;
+  core::Matrix6d information = core::Matrix6d::Zero();
+};
+PairRegistration RegisterFramePair(const io::Sequence& sequence, const core::FrameFeatures& a,
+                                   const core::FrameFeatures& b, const core::FrameMatches& matches,
+                                   const OdometryOptions& options);
+
 template <typename Io>
 void Fields(Io& io, OdometryOptions& o) {
   io.Section("odometry");

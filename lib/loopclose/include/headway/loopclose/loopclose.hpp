@@ -1,0 +1,81 @@
+#pragma once
+// `headway loopclose`: place recognition over keyframes with a bag of binary words, checked in
+// time and space, verified geometrically with the odometry's RANSAC + SVD + ICP.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "headway/core/features.hpp"
+#include "headway/core/pose_graph.hpp"
+#include "headway/core/vocabulary.hpp"
+#include "headway/io/sequence.hpp"
+#include "headway/io/trajectory_io.hpp"
+#include "headway/odometry/rgbd_odometry.hpp"
+
+namespace headway::loopclose {
+
+struct TrainOptions {
+  int branching = 8;
+  int levels = 4;                   // 8^4 = 4096 words
+  int iterations = 6;               // k-medians iterations per node
+  int descriptors_per_frame = 150;  // sampled from each training frame
+  std::uint64_t seed = 1;
+};
+
+// Hierarchical k-medians (bitwise majority) over ORB descriptors; each frame is a document for
+// the idf weights.
+core::Vocabulary TrainVocabulary(const std::vector<core::FrameFeatures>& frames,
+                                 const TrainOptions& options = {});
+
+struct LoopOptions {
+  double alpha = 0.5;         // candidate when score >= alpha * score(keyframe, previous keyframe)
+  double min_score = 0.03;    // and at least this
+  double min_gap = 10.0;      // seconds between the two keyframes
+  int consistency = 2;        // consecutive keyframes whose candidates agree (within 3 keyframes)
+  int candidates = 3;         // best-scoring candidates verified per keyframe
+  double max_distance = 3.0;  // metres between the keyframes in the odometry (plus 5 % of the
+                              // path travelled between them)
+  int min_inliers = 40;       // geometric verification
+  double max_correction = 0.5;  // metres / 5 % of path: the loop may correct the odometry so much
+
+  bool IsValid(std::string* why) const;
+};
+
+struct Loop {
+  int from = 0;        // earlier keyframe (frame index)
+  int to = 0;          // later keyframe
+  double score = 0.0;  // BoW score
+  int inliers = 0;
+  core::Pose3 T_from_to;
+  core::Matrix6d information = core::Matrix6d::Identity();
+};
+
+struct LoopResult {
+  std::vector<Loop> loops;
+  std::size_t candidates = 0;  // passed the BoW, time and space tests
+  std::size_t verified = 0;    // of those, passed geometric verification
+  double seconds = 0.0;
+};
+
+LoopResult DetectLoops(const io::Sequence& sequence, const std::vector<core::FrameFeatures>& frames,
+                       const std::vector<io::KeyframeEntry>& keyframes,
+                       const core::PoseGraph3& graph, const core::Vocabulary& vocabulary,
+                       const LoopOptions& options = {},
+                       const odometry::OdometryOptions& registration = {});
+
+template <typename Io>
+void Fields(Io& io, LoopOptions& o) {
+  io.Section("loopclose");
+  io.Field("alpha", o.alpha);
+  io.Field("min_score", o.min_score);
+  io.Field("min_gap", o.min_gap);
+  io.Field("consistency", o.consistency);
+  io.Field("candidates", o.candidates);
+  io.Field("max_distance", o.max_distance);
+  io.Field("min_inliers", o.min_inliers);
+  io.Field("max_correction", o.max_correction);
+  io.EndSection();
+}
+
+}  // namespace headway::loopclose

@@ -1,0 +1,86 @@
+// Loop closing on the simulated roadway: every accepted loop is true (checked against the
+// ground truth), there are loops on the way back, and optimising with them cuts the ATE.
+
+#include "headway/loopclose/loopclose.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "headway/backend/optimize.hpp"
+#include "headway/eval/ate.hpp"
+#include "headway/features/extract.hpp"
+#include "headway/features/match.hpp"
+#include "headway/io/feature_io.hpp"
+#include "headway/sim/simulate.hpp"
+#include "test_helpers.hpp"
+
+namespace headway::loopclose {
+namespace {
+
+core::Vocabulary ShippedVocabulary() {
+  return io::ReadVocabulary(std::filesystem::path(HEADWAY_SOURCE_DIR) / "datasets" /
+                            "vocabulary.hwv");
+}
+
+TEST(Vocabulary, TrainsAndRoundTrips) {
+  std::mt19937 rng(9);
+  std::vector<core::FrameFeatures> frames(20);
+  for (auto& f : frames) {
+    for (int k = 0; k < 100; ++k) {
+      core::Keypoint kp;
+      for (auto& b : kp.descriptor) b = static_cast<std::uint8_t>(rng() & 0xff);
+      f.keypoints.push_back(kp);
+    }
+  }
+  TrainOptions o;
+  o.branching = 4;
+  o.levels = 3;
+  const core::Vocabulary v = TrainVocabulary(frames, o);
+  EXPECT_LE(v.words(), 64u);
+  EXPECT_GT(v.words(), 16u);
+  const auto a = v.Transform(frames[0].keypoints);
+  EXPECT_NEAR(core::BowScore(a, a), 1.0, 1e-6);
+  EXPECT_LT(core::BowScore(a, v.Transform(frames[1].keypoints)), 0.9);
+  testing::TempDir dir;
+  io::WriteVocabulary(dir / "v.hwv", v);
+  const auto back = io::ReadVocabulary(dir / "v.hwv");
+  EXPECT_EQ(back.nodes.size(), v.nodes.size());
+  EXPECT_EQ(back.WordOf(frames[3].keypoints[7].descriptor),
+            v.WordOf(frames[3].keypoints[7].descriptor));
+  testing::WriteText(dir / "bad.hwv", "HWVOCB");
+  EXPECT_THROW(io::ReadVocabulary(dir / "bad.hwv"), std::exception);
+}
+
+TEST(Loopclose, TrueLoopsOnTheWayBackAndABetterTrajectory) {
+  testing::TempDir dir;
+  sim::Simulate(sim::Preset("small"), dir / "seq");
+  const io::Sequence seq = io::ReadSequence(dir / "seq");
+  const auto frames = features::ExtractFeatures(seq).frames;
+  const auto odo = odometry::RunOdometry(seq, frames, features::MatchSequence(frames));
+  const LoopResult loops = DetectLoops(seq, frames, odo.keyframes, odo.graph, ShippedVocabulary());
+  ASSERT_GE(loops.loops.size(), 5u);
+  const auto& gt = *seq.groundtruth;
+  for (const auto& l : loops.loops) {
+    const core::Pose3 truth = gt[static_cast<std::size_t>(l.from)].pose.Inverse() *
+                              gt[static_cast<std::size_t>(l.to)].pose;
+    const core::Pose3 error = truth.Inverse() * l.T_from_to;
+    EXPECT_LT(error.translation().norm(), 0.1) << l.from << " -> " << l.to;
+    EXPECT_LT(error.Angle(), 2.0 * M_PI / 180) << l.from << " -> " << l.to;
+  }
+  core::PoseGraph3 graph = odo.graph;
+  for (const auto& l : loops.loops)
+    graph.edges.push_back({l.from, l.to, l.T_from_to, l.information});
+  const auto optimised = backend::OptimizePoseGraph(graph).graph;
+  core::Trajectory before, after;
+  for (const auto& k : odo.keyframes) {
+    before.Add(k.stamp, odo.graph.vertices.at(static_cast<int>(k.frame)));
+    after.Add(k.stamp, optimised.vertices.at(static_cast<int>(k.frame)));
+  }
+  const double ate_before = eval::ComputeAte(gt, before).error.rmse;
+  const double ate_after = eval::ComputeAte(gt, after).error.rmse;
+  EXPECT_LT(ate_after * 3.0, ate_before) << ate_before << " -> " << ate_after;
+}
+
+}  // namespace
+}  // namespace headway::loopclose
