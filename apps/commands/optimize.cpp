@@ -20,7 +20,7 @@ namespace {
 struct OptimizeArgs {
   std::string input, out, graph, config;
   backend::OptimizeOptions options;
-  std::string weights = "full", init = "chordal", loss = "none";
+  std::string weights = "full", init = "chordal", loss = "auto";
   bool dump_config = false, quiet = false, verbose = false;
 };
 
@@ -36,8 +36,8 @@ void Parse(OptimizeArgs& a) {
   }
   if (a.init != "chordal" && a.init != "file")
     throw CLI::ValidationError("--init", "chordal or file");
-  if (a.loss != "none" && a.loss != "huber" && a.loss != "cauchy") {
-    throw CLI::ValidationError("--loop-loss", "none, huber or cauchy");
+  if (a.loss != "auto" && a.loss != "none" && a.loss != "huber" && a.loss != "cauchy") {
+    throw CLI::ValidationError("--loop-loss", "auto, none, huber or cauchy");
   }
 }
 
@@ -84,10 +84,13 @@ void Run(OptimizeArgs& a) {
     std::printf("%s", writer.Text().c_str());
     return;
   }
-  Parse(a);
   if (a.input.empty()) throw CLI::RequiredError("WS or FILE.g2o");
   const fs::path input = a.input;
   const bool workspace = fs::is_directory(input);
+  // Detected loops may be false: a workspace's loop edges get a Cauchy loss by default; a
+  // benchmark file's edges are all trusted (its optimum is the published one).
+  if (a.loss == "auto") a.loss = workspace ? "cauchy" : "none";
+  Parse(a);
   fs::path graph_file = a.graph;
   fs::path out = a.out;
   if (workspace) {
@@ -149,7 +152,9 @@ void AddOptimizeCommand(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--init", a->init, "chordal or file (the file's own vertices)")
       ->capture_default_str();
-  cmd->add_option("--loop-loss", a->loss, "Robust loss on loop edges: none, huber, cauchy")
+  cmd->add_option("--loop-loss", a->loss,
+                  "Robust loss on loop edges: auto (cauchy for a workspace, none for a file), "
+                  "none, huber, cauchy")
       ->capture_default_str();
   cmd->add_option("--max-iterations", a->options.max_iterations, "Levenberg-Marquardt iterations")
       ->capture_default_str();

@@ -80,6 +80,33 @@ TEST(Loopclose, TrueLoopsOnTheWayBackAndABetterTrajectory) {
   const double ate_before = eval::ComputeAte(gt, before).error.rmse;
   const double ate_after = eval::ComputeAte(gt, after).error.rmse;
   EXPECT_LT(ate_after * 3.0, ate_before) << ate_before << " -> " << ate_after;
+
+  // 10 % false loops injected (random keyframe pairs, a metre or two off, as confident as the
+  // true loops): with the Cauchy loss on loops the ATE stays within 1.2 x of the clean result.
+  backend::OptimizeOptions robust;
+  robust.loop_loss = backend::Loss::kCauchy;
+  auto ate_of = [&](const core::PoseGraph3& g) {
+    const auto opt = backend::OptimizePoseGraph(g, robust).graph;
+    core::Trajectory t;
+    for (const auto& k : odo.keyframes) t.Add(k.stamp, opt.vertices.at(static_cast<int>(k.frame)));
+    return eval::ComputeAte(gt, t).error.rmse;
+  };
+  const double clean = ate_of(graph);
+  core::PoseGraph3 corrupted = graph;
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<std::size_t> pick(0, odo.keyframes.size() - 1);
+  std::uniform_real_distribution<double> off(1.0, 2.0);
+  const std::size_t n_false = (loops.loops.size() + 9) / 10;
+  for (std::size_t k = 0; k < n_false;) {
+    const auto a = pick(rng), b = pick(rng);
+    if (a + 5 > b) continue;
+    corrupted.edges.push_back(
+        {static_cast<int>(odo.keyframes[a].frame), static_cast<int>(odo.keyframes[b].frame),
+         core::Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(off(rng), 0, 0)),
+         loops.loops.back().information});
+    ++k;
+  }
+  EXPECT_LT(ate_of(corrupted), 1.2 * clean + 0.002) << "clean " << clean;
 }
 
 }  // namespace
