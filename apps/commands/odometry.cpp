@@ -63,6 +63,18 @@ void Run(OdometryArgs& a) {
     throw io::DataError(ws / "matches.hwm", "", "missing: run `headway match WS` first");
   }
   const auto matches = io::ReadMatches(ws / "matches.hwm");
+  if (frames.size() != seq.frames.size()) {
+    throw io::DataError(ws / "features.hwf", "",
+                        "holds " + std::to_string(frames.size()) + " frames, the sequence " +
+                            std::to_string(seq.frames.size()) + ": run `headway extract` again");
+  }
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    if (matches[i].frame_b >= frames.size()) {
+      throw io::DataError(ws / "matches.hwm", "record " + std::to_string(i),
+                          "names frame " + std::to_string(matches[i].frame_b) +
+                              " beyond the features: run `headway match` again");
+    }
+  }
   const double read_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const odometry::OdometryResult r = odometry::RunOdometry(seq, frames, matches, a.options);
