@@ -34,10 +34,10 @@ struct LoopOptions {
   double min_gap = 10.0;      // seconds between the two keyframes
   int consistency = 2;        // consecutive keyframes whose candidates agree (within 3 keyframes)
   int candidates = 3;         // best-scoring candidates verified per keyframe
-  double max_distance = 3.0;  // metres between the keyframes in the odometry (plus 5 % of the
+  double max_distance = 6.0;  // metres between the keyframes in the odometry (plus 5 % of the
                               // path travelled between them)
   int min_inliers = 40;       // geometric verification
-  double max_correction = 0.5;  // metres / 5 % of path: the loop may correct the odometry so much
+  double max_correction = 1.5;  // metres (plus 5 % of the path): the most a loop may correct
 
   bool IsValid(std::string* why) const;
 };
