@@ -34,6 +34,37 @@ core::Matrix6d WeakCovariance() {
   return c;
 }
 
+// The 3D-3D pairs of matched keypoints that both have depth (ref = a's points, cur = b's), with
+// each pair's keypoint noise in pixels: a keypoint found at pyramid level l is located to about
+// 1.2^l pixels. Matches naming keypoints the frames lack are skipped.
+internal::FeaturePairs LiftMatches(const core::FrameFeatures& a, const core::FrameFeatures& b,
+                                   const core::FrameMatches& m, double pixel_sigma, double focal) {
+  internal::FeaturePairs out;
+  out.focal = focal;
+  for (const auto& x : m.matches) {
+    if (x.query >= a.keypoints.size() || x.train >= b.keypoints.size()) continue;
+    const auto& ka = a.keypoints[x.query];
+    const auto& kb = b.keypoints[x.train];
+    if (!ka.point.allFinite() || !kb.point.allFinite()) continue;
+    out.ref.push_back(ka.point.cast<double>());
+    out.cur.push_back(kb.point.cast<double>());
+    out.pixel_sigma.push_back(pixel_sigma * std::pow(1.2, std::max(ka.octave, kb.octave)));
+  }
+  return out;
+}
+
+internal::FeaturePairs Subset(const internal::FeaturePairs& all, const std::vector<int>& keep) {
+  internal::FeaturePairs out;
+  out.focal = all.focal;
+  for (int i : keep) {
+    const auto k = static_cast<std::size_t>(i);
+    out.ref.push_back(all.ref[k]);
+    out.cur.push_back(all.cur[k]);
+    out.pixel_sigma.push_back(all.pixel_sigma[k]);
+  }
+  return out;
+}
+
 struct Registration {
   bool ok = false;
   core::Pose3 T_ref_cur;
@@ -116,30 +147,6 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
   constexpr std::size_t kAhead = 3;
   for (std::size_t i = 0; i < std::min(n, kAhead); ++i) launch(i);
 
-  // 3D-3D pairs of a frame pair, with each pair's keypoint noise in pixels (a keypoint found at
-  // pyramid level l is located to about scale^l pixels).
-  const double level_scale = 1.2;
-  auto correspondences = [&](std::size_t ref, std::size_t cur, std::vector<Eigen::Vector3d>& pr,
-                             std::vector<Eigen::Vector3d>& pc, std::vector<double>& px) {
-    pr.clear();
-    pc.clear();
-    px.clear();
-    const auto it = by_pair.find({ref, cur});
-    if (it == by_pair.end()) return false;
-    for (const auto& m : it->second->matches) {
-      const Eigen::Vector3f& a = frames[ref].keypoints[m.query].point;
-      const Eigen::Vector3f& b = frames[cur].keypoints[m.train].point;
-      if (a.allFinite() && b.allFinite()) {
-        pr.push_back(a.cast<double>());
-        pc.push_back(b.cast<double>());
-        const int level =
-            std::max(frames[ref].keypoints[m.query].octave, frames[cur].keypoints[m.train].octave);
-        px.push_back(o.icp.feature_pixel_sigma * std::pow(level_scale, level));
-      }
-    }
-    return true;
-  };
-
   auto get_maps = [&](std::size_t i) -> const internal::DepthMaps& {
     const auto t0 = Clock::now();
     const internal::DepthMaps& m = maps[i].get();
@@ -150,13 +157,15 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
   auto register_pair = [&](std::size_t ref, std::size_t cur, const core::Pose3& guess) {
     Registration r;
     r.status.reference = ref;
-    std::vector<Eigen::Vector3d> pr, pc;
-    std::vector<double> px;
-    correspondences(ref, cur, pr, pc, px);
-    r.status.matches = static_cast<int>(pr.size());
+    const auto it = by_pair.find({ref, cur});
+    const internal::FeaturePairs all =
+        it == by_pair.end()
+            ? internal::FeaturePairs{}
+            : LiftMatches(frames[ref], frames[cur], *it->second, o.icp.feature_pixel_sigma, focal);
+    r.status.matches = static_cast<int>(all.ref.size());
     auto t0 = Clock::now();
     const internal::RansacResult ransac = internal::EstimateRigidRansac(
-        pr, pc, o.ransac, focal, o.seed * 1000003ULL + cur * 131ULL + ref);
+        all.ref, all.cur, o.ransac, focal, o.seed * 1000003ULL + cur * 131ULL + ref);
     result.times.ransac += Since(t0);
     core::Pose3 init = guess;
     if (ransac.ok) {
@@ -167,13 +176,7 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
       r.covariance = FeatureCovariance(r.status.inliers);
     }
     // Refinement: the inlier features (whitened by their noise) and, with ICP, the depth.
-    internal::FeaturePairs pairs;
-    pairs.focal = focal;
-    for (int i : ransac.inliers) {
-      pairs.ref.push_back(pr[static_cast<std::size_t>(i)]);
-      pairs.cur.push_back(pc[static_cast<std::size_t>(i)]);
-      pairs.pixel_sigma.push_back(px[static_cast<std::size_t>(i)]);
-    }
+    const internal::FeaturePairs pairs = Subset(all, ransac.inliers);
     if ((o.icp.enabled && ref + 1 == cur) || ransac.ok) {
       t0 = Clock::now();
       // Without features, the constant-velocity guess holds what the depth leaves free.
@@ -271,28 +274,12 @@ PairRegistration RegisterFramePair(const io::Sequence& seq, const core::FrameFea
                                    const core::FrameFeatures& b, const core::FrameMatches& m,
                                    const OdometryOptions& o) {
   PairRegistration out;
-  std::vector<Eigen::Vector3d> pa, pb;
-  std::vector<double> px;
-  for (const auto& x : m.matches) {
-    if (x.query >= a.keypoints.size() || x.train >= b.keypoints.size()) continue;
-    const auto& ka = a.keypoints[x.query];
-    const auto& kb = b.keypoints[x.train];
-    if (!ka.point.allFinite() || !kb.point.allFinite()) continue;
-    pa.push_back(ka.point.cast<double>());
-    pb.push_back(kb.point.cast<double>());
-    px.push_back(o.icp.feature_pixel_sigma * std::pow(1.2, std::max(ka.octave, kb.octave)));
-  }
   const double focal = 0.5 * (seq.camera.intrinsics.fx + seq.camera.intrinsics.fy);
-  const auto ransac = internal::EstimateRigidRansac(pa, pb, o.ransac, focal,
+  const internal::FeaturePairs all = LiftMatches(a, b, m, o.icp.feature_pixel_sigma, focal);
+  const auto ransac = internal::EstimateRigidRansac(all.ref, all.cur, o.ransac, focal,
                                                     o.seed * 7919ULL + a.frame * 31ULL + b.frame);
   if (!ransac.ok) return out;
-  internal::FeaturePairs pairs;
-  pairs.focal = focal;
-  for (int i : ransac.inliers) {
-    pairs.ref.push_back(pa[static_cast<std::size_t>(i)]);
-    pairs.cur.push_back(pb[static_cast<std::size_t>(i)]);
-    pairs.pixel_sigma.push_back(px[static_cast<std::size_t>(i)]);
-  }
+  const internal::FeaturePairs pairs = Subset(all, ransac.inliers);
   internal::IcpResult refined;
   if (o.icp.enabled && a.frame < seq.frames.size() && b.frame < seq.frames.size()) {
     const internal::DepthLoader loader(seq.camera.intrinsics, o.icp.voxel, o.icp.max_depth,
