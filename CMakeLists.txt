@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(headway VERSION 0.1.0 LANGUAGES CXX)
+project(headway VERSION 0.1.0 LANGUAGES C CXX)
 
 # Release unless the caller chose a build type.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

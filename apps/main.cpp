@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   headway::apps::AddLoopcloseCommand(app);
   headway::apps::AddOptimizeCommand(app);
   headway::apps::AddPoseCommand(app);
+  headway::apps::AddOctreeCommand(app);
   headway::apps::AddEvaluateCommand(app);
 
   auto command_name = [&app]() {

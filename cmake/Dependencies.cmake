@@ -17,8 +17,9 @@ if(NOT Ceres_FOUND)
     "On Debian 12: apt-get install libceres-dev libsuitesparse-dev (scripts/setup.sh does).")
 endif()
 
-# Only the PCL components Headway uses: none of them pulls in VTK, whose Debian 12 config fails
-# on a missing MPI::MPI_C target.
+# Only the PCL components Headway uses. pcl_io links VTK, whose Debian 12 config names the
+# MPI::MPI_C target without finding MPI itself, so MPI is found first (mpi-default-dev).
+find_package(MPI REQUIRED COMPONENTS C)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io filters kdtree search features registration)
 
 if(HEADWAY_BUILD_TESTS)

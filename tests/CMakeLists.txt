@@ -7,6 +7,12 @@ target_compile_definitions(headway_test_common PUBLIC
   HEADWAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(headway_test_common PUBLIC headway::core GTest::gtest PRIVATE headway_settings)
 
+# Map checks against the simulator's true surfaces (octree tests, map benchmark).
+add_library(headway_map_truth STATIC common/map_truth.cpp)
+target_include_directories(headway_map_truth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(headway_map_truth PUBLIC headway::octree headway::sim headway::io
+                      PRIVATE ${PCL_KDTREE_LIBRARIES} ${OpenCV_LIBS} headway_settings)
+
 # headway_add_test(NAME SOURCES ... DEPENDS ...)
 function(headway_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
@@ -52,6 +58,10 @@ headway_add_test(loopclose_test
   SOURCES unit/loopclose/loopclose_test.cpp
   DEPENDS headway::loopclose headway::backend headway::features headway::odometry headway::eval
           headway::sim headway::io)
+
+headway_add_test(octree_test
+  SOURCES unit/octree/octree_test.cpp
+  DEPENDS headway::octree headway_map_truth headway::sim headway::io)
 
 add_subdirectory(regression)
 add_subdirectory(bench)

@@ -15,5 +15,6 @@ void AddOdometryCommand(CLI::App& root);
 void AddOptimizeCommand(CLI::App& root);
 void AddPoseCommand(CLI::App& root);
 void AddLoopcloseCommand(CLI::App& root);
+void AddOctreeCommand(CLI::App& root);
 
 }  // namespace headway::apps

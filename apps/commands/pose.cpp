@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "commands/commands.hpp"
+#include "commands/workspace.hpp"
 #include "headway/backend/control_fit.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
@@ -26,8 +27,7 @@ void Run(const PoseArgs& a) {
   const fs::path ws = a.workspace;
   const io::Manifest manifest = io::ReadManifest(ws);
   fs::path poses = a.poses;
-  if (poses.empty())
-    poses = fs::exists(ws / "trajectory.txt") ? ws / "trajectory.txt" : ws / "odometry.txt";
+  if (poses.empty()) poses = DefaultPosesFile(ws);
   const core::Trajectory T_map_camera = io::ReadTumTrajectory(poses);
   if (T_map_camera.empty()) throw io::DataError(poses, "", "no poses");
   std::vector<std::size_t> chosen;

@@ -134,6 +134,22 @@ Scene BuildScene(const SimOptions& options) {
   return Scene(internal::BuildRoadwayTriangles(midline, options.roadway, options.seed));
 }
 
+Scene BuildMapScene(const SimOptions& options) {
+  const Midline midline(options.roadway);
+  const MotionPlan plan(midline, options.motion, options.roadway.drive_length);
+  const core::Pose3 T_map_W = plan.BodyAt(0.0).Inverse();
+  std::vector<Triangle> triangles =
+      internal::BuildRoadwayTriangles(midline, options.roadway, options.seed);
+  const Eigen::Matrix3f R = T_map_W.RotationMatrix().cast<float>();
+  const Eigen::Vector3f t = T_map_W.translation().cast<float>();
+  for (Triangle& tri : triangles) {
+    tri.a = R * tri.a + t;
+    tri.b = R * tri.b + t;
+    tri.c = R * tri.c + t;
+  }
+  return Scene(std::move(triangles));
+}
+
 SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);

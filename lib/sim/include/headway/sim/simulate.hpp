@@ -24,6 +24,9 @@ struct SimulationSummary {
 // The scene Simulate renders for these options, in its gravity-aligned roadway frame W
 // (T_W_map = the first body pose of the motion plan).
 Scene BuildScene(const SimOptions& options);
+// The same scene in the run's map frame (the frame of groundtruth.txt and of every map), for
+// checking maps against the true surfaces.
+Scene BuildMapScene(const SimOptions& options);
 
 // Writes the whole sequence to `out` (through a temporary folder renamed at the end, so `out`
 // is complete or untouched). `out` must not exist or be a folder this function wrote before.

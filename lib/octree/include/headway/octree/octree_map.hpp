@@ -1,0 +1,118 @@
+#pragma once
+// `headway octree`: the dense coloured point cloud and the OctoMap occupancy octree built from the
+// depth frames at given camera poses, and the 2D map of the octree within a height band.
+//
+// Frames: poses are T_map_camera (docs/formats.md, "Frames"); every output is in the map frame.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "headway/core/camera.hpp"
+#include "headway/core/grid.hpp"
+#include "headway/core/pose.hpp"
+#include "headway/core/trajectory.hpp"
+#include "headway/io/cloud_io.hpp"
+#include "headway/io/sequence.hpp"
+
+namespace headway::octree {
+
+struct OctreeOptions {
+  double resolution = 0.05;  // octree leaf edge, metres
+  // Metres from the camera: nearer readings are inserted as hits and go into the cloud, farther
+  // ones only clear free space up to this range. RGB-D depth noise grows with range squared
+  // (about 1.4e-3 z^2: 2 cm at 4 m, a whole 5 cm voxel at 6 m).
+  double max_range = 4.0;
+  double min_range = 0.1;  // metres; nearer readings are dropped
+  int pixel_step = 2;      // back-project every n-th pixel along u and v
+  bool keyframes_only = false;
+  // OctoMap's sensor model (its defaults): log-odds update with these hit/miss probabilities,
+  // clamped to [clamp_min, clamp_max].
+  double prob_hit = 0.7;
+  double prob_miss = 0.4;
+  double clamp_min = 0.12;
+  double clamp_max = 0.97;
+  // true: each frame's points are discretised to the map resolution and inserted as one scan
+  // (OctoMap's insertPointCloud with discretize); false: one ray per point (the naive baseline).
+  bool discretize = true;
+  double cloud_voxel = 0.02;    // cloud.pcd voxel-grid leaf, metres
+  int outlier_neighbours = 20;  // statistical outlier removal: k neighbours (0 = off)
+  double outlier_stddev = 2.0;  // ... and the threshold in standard deviations of mean distance
+  // Height band of octree_grid, along map Z, metres, relative to the first body pose.
+  double band_min = 0.2;
+  double band_max = 3.0;
+  double max_pose_gap = 0.02;  // seconds between a frame and its pose (interpolated within)
+  int threads = 0;             // frame loading and back-projection; 0 = all cores
+};
+
+template <typename Io>
+void Fields(Io& io, OctreeOptions& o) {
+  io.Section("octree");
+  io.Field("resolution", o.resolution);
+  io.Field("max_range", o.max_range);
+  io.Field("min_range", o.min_range);
+  io.Field("pixel_step", o.pixel_step);
+  io.Field("keyframes_only", o.keyframes_only);
+  io.Field("prob_hit", o.prob_hit);
+  io.Field("prob_miss", o.prob_miss);
+  io.Field("clamp_min", o.clamp_min);
+  io.Field("clamp_max", o.clamp_max);
+  io.Field("discretize", o.discretize);
+  io.Field("cloud_voxel", o.cloud_voxel);
+  io.Field("outlier_neighbours", o.outlier_neighbours);
+  io.Field("outlier_stddev", o.outlier_stddev);
+  io.Field("band_min", o.band_min);
+  io.Field("band_max", o.band_max);
+  io.Field("max_pose_gap", o.max_pose_gap);
+  io.Field("threads", o.threads);
+  io.EndSection();
+}
+
+// Throws std::invalid_argument naming the first bad option.
+void Validate(const OctreeOptions& options);
+
+// A depth frame with its pose.
+struct MapFrame {
+  std::size_t index = 0;  // in the sequence's frame list
+  double stamp = 0.0;
+  std::filesystem::path rgb, depth;
+  core::Pose3 T_map_camera;
+};
+
+// The sequence's frames that have a pose within max_pose_gap (interpolated), optionally only the
+// listed keyframe indices. `T_map_camera` must be sorted by stamp.
+std::vector<MapFrame> SelectMapFrames(const io::Sequence& sequence,
+                                      const core::Trajectory& T_map_camera,
+                                      const std::vector<std::size_t>* keyframes,
+                                      const OctreeOptions& options);
+
+struct OctreeStats {
+  std::size_t frames = 0;
+  std::size_t points_inserted = 0;                   // into the octree (after discretisation)
+  std::size_t cloud_points_raw = 0;                  // back-projected, before any filter
+  std::size_t cloud_points = 0;                      // in cloud.pcd
+  std::size_t occupied_leaves = 0, free_leaves = 0;  // after pruning, at any depth
+  double seconds_loading = 0.0;  // reading and back-projecting (wall, in parallel)
+  double seconds_octree = 0.0;   // insertion
+  double seconds_cloud = 0.0;    // voxel grid and outlier removal
+  double seconds_total = 0.0;
+};
+
+struct OctreeResult {
+  io::ColorCloud cloud;                   // map frame
+  std::unique_ptr<octomap::OcTree> tree;  // pruned
+  OctreeStats stats;
+};
+
+// Builds the cloud and the octree. Frames are read in parallel and inserted in their order, so the
+// output does not depend on the thread count. Throws io::DataError for unreadable images.
+OctreeResult BuildMaps(const std::vector<MapFrame>& frames, const core::CameraIntrinsics& camera,
+                       const OctreeOptions& options);
+
+// The octree within map Z in [band_min, band_max] projected on the map XY plane at the octree's
+// resolution: 100 where any voxel in the band is occupied, 0 where voxels are known and all free,
+// unknown elsewhere. The grid covers the octree's known XY extent.
+core::OccupancyGrid ProjectOctree(const octomap::OcTree& tree, double band_min, double band_max);
+
+}  // namespace headway::octree

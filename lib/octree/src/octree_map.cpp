@@ -1,0 +1,359 @@
+#include "headway/octree/octree_map.hpp"
+
+#include <pcl/common/common.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/filters/voxel_grid.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
+#include <thread>
+
+#include "headway/io/error.hpp"
+
+namespace headway::octree {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+// Normalised undistorted ray (x, y, 1) of every sampled pixel, row-major over the sample grid.
+struct RayTable {
+  int step = 1, cols = 0, rows = 0;
+  std::vector<cv::Point2f> rays;
+};
+
+RayTable MakeRayTable(const core::CameraIntrinsics& k, int step) {
+  RayTable t;
+  t.step = step;
+  t.cols = (k.width + step - 1) / step;
+  t.rows = (k.height + step - 1) / step;
+  std::vector<cv::Point2f> pixels;
+  pixels.reserve(static_cast<std::size_t>(t.cols) * t.rows);
+  for (int r = 0; r < t.rows; ++r) {
+    for (int c = 0; c < t.cols; ++c) pixels.emplace_back(c * step, r * step);
+  }
+  const cv::Matx33d K(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+  const cv::Mat dist(1, 5, CV_64F, const_cast<double*>(k.distortion.data()));
+  cv::undistortPoints(pixels, t.rays, K, dist);
+  return t;
+}
+
+// One frame back-projected into the map frame.
+struct FramePoints {
+  octomap::point3d origin;
+  octomap::Pointcloud scan;  // every valid reading (the octree truncates beyond max range)
+  io::ColorCloud cloud;      // readings within range, voxel-filtered per frame
+  std::size_t raw = 0;
+  // With discretize: the frame's octree update, computed in the worker thread as OctoMap's
+  // insertPointCloud does (one ray per occupied voxel, free = traversed minus occupied).
+  octomap::KeySet free_keys, occupied_keys;
+  std::size_t endpoints = 0;  // distinct voxels of the readings
+};
+
+// Voxel-grid filter that never overflows PCL's 32-bit voxel index: a cloud too large for one
+// grid is split into slabs on voxel boundaries, so the result equals one big grid's.
+void VoxelFilter(const io::ColorCloud::ConstPtr& in, double leaf, io::ColorCloud& out) {
+  out.clear();
+  if (in->empty()) return;
+  Eigen::Vector4f lo, hi;
+  pcl::getMinMax3D(*in, lo, hi);
+  const Eigen::Array3d cells = ((hi - lo).head<3>().cast<double>().array() / leaf).floor() + 1.0;
+  if (cells.prod() < 1.0e9) {
+    pcl::VoxelGrid<pcl::PointXYZRGB> grid;
+    grid.setLeafSize(leaf, leaf, leaf);
+    grid.setInputCloud(in);
+    grid.filter(out);
+    return;
+  }
+  int axis = 0;
+  cells.maxCoeff(&axis);
+  const double split = std::floor(0.5 * (lo[axis] + hi[axis]) / leaf) * leaf;
+  auto low = std::make_shared<io::ColorCloud>(), high = std::make_shared<io::ColorCloud>();
+  for (const auto& p : in->points) (p.getVector3fMap()[axis] < split ? low : high)->push_back(p);
+  io::ColorCloud a, b;
+  VoxelFilter(low, leaf, a);
+  VoxelFilter(high, leaf, b);
+  out = a;
+  out += b;
+}
+
+// OctoMap's computeDiscreteUpdate + computeUpdate, on a const tree (only key arithmetic), so
+// frames can be prepared in parallel and applied in order.
+void ComputeUpdate(const octomap::OcTree& tree, const OctreeOptions& o, FramePoints& f) {
+  octomap::KeySet endpoints;
+  for (const auto& p : f.scan) endpoints.insert(tree.coordToKey(p));
+  f.endpoints = endpoints.size();
+  octomap::KeyRay ray;
+  for (const octomap::OcTreeKey& key : endpoints) {
+    const octomap::point3d p = tree.keyToCoord(key);
+    const octomap::point3d d = p - f.origin;
+    const double range = d.norm();
+    if (range <= o.max_range) {
+      if (tree.computeRayKeys(f.origin, p, ray)) f.free_keys.insert(ray.begin(), ray.end());
+      f.occupied_keys.insert(key);
+    } else {
+      const octomap::point3d end = f.origin + d * static_cast<float>(o.max_range / range);
+      if (tree.computeRayKeys(f.origin, end, ray)) f.free_keys.insert(ray.begin(), ray.end());
+    }
+  }
+  for (const auto& key : f.occupied_keys) f.free_keys.erase(key);
+}
+
+FramePoints LoadFrame(const MapFrame& f, const core::CameraIntrinsics& k, const RayTable& rays,
+                      const octomap::OcTree& tree, const OctreeOptions& o) {
+  const cv::Mat depth = cv::imread(f.depth.string(), cv::IMREAD_UNCHANGED);
+  if (depth.empty()) throw io::DataError(f.depth, "", "missing or not an image");
+  if (depth.type() != CV_16UC1) throw io::DataError(f.depth, "", "depth must be 16-bit, 1 channel");
+  if (depth.cols != k.width || depth.rows != k.height) {
+    throw io::DataError(f.depth, "",
+                        "is " + std::to_string(depth.cols) + "x" + std::to_string(depth.rows) +
+                            ", the camera " + std::to_string(k.width) + "x" +
+                            std::to_string(k.height));
+  }
+  const cv::Mat rgb = cv::imread(f.rgb.string(), cv::IMREAD_COLOR);
+  if (rgb.empty()) throw io::DataError(f.rgb, "", "missing or not an image");
+  if (rgb.size() != depth.size()) throw io::DataError(f.rgb, "", "size differs from its depth");
+
+  const core::Pose3& T = f.T_map_camera;
+  const Eigen::Vector3d c = T.translation();
+  FramePoints out;
+  out.origin = octomap::point3d(c.x(), c.y(), c.z());
+  auto cloud = std::make_shared<io::ColorCloud>();
+  const double scale = 1.0 / k.depth_scale;
+  for (int r = 0; r < rays.rows; ++r) {
+    const int v = r * rays.step;
+    const auto* drow = depth.ptr<std::uint16_t>(v);
+    const auto* crow = rgb.ptr<cv::Vec3b>(v);
+    for (int col = 0; col < rays.cols; ++col) {
+      const int u = col * rays.step;
+      if (drow[u] == 0) continue;
+      const cv::Point2f& ray = rays.rays[static_cast<std::size_t>(r) * rays.cols + col];
+      const double z = drow[u] * scale;
+      const Eigen::Vector3d p_cam(ray.x * z, ray.y * z, z);
+      const double range = p_cam.norm();
+      if (range < o.min_range) continue;
+      const Eigen::Vector3d p = T * p_cam;
+      ++out.raw;
+      out.scan.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                         static_cast<float>(p.z()));
+      if (range > o.max_range) continue;
+      pcl::PointXYZRGB q;
+      q.x = static_cast<float>(p.x());
+      q.y = static_cast<float>(p.y());
+      q.z = static_cast<float>(p.z());
+      q.b = crow[u][0];
+      q.g = crow[u][1];
+      q.r = crow[u][2];
+      cloud->push_back(q);
+    }
+  }
+  VoxelFilter(cloud, o.cloud_voxel, out.cloud);
+  if (o.discretize) ComputeUpdate(tree, o, out);
+  return out;
+}
+
+// Free cells first, then occupied, as insertPointCloud applies them.
+void InsertFrame(const FramePoints& f, const OctreeOptions& o, octomap::OcTree& tree) {
+  if (o.discretize) {
+    for (const auto& key : f.free_keys) tree.updateNode(key, false);
+    for (const auto& key : f.occupied_keys) tree.updateNode(key, true);
+    return;
+  }
+  for (const auto& p : f.scan) tree.insertRay(f.origin, p, o.max_range);
+}
+
+}  // namespace
+
+void Validate(const OctreeOptions& o) {
+  auto need = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("octree option ") + what);
+  };
+  need(o.resolution > 0.001 && o.resolution <= 10.0, "resolution must be in (0.001, 10] m");
+  need(o.max_range > o.min_range && o.min_range >= 0.0, "max_range must exceed min_range >= 0");
+  need(o.pixel_step >= 1, "pixel_step must be >= 1");
+  need(o.prob_hit > 0.5 && o.prob_hit < 1.0, "prob_hit must be in (0.5, 1)");
+  need(o.prob_miss > 0.0 && o.prob_miss < 0.5, "prob_miss must be in (0, 0.5)");
+  need(o.clamp_min > 0.0 && o.clamp_min < 0.5 && o.clamp_max > 0.5 && o.clamp_max < 1.0,
+       "clamp_min must be in (0, 0.5) and clamp_max in (0.5, 1)");
+  need(o.cloud_voxel > 0.0, "cloud_voxel must be > 0");
+  need(o.outlier_neighbours >= 0 && o.outlier_stddev > 0.0,
+       "outlier_neighbours must be >= 0 and outlier_stddev > 0");
+  need(o.band_max > o.band_min, "band_max must exceed band_min");
+  need(o.max_pose_gap >= 0.0, "max_pose_gap must be >= 0");
+  need(o.threads >= 0, "threads must be >= 0");
+}
+
+std::vector<MapFrame> SelectMapFrames(const io::Sequence& sequence,
+                                      const core::Trajectory& T_map_camera,
+                                      const std::vector<std::size_t>* keyframes,
+                                      const OctreeOptions& options) {
+  std::vector<bool> wanted(sequence.frames.size(), keyframes == nullptr);
+  if (keyframes) {
+    for (std::size_t k : *keyframes) {
+      if (k < wanted.size()) wanted[k] = true;
+    }
+  }
+  std::vector<MapFrame> out;
+  for (std::size_t i = 0; i < sequence.frames.size(); ++i) {
+    if (!wanted[i]) continue;
+    const auto& f = sequence.frames[i];
+    const auto nearest = T_map_camera.Nearest(f.rgb_stamp);
+    if (!nearest) break;
+    const auto& sp = T_map_camera[*nearest];
+    if (std::abs(sp.stamp - f.rgb_stamp) > options.max_pose_gap) continue;
+    MapFrame m;
+    m.index = i;
+    m.stamp = f.rgb_stamp;
+    m.rgb = f.rgb;
+    m.depth = f.depth;
+    m.T_map_camera = sp.pose;
+    if (std::abs(sp.stamp - f.rgb_stamp) > 1e-6) {
+      if (auto p = T_map_camera.At(f.rgb_stamp)) m.T_map_camera = *p;
+    }
+    out.push_back(m);
+  }
+  return out;
+}
+
+OctreeResult BuildMaps(const std::vector<MapFrame>& frames, const core::CameraIntrinsics& camera,
+                       const OctreeOptions& o) {
+  Validate(o);
+  const auto t_start = Clock::now();
+  OctreeResult result;
+  result.tree = std::make_unique<octomap::OcTree>(o.resolution);
+  octomap::OcTree& tree = *result.tree;
+  tree.setProbHit(o.prob_hit);
+  tree.setProbMiss(o.prob_miss);
+  tree.setClampingThresMin(o.clamp_min);
+  tree.setClampingThresMax(o.clamp_max);
+
+  const RayTable rays = MakeRayTable(camera, o.pixel_step);
+  const int threads = o.threads > 0
+                          ? o.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  auto accumulated = std::make_shared<io::ColorCloud>();
+  OctreeStats& s = result.stats;
+  s.frames = frames.size();
+
+  // Chunks of frames loaded in parallel, then inserted in frame order.
+  const std::size_t chunk = static_cast<std::size_t>(4 * threads);
+  std::vector<FramePoints> loaded;
+  for (std::size_t begin = 0; begin < frames.size(); begin += chunk) {
+    const std::size_t end = std::min(frames.size(), begin + chunk);
+    loaded.clear();
+    loaded.resize(end - begin);
+    const auto t_load = Clock::now();
+    std::atomic<std::size_t> next{begin};
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+    std::vector<std::thread> pool;
+    for (int w = 0; w < threads; ++w) {
+      pool.emplace_back([&, w]() {
+        try {
+          for (std::size_t i = next++; i < end; i = next++) {
+            loaded[i - begin] = LoadFrame(frames[i], camera, rays, tree, o);
+          }
+        } catch (...) {
+          errors[static_cast<std::size_t>(w)] = std::current_exception();
+          next = end;
+        }
+      });
+    }
+    for (auto& t : pool) t.join();
+    for (auto& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+    s.seconds_loading += Seconds(t_load);
+
+    const auto t_insert = Clock::now();
+    for (const FramePoints& f : loaded) {
+      InsertFrame(f, o, tree);
+      s.points_inserted += o.discretize ? f.endpoints : f.scan.size();
+      s.cloud_points_raw += f.raw;
+      *accumulated += f.cloud;
+    }
+    s.seconds_octree += Seconds(t_insert);
+  }
+  const auto t_prune = Clock::now();
+  tree.updateInnerOccupancy();
+  tree.prune();
+  s.seconds_octree += Seconds(t_prune);
+  for (auto it = tree.begin_leafs(), e = tree.end_leafs(); it != e; ++it) {
+    if (tree.isNodeOccupied(*it)) {
+      ++s.occupied_leaves;
+    } else {
+      ++s.free_leaves;
+    }
+  }
+
+  const auto t_cloud = Clock::now();
+  auto filtered = std::make_shared<io::ColorCloud>();
+  VoxelFilter(accumulated, o.cloud_voxel, *filtered);
+  accumulated.reset();
+  if (o.outlier_neighbours > 0 &&
+      filtered->size() > static_cast<std::size_t>(o.outlier_neighbours)) {
+    pcl::StatisticalOutlierRemoval<pcl::PointXYZRGB> sor;
+    sor.setInputCloud(filtered);
+    sor.setMeanK(o.outlier_neighbours);
+    sor.setStddevMulThresh(o.outlier_stddev);
+    sor.filter(result.cloud);
+  } else {
+    result.cloud = *filtered;
+  }
+  result.cloud.width = static_cast<std::uint32_t>(result.cloud.size());
+  result.cloud.height = 1;
+  result.cloud.is_dense = true;
+  s.cloud_points = result.cloud.size();
+  s.seconds_cloud = Seconds(t_cloud);
+  s.seconds_total = Seconds(t_start);
+  return result;
+}
+
+core::OccupancyGrid ProjectOctree(const octomap::OcTree& tree, double band_min, double band_max) {
+  const double res = tree.getResolution();
+  double x0, y0, z0, x1, y1, z1;
+  tree.getMetricMin(x0, y0, z0);
+  tree.getMetricMax(x1, y1, z1);
+  if (tree.size() == 0 || !(x1 > x0) || !(y1 > y0)) {
+    return core::OccupancyGrid(1, 1, res, Eigen::Vector2d(0, 0), core::kUnknownOccupancy);
+  }
+  const double ox = std::floor(x0 / res + 1e-6) * res, oy = std::floor(y0 / res + 1e-6) * res;
+  const int w = std::max(1, static_cast<int>(std::ceil((x1 - ox) / res - 1e-6)));
+  const int h = std::max(1, static_cast<int>(std::ceil((y1 - oy) / res - 1e-6)));
+  core::OccupancyGrid grid(w, h, res, Eigen::Vector2d(ox, oy), core::kUnknownOccupancy);
+  const octomap::point3d lo(static_cast<float>(x0), static_cast<float>(y0),
+                            static_cast<float>(band_min));
+  const octomap::point3d hi(static_cast<float>(x1), static_cast<float>(y1),
+                            static_cast<float>(band_max));
+  for (auto it = tree.begin_leafs_bbx(lo, hi), e = tree.end_leafs_bbx(); it != e; ++it) {
+    const double size = it.getSize();
+    const double cz = it.getZ();
+    if (cz + 0.5 * size <= band_min || cz - 0.5 * size >= band_max) continue;
+    const bool occupied = tree.isNodeOccupied(*it);
+    const int n = std::max(1, static_cast<int>(std::lround(size / res)));
+    const int ix0 = static_cast<int>(std::floor((it.getX() - 0.5 * size - ox) / res + 0.5));
+    const int iy0 = static_cast<int>(std::floor((it.getY() - 0.5 * size - oy) / res + 0.5));
+    for (int dy = 0; dy < n; ++dy) {
+      for (int dx = 0; dx < n; ++dx) {
+        if (!grid.Contains(ix0 + dx, iy0 + dy)) continue;
+        std::int8_t& cell = grid.at(ix0 + dx, iy0 + dy);
+        if (occupied) {
+          cell = 100;
+        } else if (cell == core::kUnknownOccupancy) {
+          cell = 0;
+        }
+      }
+    }
+  }
+  return grid;
+}
+
+}  // namespace headway::octree

@@ -1,0 +1,49 @@
+#pragma once
+// Pictures of maps for people (PNG bytes): occupancy grids, cloud top views over a grid (the
+// composite laser + vision map), cost maps with paths. Map frame, top view, +Y up the image.
+
+#include <Eigen/Core>
+#include <limits>
+#include <vector>
+
+#include "headway/core/grid.hpp"
+#include "headway/io/cloud_io.hpp"
+
+namespace headway::render {
+
+using Png = std::vector<unsigned char>;
+
+// The grid as map_saver's grey levels (occupied black, free white, unknown grey), one pixel a
+// cell, first row = largest y.
+Png RenderOccupancy(const core::OccupancyGrid& grid);
+
+struct TopViewOptions {
+  double pixel = 0.02;                                      // metres per pixel
+  double z_min = -std::numeric_limits<double>::infinity();  // map Z band of the points drawn
+  double z_max = std::numeric_limits<double>::infinity();
+  int max_size = 4000;  // pixels along the longer side; the pixel grows to fit
+};
+
+// Cloud points in the band drawn in their colours from above (the highest on top), over the
+// grid when one is given (drawn in light grey levels); the image covers both.
+Png RenderCloudTopView(const io::ColorCloud& cloud, const core::OccupancyGrid* grid,
+                       const TopViewOptions& options = {});
+
+struct Footprint {
+  Eigen::Vector3d pose;                  // x, y, yaw of the body, map frame
+  std::vector<Eigen::Vector2d> polygon;  // body frame, metres
+};
+
+struct CostImageLayers {
+  std::vector<Eigen::Vector2d> global_path;             // red
+  std::vector<Eigen::Vector2d> local_path;              // blue
+  std::vector<Footprint> footprints;                    // blue outlines along the local path
+  std::vector<std::vector<Eigen::Vector2d>> obstacles;  // map-frame polygons, magenta
+  int scale = 2;                                        // pixels per cell
+};
+
+// Cost map colour-mapped (free white, inflation yellow to red, inscribed purple, lethal black,
+// unknown grey) with the layers drawn over it.
+Png RenderCostmap(const core::CostGrid& costs, const CostImageLayers& layers = {});
+
+}  // namespace headway::render

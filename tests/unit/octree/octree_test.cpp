@@ -1,0 +1,129 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "headway/io/cloud_io.hpp"
+#include "headway/io/error.hpp"
+#include "headway/io/sequence.hpp"
+#include "headway/octree/octree_map.hpp"
+#include "headway/sim/simulate.hpp"
+#include "map_truth.hpp"
+#include "test_helpers.hpp"
+
+namespace headway::octree {
+namespace {
+
+// A wall at x = 1 m from z = 0 to 2 m seen from the origin, a floor below it.
+octomap::OcTree WallTree() {
+  octomap::OcTree tree(0.1);
+  octomap::Pointcloud scan;
+  for (double y = -1.0; y <= 1.0; y += 0.05) {
+    for (double z = 0.05; z <= 2.0; z += 0.05) scan.push_back(1.02f, y, z);
+  }
+  tree.insertPointCloud(scan, octomap::point3d(0.0f, 0.0f, 1.0f));
+  return tree;
+}
+
+TEST(ProjectOctree, BandSelectsOccupiedAndFreeCells) {
+  const octomap::OcTree tree = WallTree();
+  const core::OccupancyGrid grid = ProjectOctree(tree, 0.2, 1.5);
+  EXPECT_DOUBLE_EQ(grid.resolution(), 0.1);
+  const auto wall = grid.CellOf({1.05, 0.0});
+  const auto air = grid.CellOf({0.5, 0.0});
+  ASSERT_TRUE(wall && air);
+  EXPECT_EQ(grid.at(wall->x(), wall->y()), 100);
+  EXPECT_EQ(grid.at(air->x(), air->y()), 0);
+  // Behind the wall nothing was seen; a band above the wall sees only free space.
+  int unknown = 0;
+  for (auto v : grid.data()) unknown += v == core::kUnknownOccupancy;
+  EXPECT_GT(unknown, 0);
+  const core::OccupancyGrid high = ProjectOctree(tree, 2.2, 3.0);
+  for (auto v : high.data()) EXPECT_NE(v, 100);
+}
+
+TEST(CloudIo, PcdAndOctreeRoundTrip) {
+  testing::TempDir dir;
+  io::ColorCloud cloud;
+  pcl::PointXYZRGB p;
+  p.x = 1.5f, p.y = -2.0f, p.z = 0.25f, p.r = 10, p.g = 20, p.b = 30;
+  cloud.push_back(p);
+  io::WritePointCloudPcd(dir / "c.pcd", cloud);
+  const io::ColorCloud back = io::ReadPointCloudPcd(dir / "c.pcd");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_FLOAT_EQ(back[0].y, -2.0f);
+  EXPECT_EQ(back[0].g, 20);
+  io::WritePointCloudPcd(dir / "empty.pcd", io::ColorCloud());
+  EXPECT_EQ(io::ReadPointCloudPcd(dir / "empty.pcd").size(), 0u);
+
+  const octomap::OcTree tree = WallTree();
+  io::WriteOctree(dir / "m.bt", tree);
+  const auto read = io::ReadOctree(dir / "m.bt");
+  EXPECT_EQ(read->size(), tree.size());
+  EXPECT_DOUBLE_EQ(read->getResolution(), 0.1);
+  testing::WriteText(dir / "bad.bt", "not an octree\n");
+  testing::ExpectErrorContaining<io::DataError>([&] { io::ReadOctree(dir / "bad.bt"); }, "bad.bt");
+  testing::ExpectErrorContaining<io::DataError>([&] { io::ReadPointCloudPcd(dir / "none.pcd"); },
+                                                "none.pcd");
+}
+
+TEST(BuildMaps, RejectsBadOptionsAndUnreadableDepth) {
+  OctreeOptions o;
+  o.prob_hit = 0.4;
+  EXPECT_THROW(Validate(o), std::invalid_argument);
+  testing::TempDir dir;
+  MapFrame f;
+  f.depth = dir / "missing.png";
+  f.rgb = dir / "missing_rgb.png";
+  core::CameraIntrinsics k = core::TumPreset(core::TumCamera::kFreiburg3);
+  testing::ExpectErrorContaining<io::DataError>([&] { BuildMaps({f}, k, OctreeOptions{}); },
+                                                "missing.png");
+}
+
+std::string Bytes(const octomap::OcTree& tree) {
+  std::ostringstream s;
+  tree.writeBinaryConst(s);
+  return s.str();
+}
+
+// The figures on a simulated roadway at the true poses (a 3 Hz version of `small`), and
+// output independent of the thread count.
+TEST(BuildMaps, SimulatedRoadwayAgainstTrueSurfaces) {
+  testing::TempDir dir;
+  sim::SimOptions s = sim::Preset("small");
+  s.camera.rate = 3.0;
+  sim::Simulate(s, dir / "seq");
+  const io::Sequence seq = io::ReadSequence(dir / "seq");
+  OctreeOptions o;
+  const auto frames = SelectMapFrames(seq, *seq.groundtruth, nullptr, o);
+  ASSERT_EQ(frames.size(), seq.frames.size());
+  o.threads = 2;
+  const OctreeResult r = BuildMaps(frames, seq.camera.intrinsics, o);
+  const auto f = testing::CheckMapsAgainstScene(testing::ReadMapScene(dir / "seq"), frames,
+                                                seq.camera.intrinsics, o, *r.tree, r.cloud);
+  // Measured 96.5 %, 94.8 %, 1.4 cm at 15 Hz.
+  EXPECT_GE(f.NearSurfacePercent(), 95.0);
+  EXPECT_GE(f.ObservedOccupiedPercent(), 90.0);
+  EXPECT_LE(f.cloud_rms, 0.02);
+  EXPECT_GT(f.cloud_points, 10000u);
+
+  const core::OccupancyGrid grid = ProjectOctree(*r.tree, o.band_min, o.band_max);
+  int occupied = 0, free = 0;
+  for (auto v : grid.data()) occupied += v == 100, free += v == 0;
+  EXPECT_GT(occupied, 100);
+  EXPECT_GT(free, occupied);  // the roadway between its walls
+
+  OctreeOptions one = o;
+  one.threads = 1;
+  const std::vector<MapFrame> some(frames.begin(), frames.begin() + 20);
+  const OctreeResult r1 = BuildMaps(some, seq.camera.intrinsics, one);
+  const OctreeResult r2 = BuildMaps(some, seq.camera.intrinsics, o);
+  EXPECT_EQ(Bytes(*r1.tree), Bytes(*r2.tree));
+  ASSERT_EQ(r1.cloud.size(), r2.cloud.size());
+  for (std::size_t i = 0; i < r1.cloud.size(); i += 97) {
+    EXPECT_EQ(r1.cloud[i].getVector3fMap(), r2.cloud[i].getVector3fMap());
+  }
+}
+
+}  // namespace
+}  // namespace headway::octree
