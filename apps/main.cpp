@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   headway::apps::AddOptimizeCommand(app);
   headway::apps::AddPoseCommand(app);
   headway::apps::AddOctreeCommand(app);
+  headway::apps::AddGridCommand(app);
   headway::apps::AddEvaluateCommand(app);
 
   auto command_name = [&app]() {

@@ -63,5 +63,9 @@ headway_add_test(octree_test
   SOURCES unit/octree/octree_test.cpp
   DEPENDS headway::octree headway_map_truth headway::sim headway::io)
 
+headway_add_test(laser_test
+  SOURCES unit/laser/laser_test.cpp
+  DEPENDS headway::laser)
+
 add_subdirectory(regression)
 add_subdirectory(bench)

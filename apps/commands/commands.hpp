@@ -16,5 +16,6 @@ void AddOptimizeCommand(CLI::App& root);
 void AddPoseCommand(CLI::App& root);
 void AddLoopcloseCommand(CLI::App& root);
 void AddOctreeCommand(CLI::App& root);
+void AddGridCommand(CLI::App& root);
 
 }  // namespace headway::apps

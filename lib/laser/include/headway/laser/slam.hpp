@@ -1,0 +1,148 @@
+#pragma once
+// Graph-based laser SLAM in the Karto/Cartographer family: each scan matched against the active
+// submap (correlative search, then Ceres), submaps of a fixed number of scans, loop closure by
+// branch-and-bound search against finished submaps with a score threshold, and the SE(2) pose
+// graph of `optimize` (Levenberg-Marquardt, Huber loss on loop edges).
+//
+// Frames: poses are T_map_laser in the plane; the map frame is the first scan's laser frame unless
+// an initial pose is given.
+
+#include <optional>
+#include <vector>
+
+#include "headway/core/pose.hpp"
+#include "headway/core/pose_graph.hpp"
+#include "headway/core/scan.hpp"
+
+namespace headway::laser {
+
+struct SlamOptions {
+  double resolution = 0.05;      // submap cells, metres
+  double max_range = 30.0;       // metres; farther returns and no-returns only clear
+  double min_range = 0.1;        // metres
+  double no_return_range = 5.0;  // metres a beam without return clears in submaps
+  int scans_per_submap = 40;     // insertions before a submap is finished
+  // Motion filter: a scan becomes a node (inserted, in the graph) when it moved this far from
+  // the last node (metres, radians) or this much time passed (seconds).
+  double node_translation = 0.1;
+  double node_rotation = 0.05;
+  double node_seconds = 5.0;
+  // Front end: correlative window around the prediction, then Ceres.
+  double search_linear = 0.15;      // metres
+  double search_angular = 0.09;     // radians (about 5 degrees)
+  double translation_weight = 0.1;  // Ceres pull toward the correlative result, per metre
+  double rotation_weight = 0.1;     // ... per radian
+  // Ceres on the distance to the nearest occupied cell capped at this (metres; the likelihood
+  // field), or 0 for Cartographer's cost on the interpolated probabilities.
+  double refine_distance_cap = 0.3;
+  // Submap sensor model, and the probability an unseen cell counts as when tracking (neutral:
+  // a scan reaching past what the submap saw is not pulled back into it).
+  double prob_hit = 0.7;
+  double prob_miss = 0.4;
+  double unknown = 0.5;
+  // Loop closure.
+  bool loop_closure = true;
+  int loop_every = 3;                // try every n-th node
+  double loop_search_radius = 15.0;  // metres between the node and a submap's centre
+  // Branch-and-bound window: grows with the path driven between the submap and the node (the
+  // front end's drift), from the minimum to the maximum; a corridor driven straight through is
+  // not searched metres along itself.
+  double loop_linear = 4.0;              // metres, at most
+  double loop_angular = 0.35;            // radians (about 20 degrees), at most
+  double loop_linear_per_metre = 0.1;    // metres of window per metre driven
+  double loop_angular_per_metre = 0.01;  // radians of window per metre driven
+  double loop_linear_min = 0.3;
+  double loop_angular_min = 0.05;
+  double loop_min_score = 0.65;  // mean probability of the scan's cells ...
+  double loop_unknown = 0.5;     // ... unseen cells counting as this (no evidence)
+  // A loop's scan must overlap what the submap saw (fraction of its points on observed cells),
+  // and its origin must lie in the submap's observed free space.
+  double loop_min_overlap = 0.6;
+  int loop_levels = 7;    // branch-and-bound depth
+  int loop_points = 120;  // scan points the search uses (every n-th)
+  // A loop is accepted when another found within the last `loop_confirm_nodes` nodes implies
+  // the same correction of the estimate (within these metres / radians): places that alias
+  // (a corridor matched metres along itself) do not agree from node to node.
+  int loop_confirm_nodes = 12;
+  double loop_consistency_xy = 0.2;
+  double loop_consistency_theta = 0.035;
+  int optimize_every = 40;  // nodes between optimisations when new loops exist
+  // Edge uncertainty (standard deviations, metres and radians).
+  double odometry_sigma_xy = 0.02, odometry_sigma_theta = 0.005;
+  double loop_sigma_xy = 0.05, loop_sigma_theta = 0.01;
+  double loop_loss_scale = 3.0;  // Huber, in sigmas
+  // After each optimisation, loops whose whitened residual exceeds this many sigmas disagree
+  // with the rest of the graph: they are removed and the graph optimised again.
+  double loop_reject_sigmas = 5.0;
+  int threads = 0;  // loop searches against several submaps; 0 = all cores
+};
+
+template <typename Io>
+void Fields(Io& io, SlamOptions& o) {
+  io.Field("resolution", o.resolution);
+  io.Field("max_range", o.max_range);
+  io.Field("min_range", o.min_range);
+  io.Field("no_return_range", o.no_return_range);
+  io.Field("scans_per_submap", o.scans_per_submap);
+  io.Field("node_translation", o.node_translation);
+  io.Field("node_rotation", o.node_rotation);
+  io.Field("node_seconds", o.node_seconds);
+  io.Field("search_linear", o.search_linear);
+  io.Field("search_angular", o.search_angular);
+  io.Field("translation_weight", o.translation_weight);
+  io.Field("rotation_weight", o.rotation_weight);
+  io.Field("refine_distance_cap", o.refine_distance_cap);
+  io.Field("prob_hit", o.prob_hit);
+  io.Field("prob_miss", o.prob_miss);
+  io.Field("unknown", o.unknown);
+  io.Field("loop_closure", o.loop_closure);
+  io.Field("loop_every", o.loop_every);
+  io.Field("loop_search_radius", o.loop_search_radius);
+  io.Field("loop_linear", o.loop_linear);
+  io.Field("loop_angular", o.loop_angular);
+  io.Field("loop_linear_per_metre", o.loop_linear_per_metre);
+  io.Field("loop_angular_per_metre", o.loop_angular_per_metre);
+  io.Field("loop_linear_min", o.loop_linear_min);
+  io.Field("loop_angular_min", o.loop_angular_min);
+  io.Field("loop_min_score", o.loop_min_score);
+  io.Field("loop_unknown", o.loop_unknown);
+  io.Field("loop_min_overlap", o.loop_min_overlap);
+  io.Field("loop_levels", o.loop_levels);
+  io.Field("loop_points", o.loop_points);
+  io.Field("loop_confirm_nodes", o.loop_confirm_nodes);
+  io.Field("loop_consistency_xy", o.loop_consistency_xy);
+  io.Field("loop_consistency_theta", o.loop_consistency_theta);
+  io.Field("optimize_every", o.optimize_every);
+  io.Field("odometry_sigma_xy", o.odometry_sigma_xy);
+  io.Field("odometry_sigma_theta", o.odometry_sigma_theta);
+  io.Field("loop_sigma_xy", o.loop_sigma_xy);
+  io.Field("loop_sigma_theta", o.loop_sigma_theta);
+  io.Field("loop_loss_scale", o.loop_loss_scale);
+  io.Field("loop_reject_sigmas", o.loop_reject_sigmas);
+  io.Field("threads", o.threads);
+}
+
+void Validate(const SlamOptions& options);
+
+struct SlamStats {
+  std::size_t scans = 0, nodes = 0, submaps = 0;
+  std::size_t loop_searches = 0, loop_candidates = 0, loops = 0, loops_rejected = 0;
+  std::size_t optimizations = 0;
+  double mean_match_score = 0.0;
+  double seconds_matching = 0.0, seconds_loops = 0.0, seconds_optimizing = 0.0;
+  double seconds_total = 0.0;
+};
+
+struct SlamResult {
+  std::vector<core::Pose2> poses;  // T_map_laser of every scan, in input order
+  core::PoseGraph2 graph;          // nodes (vertex id = scan index), odometry and loop edges
+  std::vector<std::pair<int, int>> loops;  // (submap reference node, node), kept ones
+  SlamStats stats;
+};
+
+// `odometry` (optional, one per scan): the laser's odometry pose at the scan; without it the
+// motion is predicted at constant velocity. Scans must be in time order.
+SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
+                        const std::vector<core::Pose2>* odometry, const SlamOptions& options = {});
+
+}  // namespace headway::laser

@@ -1,0 +1,363 @@
+#include "scan_matching.hpp"
+
+#include <ceres/ceres.h>
+#include <ceres/cubic_interpolation.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <opencv2/imgproc.hpp>
+
+namespace headway::laser::internal {
+namespace {
+
+// The angle that moves the farthest point (at most `max_range` away) by one cell.
+double AngularStep(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
+                   double max_range = 1e9) {
+  double r = 0.0;
+  for (const auto& p : points) r = std::max(r, std::min(max_range, p.norm()));
+  r = std::max(r, 3.0 * grid.resolution());
+  return std::acos(1.0 - grid.resolution() * grid.resolution() / (2.0 * r * r));
+}
+
+// Cells of the points rotated by theta about the origin and moved by t (metres, grid frame).
+void DiscretizePoints(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
+                      double theta, const Eigen::Vector2d& t, std::vector<Eigen::Vector2i>& out) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  out.clear();
+  for (const auto& p : points) {
+    out.push_back(grid.CellOf(Eigen::Vector2d(c * p.x() - s * p.y(), s * p.x() + c * p.y()) + t));
+  }
+}
+
+// The probability grid as Ceres's interpolator reads it (row = y, column = x).
+struct GridAdapter {
+  enum { DATA_DIMENSION = 1 };
+  const ProbabilityGrid* grid;
+  void GetValue(int row, int col, double* f) const { *f = grid->At(col, row); }
+};
+
+// Distance (metres) from cell centres to the nearest occupied cell (p > 0.5), capped, over the
+// cells [x0, x0 + w) x [y0, y0 + h) of a grid; `cap` outside. Walls up to `cap` beyond the crop
+// count.
+struct DistanceCrop {
+  DistanceCrop(const ProbabilityGrid& grid, const Eigen::Vector2i& lo, const Eigen::Vector2i& hi,
+               double cap)
+      : x0(lo.x()),
+        y0(lo.y()),
+        w(hi.x() - lo.x() + 1),
+        h(hi.y() - lo.y() + 1),
+        cap(static_cast<float>(cap)) {
+    const int m = static_cast<int>(std::ceil(cap / grid.resolution())) + 1;
+    cv::Mat free_mask(h + 2 * m, w + 2 * m, CV_8UC1);
+    for (int y = 0; y < free_mask.rows; ++y) {
+      auto* row = free_mask.ptr<std::uint8_t>(y);
+      for (int x = 0; x < free_mask.cols; ++x) {
+        row[x] = grid.AtOr(x0 - m + x, y0 - m + y, 0.0f) > 0.5f ? 0 : 255;
+      }
+    }
+    cv::Mat dist;
+    cv::distanceTransform(free_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    d.resize(static_cast<std::size_t>(w) * h);
+    const float res = static_cast<float>(grid.resolution());
+    for (int y = 0; y < h; ++y) {
+      const float* row = dist.ptr<float>(y + m);
+      for (int x = 0; x < w; ++x) {
+        d[static_cast<std::size_t>(y) * w + x] = std::min(this->cap, row[x + m] * res);
+      }
+    }
+  }
+  float At(int x, int y) const {
+    x -= x0;
+    y -= y0;
+    if (x < 0 || y < 0 || x >= w || y >= h) return cap;
+    return d[static_cast<std::size_t>(y) * w + x];
+  }
+  int x0, y0, w, h;
+  float cap;
+  std::vector<float> d;
+};
+
+struct DistanceAdapter {
+  enum { DATA_DIMENSION = 1 };
+  const DistanceCrop* crop;
+  void GetValue(int row, int col, double* f) const { *f = crop->At(col, row); }
+};
+
+// Residual per point: its distance to the nearest occupied cell (the likelihood field of Thrun
+// et al.), capped so that points far from any wall are not dragged.
+struct DistanceCost {
+  DistanceCost(const ProbabilityGrid& grid, const DistanceCrop& crop,
+               const std::vector<Eigen::Vector2d>& points, double scale)
+      : adapter{&crop}, interpolator(adapter), grid(grid), points(points), scale(scale) {}
+  template <typename T>
+  bool operator()(const T* const pose, T* residual) const {
+    const T c = ceres::cos(pose[2]), s = ceres::sin(pose[2]);
+    const double inv = 1.0 / grid.resolution();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const T x = c * points[i].x() - s * points[i].y() + pose[0];
+      const T y = s * points[i].x() + c * points[i].y() + pose[1];
+      const T col = (x - grid.origin().x()) * inv - 0.5;
+      const T row = (y - grid.origin().y()) * inv - 0.5;
+      T d;
+      interpolator.Evaluate(row, col, &d);
+      residual[i] = scale * d;
+    }
+    return true;
+  }
+  DistanceAdapter adapter;
+  ceres::BiCubicInterpolator<DistanceAdapter> interpolator;
+  const ProbabilityGrid& grid;
+  const std::vector<Eigen::Vector2d>& points;
+  double scale;
+};
+
+struct OccupiedSpaceCost {
+  OccupiedSpaceCost(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
+                    double scale)
+      : adapter{&grid}, interpolator(adapter), grid(grid), points(points), scale(scale) {}
+  template <typename T>
+  bool operator()(const T* const pose, T* residual) const {
+    const T c = ceres::cos(pose[2]), s = ceres::sin(pose[2]);
+    const double inv = 1.0 / grid.resolution();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const T x = c * points[i].x() - s * points[i].y() + pose[0];
+      const T y = s * points[i].x() + c * points[i].y() + pose[1];
+      // Cell centres sit at integer + 0.5 in cell units.
+      const T col = (x - grid.origin().x()) * inv - 0.5;
+      const T row = (y - grid.origin().y()) * inv - 0.5;
+      T p;
+      interpolator.Evaluate(row, col, &p);
+      residual[i] = scale * (1.0 - p);
+    }
+    return true;
+  }
+  GridAdapter adapter;
+  ceres::BiCubicInterpolator<GridAdapter> interpolator;
+  const ProbabilityGrid& grid;
+  const std::vector<Eigen::Vector2d>& points;
+  double scale;
+};
+
+struct PriorCost {
+  PriorCost(const core::Pose2& p, double wt, double wr) : p0(p), wt(wt), wr(wr) {}
+  template <typename T>
+  bool operator()(const T* const pose, T* residual) const {
+    residual[0] = wt * (pose[0] - p0.x());
+    residual[1] = wt * (pose[1] - p0.y());
+    residual[2] = wr * (pose[2] - p0.theta());
+    return true;
+  }
+  core::Pose2 p0;
+  double wt, wr;
+};
+
+}  // namespace
+
+double KnownFraction(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
+                     const core::Pose2& pose) {
+  if (points.empty()) return 0.0;
+  std::size_t known = 0;
+  for (const auto& p : points) {
+    const Eigen::Vector2i c = grid.CellOf(pose * p);
+    known += grid.AtOr(c.x(), c.y(), -1.0f) >= 0.0f;
+  }
+  return static_cast<double>(known) / points.size();
+}
+
+double Score(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
+             const core::Pose2& pose, float unknown) {
+  if (points.empty()) return 0.0;
+  double sum = 0.0;
+  for (const auto& p : points) {
+    const Eigen::Vector2i c = grid.CellOf(pose * p);
+    sum += grid.AtOr(c.x(), c.y(), unknown);
+  }
+  return sum / points.size();
+}
+
+Match CorrelativeSearch(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
+                        const core::Pose2& initial, double linear, double angular) {
+  Match best{initial, Score(grid, points, initial, grid.unknown())};
+  if (points.empty()) return best;
+  const double step = AngularStep(grid, points);
+  const int n_angles = static_cast<int>(std::ceil(angular / step));
+  const int n_cells = static_cast<int>(std::ceil(linear / grid.resolution()));
+  std::vector<Eigen::Vector2i> cells;
+  const double inv_n = 1.0 / points.size();
+  for (int a = -n_angles; a <= n_angles; ++a) {
+    const double theta = initial.theta() + a * step;
+    DiscretizePoints(grid, points, theta, initial.translation(), cells);
+    for (int dy = -n_cells; dy <= n_cells; ++dy) {
+      for (int dx = -n_cells; dx <= n_cells; ++dx) {
+        double sum = 0.0;
+        for (const auto& c : cells) sum += grid.At(c.x() + dx, c.y() + dy);
+        const double score = sum * inv_n;
+        // Ties keep the candidate nearest the prior (visited first from the centre outwards
+        // is not guaranteed, so compare distances).
+        if (score > best.score + 1e-9) {
+          best.score = score;
+          best.pose = core::Pose2(initial.x() + dx * grid.resolution(),
+                                  initial.y() + dy * grid.resolution(), theta);
+        }
+      }
+    }
+  }
+  return best;
+}
+
+core::Pose2 RefineWithCeres(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
+                            const core::Pose2& initial, const RefineWeights& w) {
+  if (points.empty()) return initial;
+  double pose[3] = {initial.x(), initial.y(), initial.theta()};
+  ceres::Problem problem;
+  const double scale = w.occupied / std::sqrt(static_cast<double>(points.size()));
+  std::unique_ptr<DistanceCrop> crop;
+  if (w.distance_cap > 0.0) {
+    // The field around the points at the initial pose, with room to move.
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
+    for (const auto& p : points) {
+      const Eigen::Vector2d q = initial * p;
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+    const Eigen::Vector2d margin = Eigen::Vector2d::Constant(0.5);
+    crop = std::make_unique<DistanceCrop>(grid, grid.CellOf(lo - margin), grid.CellOf(hi + margin),
+                                          w.distance_cap);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<DistanceCost, ceres::DYNAMIC, 3>(
+                                 new DistanceCost(grid, *crop, points, scale / w.distance_cap),
+                                 static_cast<int>(points.size())),
+                             nullptr, pose);
+  } else {
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<OccupiedSpaceCost, ceres::DYNAMIC, 3>(
+            new OccupiedSpaceCost(grid, points, scale), static_cast<int>(points.size())),
+        nullptr, pose);
+  }
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorCost, 3, 3>(
+                               new PriorCost(initial, w.translation, w.rotation)),
+                           nullptr, pose);
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 20;
+  options.num_threads = 1;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  return core::Pose2(pose[0], pose[1], pose[2]);
+}
+
+BranchAndBoundMatcher::BranchAndBoundMatcher(const ProbabilityGrid& grid, int levels, float unknown)
+    : grid_(grid) {
+  Level base;
+  base.outside = static_cast<std::uint8_t>(std::lround(255.0f * unknown));
+  base.width = grid.width();
+  base.height = grid.height();
+  base.value.resize(static_cast<std::size_t>(base.width) * base.height);
+  for (int y = 0; y < base.height; ++y) {
+    for (int x = 0; x < base.width; ++x) {
+      base.value[static_cast<std::size_t>(y) * base.width + x] =
+          static_cast<std::uint8_t>(std::lround(255.0f * grid.AtOr(x, y, unknown)));
+    }
+  }
+  const std::uint8_t base_outside = base.outside;
+  levels_.push_back(std::move(base));
+  for (int d = 1; d < levels; ++d) {
+    const Level& prev = levels_.back();
+    const int h = 1 << (d - 1);
+    Level next;
+    next.outside = base_outside;
+    next.offset = (1 << d) - 1;
+    next.width = grid.width() + next.offset;
+    next.height = grid.height() + next.offset;
+    next.value.resize(static_cast<std::size_t>(next.width) * next.height);
+    for (int y = 0; y < next.height; ++y) {
+      for (int x = 0; x < next.width; ++x) {
+        const int gx = x - next.offset, gy = y - next.offset;
+        next.value[static_cast<std::size_t>(y) * next.width + x] = std::max(
+            {prev.At(gx, gy), prev.At(gx + h, gy), prev.At(gx, gy + h), prev.At(gx + h, gy + h)});
+      }
+    }
+    levels_.push_back(std::move(next));
+  }
+}
+
+Match BranchAndBoundMatcher::Search(const std::vector<Eigen::Vector2d>& points,
+                                    const core::Pose2& center, double linear, double angular,
+                                    double min_score) const {
+  Match best{center, 0.0};
+  if (points.empty()) return best;
+  const double step = AngularStep(grid_, points, 10.0);
+  const int n_angles = static_cast<int>(std::ceil(angular / step));
+  const int window = static_cast<int>(std::ceil(linear / grid_.resolution()));
+  const int top = static_cast<int>(levels_.size()) - 1;
+  std::vector<std::vector<Eigen::Vector2i>> rotated(2 * n_angles + 1);
+  for (int a = -n_angles; a <= n_angles; ++a) {
+    DiscretizePoints(grid_, points, center.theta() + a * step, center.translation(),
+                     rotated[a + n_angles]);
+  }
+  struct Candidate {
+    int angle, dx, dy;
+    double score;
+  };
+  const double inv_n = 1.0 / (255.0 * points.size());
+  auto score = [&](int level, Candidate& c) {
+    int sum = 0;
+    for (const auto& p : rotated[c.angle]) sum += levels_[level].At(p.x() + c.dx, p.y() + c.dy);
+    c.score = sum * inv_n;
+  };
+  auto by_score = [](const Candidate& a, const Candidate& b) {
+    if (a.score != b.score) return a.score > b.score;
+    if (a.angle != b.angle) return a.angle < b.angle;
+    if (a.dx != b.dx) return a.dx < b.dx;
+    return a.dy < b.dy;
+  };
+  std::vector<Candidate> roots;
+  const int stride = 1 << top;
+  for (int a = 0; a < static_cast<int>(rotated.size()); ++a) {
+    for (int dy = -window; dy <= window; dy += stride) {
+      for (int dx = -window; dx <= window; dx += stride) {
+        Candidate c{a, dx, dy, 0.0};
+        score(top, c);
+        roots.push_back(c);
+      }
+    }
+  }
+  std::sort(roots.begin(), roots.end(), by_score);
+  double best_score = min_score;
+  Candidate best_candidate{-1, 0, 0, 0.0};
+  // Depth-first: children in score order, pruned by the bound of the best leaf so far.
+  std::function<void(int, const std::vector<Candidate>&)> descend =
+      [&](int level, const std::vector<Candidate>& candidates) {
+        for (const Candidate& c : candidates) {
+          if (c.score <= best_score) return;  // sorted: the rest are no better
+          if (level == 0) {
+            best_score = c.score;
+            best_candidate = c;
+            return;
+          }
+          const int h = 1 << (level - 1);
+          std::vector<Candidate> children;
+          for (int oy : {0, h}) {
+            for (int ox : {0, h}) {
+              Candidate child{c.angle, c.dx + ox, c.dy + oy, 0.0};
+              if (child.dx > window || child.dy > window) continue;
+              score(level - 1, child);
+              children.push_back(child);
+            }
+          }
+          std::sort(children.begin(), children.end(), by_score);
+          descend(level - 1, children);
+        }
+      };
+  descend(top, roots);
+  if (best_candidate.angle < 0) return best;
+  best.score = best_score;
+  best.pose = core::Pose2(center.x() + best_candidate.dx * grid_.resolution(),
+                          center.y() + best_candidate.dy * grid_.resolution(),
+                          center.theta() + (best_candidate.angle - n_angles) * step);
+  return best;
+}
+
+}  // namespace headway::laser::internal

@@ -1,0 +1,73 @@
+#pragma once
+// Scan-to-submap matching: a real-time correlative search in a small window, Ceres refinement on
+// the bicubic-interpolated probability grid, and branch-and-bound correlative search over a wide
+// window for loop closure (Olson 2009; Hess et al. 2016, Cartographer).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "headway/core/pose.hpp"
+#include "probability_grid.hpp"
+
+namespace headway::laser::internal {
+
+struct Match {
+  core::Pose2 pose;    // of the scan in the grid's frame
+  double score = 0.0;  // mean probability of the points' cells
+};
+
+// Exhaustive search over ±linear (metres) and ±angular (radians) around `initial`, at the grid
+// resolution and the angular step that moves the farthest point by one cell.
+Match CorrelativeSearch(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
+                        const core::Pose2& initial, double linear, double angular);
+
+struct RefineWeights {
+  double occupied = 1.0;      // on the sum of (1 - P) over points (normalised by their count)
+  double translation = 10.0;  // pull toward the initial pose (per metre)
+  double rotation = 40.0;     // ... (per radian)
+  // > 0: refine on the distance to the nearest occupied cell capped at this (metres) instead
+  // of on the probabilities.
+  double distance_cap = 0.0;
+};
+
+// Ceres (dense QR, a few iterations) on the interpolated grid; `initial` also anchors the priors.
+core::Pose2 RefineWithCeres(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
+                            const core::Pose2& initial, const RefineWeights& weights);
+
+// Fraction of the points that fall on cells the grid has observed.
+double KnownFraction(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
+                     const core::Pose2& pose);
+
+// Mean probability of the points' cells at `pose`, unknown cells counting as `unknown`.
+double Score(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
+             const core::Pose2& pose, float unknown);
+
+// A finished submap's max-filtered grids for branch and bound: level d holds, per cell, the
+// maximum probability over the 2^d x 2^d cells above and right of it.
+class BranchAndBoundMatcher {
+ public:
+  // Unknown cells count as `unknown` (low: a loop must overlap what the submap saw).
+  BranchAndBoundMatcher(const ProbabilityGrid& grid, int levels, float unknown);
+  // Best pose with score >= min_score within ±linear, ±angular of `center`, or score 0.
+  Match Search(const std::vector<Eigen::Vector2d>& points, const core::Pose2& center, double linear,
+               double angular, double min_score) const;
+
+ private:
+  struct Level {
+    int offset = 0;  // cells of padding below x = 0 and y = 0
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> value;  // probability x 255
+    std::uint8_t outside = 0;         // beyond the grid: the unknown probability
+    int At(int x, int y) const {
+      x += offset;
+      y += offset;
+      if (x < 0 || y < 0 || x >= width || y >= height) return outside;
+      return value[static_cast<std::size_t>(y) * width + x];
+    }
+  };
+  const ProbabilityGrid& grid_;
+  std::vector<Level> levels_;
+};
+
+}  // namespace headway::laser::internal

@@ -1,0 +1,340 @@
+#include "headway/laser/slam.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "headway/backend/optimize.hpp"
+#include "headway/laser/occupancy.hpp"
+#include "probability_grid.hpp"
+#include "scan_matching.hpp"
+
+namespace headway::laser {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point since) {
+  return std::chrono::duration<double>(Clock::now() - since).count();
+}
+
+struct Submap {
+  std::unique_ptr<internal::ProbabilityGrid> grid;
+  std::vector<int> nodes;  // scan indices inserted
+  bool finished = false;
+  std::unique_ptr<internal::BranchAndBoundMatcher> matcher;  // once finished
+  int reference = -1;                                        // middle node, the loop edges' origin
+  Eigen::Vector2d center{0.0, 0.0};                          // mean node position, local frame
+};
+
+// Returns within range, laser frame, for matching.
+std::vector<Eigen::Vector2d> MatchPoints(const core::LaserScan& scan, const SlamOptions& o) {
+  std::vector<Eigen::Vector2d> points;
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double r = scan.ranges[i];
+    if (!scan.IsReturn(i) || r < o.min_range || r > o.max_range) continue;
+    points.emplace_back(r * std::cos(scan.Angle(i)), r * std::sin(scan.Angle(i)));
+  }
+  return points;
+}
+
+Eigen::Matrix3d Information(double sigma_xy, double sigma_theta) {
+  return Eigen::Vector3d(1.0 / (sigma_xy * sigma_xy), 1.0 / (sigma_xy * sigma_xy),
+                         1.0 / (sigma_theta * sigma_theta))
+      .asDiagonal();
+}
+
+}  // namespace
+
+void Validate(const SlamOptions& o) {
+  auto need = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("laser SLAM option ") + what);
+  };
+  need(o.resolution > 0.005 && o.resolution <= 1.0, "resolution must be in (0.005, 1] m");
+  need(o.max_range > o.min_range && o.min_range >= 0.0, "max_range must exceed min_range >= 0");
+  need(o.scans_per_submap >= 2, "scans_per_submap must be >= 2");
+  need(o.node_translation >= 0.0 && o.node_rotation >= 0.0 && o.node_seconds > 0.0,
+       "node thresholds must be >= 0 (node_seconds > 0)");
+  need(o.search_linear >= 0.0 && o.search_angular >= 0.0, "search windows must be >= 0");
+  need(o.prob_hit > 0.5 && o.prob_hit < 1.0 && o.prob_miss > 0.0 && o.prob_miss < 0.5,
+       "prob_hit must be in (0.5, 1) and prob_miss in (0, 0.5)");
+  need(o.loop_every >= 1 && o.loop_levels >= 1 && o.loop_levels <= 12 && o.loop_points >= 10,
+       "loop_every must be >= 1, loop_levels in [1, 12] and loop_points >= 10");
+  need(o.loop_min_score > 0.0 && o.loop_min_score < 1.0, "loop_min_score must be in (0, 1)");
+  need(o.optimize_every >= 1, "optimize_every must be >= 1");
+  need(o.odometry_sigma_xy > 0 && o.odometry_sigma_theta > 0 && o.loop_sigma_xy > 0 &&
+           o.loop_sigma_theta > 0 && o.loop_loss_scale > 0,
+       "sigmas and loop_loss_scale must be > 0");
+  need(o.threads >= 0, "threads must be >= 0");
+}
+
+SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
+                        const std::vector<core::Pose2>* odometry, const SlamOptions& o) {
+  Validate(o);
+  if (odometry && odometry->size() != scans.size()) {
+    throw std::invalid_argument("laser SLAM: odometry must have one pose per scan");
+  }
+  const auto t_start = Clock::now();
+  SlamResult result;
+  SlamStats& stats = result.stats;
+  stats.scans = scans.size();
+  const int threads = o.threads > 0
+                          ? o.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const std::size_t n = scans.size();
+  std::vector<core::Pose2> local(n);   // front-end poses, local frame
+  std::vector<int> node_of(n, -1);     // the node each scan hangs from
+  std::vector<double> driven(n, 0.0);  // path length of the front end up to each scan, metres
+  std::vector<std::unique_ptr<Submap>> submaps;
+  std::vector<Submap*> active;
+  core::PoseGraph2& graph = result.graph;
+  int last_node = -1;
+  std::size_t nodes_since_opt = 0, loops_since_opt = 0;
+  double score_sum = 0.0;
+  std::size_t scored = 0;
+  const internal::RefineWeights weights{1.0, o.translation_weight, o.rotation_weight,
+                                        o.refine_distance_cap};
+  backend::OptimizeOptions opt;
+  opt.init = backend::Init::kFile;
+  opt.loop_loss = backend::Loss::kHuber;
+  opt.loss_scale = o.loop_loss_scale;
+  opt.max_iterations = 50;
+
+  auto new_submap = [&]() {
+    auto s = std::make_unique<Submap>();
+    s->grid = std::make_unique<internal::ProbabilityGrid>(
+        o.resolution, o.prob_hit, o.prob_miss, 0.12, 0.97, static_cast<float>(o.unknown));
+    active.push_back(s.get());
+    submaps.push_back(std::move(s));
+  };
+  // Loop candidates awaiting confirmation: the edge and the correction it implies.
+  struct Pending {
+    core::Edge2 edge;
+    core::Pose2 correction;  // predicted pose in the submap^-1 * found pose
+    bool accepted = false;
+  };
+  std::vector<Pending> pending;
+  std::set<std::pair<int, int>> loop_edges;  // (from, to) of the loop edges in the graph
+  auto consistent = [&](const core::Pose2& a, const core::Pose2& b) {
+    const core::Pose2 d = a.Inverse() * b;
+    return d.translation().norm() <= o.loop_consistency_xy &&
+           std::abs(d.theta()) <= o.loop_consistency_theta;
+  };
+  auto accept = [&](Pending& p) {
+    if (p.accepted) return;
+    p.accepted = true;
+    if (!loop_edges.insert({p.edge.from, p.edge.to}).second) return;
+    graph.edges.push_back(p.edge);
+    ++stats.loops;
+    ++loops_since_opt;
+  };
+  auto optimize = [&]() {
+    const auto t = Clock::now();
+    for (int round = 0; round < 3; ++round) {
+      graph = backend::OptimizePoseGraph(graph, opt).graph;
+      ++stats.optimizations;
+      // Loops that disagree with the optimised graph are dropped.
+      const std::size_t before = graph.edges.size();
+      graph.edges.erase(
+          std::remove_if(graph.edges.begin(), graph.edges.end(),
+                         [&](const core::Edge2& e) {
+                           if (!loop_edges.count({e.from, e.to})) return false;
+                           const core::Pose2 err =
+                               e.T_from_to.Inverse() *
+                               (graph.vertices.at(e.from).Inverse() * graph.vertices.at(e.to));
+                           const Eigen::Vector3d v(err.x(), err.y(), err.theta());
+                           const double r = std::sqrt(v.dot(e.information * v));
+                           if (r <= o.loop_reject_sigmas) return false;
+                           loop_edges.erase({e.from, e.to});
+                           ++stats.loops_rejected;
+                           return true;
+                         }),
+          graph.edges.end());
+      if (graph.edges.size() == before) break;
+    }
+    stats.seconds_optimizing += Seconds(t);
+    nodes_since_opt = loops_since_opt = 0;
+    pending.clear();  // corrections were relative to the estimate before this optimisation
+  };
+  // Submap j's local frame in the map frame, through its reference node.
+  auto submap_to_map = [&](const Submap& s) {
+    return graph.vertices.at(s.reference) * local[static_cast<std::size_t>(s.reference)].Inverse();
+  };
+
+  for (std::size_t k = 0; k < n; ++k) {
+    const core::LaserScan& scan = scans[k];
+    const std::vector<Eigen::Vector2d> points = MatchPoints(scan, o);
+    const auto t_match = Clock::now();
+    if (k > 0) {
+      core::Pose2 delta;
+      if (odometry) {
+        delta = (*odometry)[k - 1].Inverse() * (*odometry)[k];
+      } else if (k > 1) {
+        delta = local[k - 2].Inverse() * local[k - 1];
+      }
+      const core::Pose2 predicted = local[k - 1] * delta;
+      const internal::ProbabilityGrid& grid = *active.front()->grid;
+      const internal::Match coarse =
+          internal::CorrelativeSearch(grid, points, predicted, o.search_linear, o.search_angular);
+      local[k] = internal::RefineWithCeres(grid, points, coarse.pose, weights);
+      score_sum += internal::Score(grid, points, local[k], grid.unknown());
+      ++scored;
+    }
+    stats.seconds_matching += Seconds(t_match);
+    if (k > 0)
+      driven[k] = driven[k - 1] + (local[k].translation() - local[k - 1].translation()).norm();
+
+    // Motion filter.
+    bool is_node = last_node < 0;
+    if (!is_node) {
+      const core::Pose2 moved = local[static_cast<std::size_t>(last_node)].Inverse() * local[k];
+      is_node = moved.translation().norm() >= o.node_translation ||
+                std::abs(moved.theta()) >= o.node_rotation ||
+                scan.stamp - scans[static_cast<std::size_t>(last_node)].stamp >= o.node_seconds;
+    }
+    if (!is_node) {
+      node_of[k] = last_node;
+      continue;
+    }
+    const int id = static_cast<int>(k);
+    node_of[k] = id;
+    if (last_node < 0) {
+      graph.vertices[id] = local[k];
+      graph.fixed.insert(id);
+    } else {
+      const core::Pose2 rel = local[static_cast<std::size_t>(last_node)].Inverse() * local[k];
+      graph.vertices[id] = graph.vertices.at(last_node) * rel;
+      graph.edges.push_back(
+          {last_node, id, rel, Information(o.odometry_sigma_xy, o.odometry_sigma_theta)});
+    }
+    last_node = id;
+    ++stats.nodes;
+    ++nodes_since_opt;
+
+    // Insert into the active submaps; finish the oldest when full, start one halfway.
+    if (active.empty()) new_submap();
+    const ScanInMap in_local = ProjectScan(scan, local[k], o.max_range, o.no_return_range);
+    for (Submap* s : active) {
+      s->grid->Insert(in_local.origin, in_local.hits, in_local.clears);
+      s->nodes.push_back(id);
+    }
+    if (static_cast<int>(active.back()->nodes.size()) == o.scans_per_submap / 2) new_submap();
+    if (static_cast<int>(active.front()->nodes.size()) >= o.scans_per_submap) {
+      Submap* done = active.front();
+      active.erase(active.begin());
+      done->finished = true;
+      done->reference = done->nodes[done->nodes.size() / 2];
+      for (int node : done->nodes)
+        done->center += local[static_cast<std::size_t>(node)].translation();
+      done->center /= static_cast<double>(done->nodes.size());
+      if (o.loop_closure) {
+        done->matcher = std::make_unique<internal::BranchAndBoundMatcher>(
+            *done->grid, o.loop_levels, static_cast<float>(o.loop_unknown));
+      }
+    }
+
+    // Loop closure against finished submaps near the node.
+    if (o.loop_closure && stats.nodes % static_cast<std::size_t>(o.loop_every) == 0) {
+      const auto t_loop = Clock::now();
+      std::vector<Submap*> candidates;
+      std::vector<core::Pose2> centers;
+      std::vector<Eigen::Vector2d> windows;  // linear, angular
+      for (const auto& s : submaps) {
+        if (!s->finished || !s->matcher) continue;
+        // Not against the submaps the node's own recent trajectory just built.
+        if (id - s->nodes.back() < o.scans_per_submap) continue;
+        const core::Pose2 in_submap = submap_to_map(*s).Inverse() * graph.vertices.at(id);
+        if ((in_submap.translation() - s->center).norm() > o.loop_search_radius) continue;
+        candidates.push_back(s.get());
+        centers.push_back(in_submap);
+        const double d = driven[k] - driven[static_cast<std::size_t>(s->reference)];
+        windows.emplace_back(
+            std::clamp(o.loop_linear_per_metre * d, o.loop_linear_min, o.loop_linear),
+            std::clamp(o.loop_angular_per_metre * d, o.loop_angular_min, o.loop_angular));
+      }
+      // Branch and bound on at most loop_points points (every n-th), refinement on all.
+      std::vector<Eigen::Vector2d> sparse;
+      const std::size_t every = std::max<std::size_t>(
+          1, (points.size() + o.loop_points - 1) / std::max(1, o.loop_points));
+      for (std::size_t i = 0; i < points.size(); i += every) sparse.push_back(points[i]);
+      std::vector<internal::Match> found(candidates.size());
+      std::atomic<std::size_t> next{0};
+      std::vector<std::thread> pool;
+      const int workers = std::min<int>(threads, static_cast<int>(candidates.size()));
+      for (int w = 0; w < workers; ++w) {
+        pool.emplace_back([&]() {
+          for (std::size_t i = next++; i < candidates.size(); i = next++) {
+            const Submap& s = *candidates[i];
+            internal::Match m = s.matcher->Search(sparse, centers[i], windows[i].x(),
+                                                  windows[i].y(), o.loop_min_score);
+            if (m.score > 0.0) {
+              m.pose = internal::RefineWithCeres(*s.grid, points, m.pose, weights);
+              m.score =
+                  internal::Score(*s.grid, points, m.pose, static_cast<float>(o.loop_unknown));
+              const Eigen::Vector2i at = s.grid->CellOf(m.pose.translation());
+              const float here = s.grid->AtOr(at.x(), at.y(), 1.0f);
+              const double known = internal::KnownFraction(*s.grid, points, m.pose);
+              if (here >= 0.5f || known < o.loop_min_overlap) {
+                m.score = 0.0;
+              }
+            }
+            found[i] = m;
+          }
+        });
+      }
+      for (auto& t : pool) t.join();
+      stats.loop_searches += candidates.size();
+      // Drop candidates too old to confirm anything.
+      pending.erase(std::remove_if(pending.begin(), pending.end(),
+                                   [&](const Pending& p) {
+                                     return !p.accepted && stats.nodes > 0 &&
+                                            id - p.edge.to > o.loop_confirm_nodes *
+                                                                 std::max(1, o.loop_every) * 4;
+                                   }),
+                    pending.end());
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        if (found[i].score < o.loop_min_score) continue;
+        ++stats.loop_candidates;
+        const Submap& s = *candidates[i];
+        Pending p;
+        p.edge = {s.reference, id,
+                  local[static_cast<std::size_t>(s.reference)].Inverse() * found[i].pose,
+                  Information(o.loop_sigma_xy, o.loop_sigma_theta)};
+        p.correction = centers[i].Inverse() * found[i].pose;
+        bool confirmed = false;
+        for (Pending& q : pending) {
+          if (q.edge.to != id && consistent(q.correction, p.correction)) {
+            confirmed = true;
+            accept(q);
+          }
+        }
+        pending.push_back(p);
+        if (confirmed) accept(pending.back());
+      }
+      stats.seconds_loops += Seconds(t_loop);
+    }
+    if (loops_since_opt > 0 && nodes_since_opt >= static_cast<std::size_t>(o.optimize_every)) {
+      optimize();
+    }
+  }
+  if (loops_since_opt > 0) optimize();
+  result.loops.assign(loop_edges.begin(), loop_edges.end());
+
+  result.poses.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const int node = node_of[k];
+    if (node < 0) continue;
+    result.poses[k] =
+        graph.vertices.at(node) * (local[static_cast<std::size_t>(node)].Inverse() * local[k]);
+  }
+  stats.submaps = submaps.size();
+  stats.mean_match_score = scored ? score_sum / scored : 0.0;
+  stats.seconds_total = Seconds(t_start);
+  return result;
+}
+
+}  // namespace headway::laser

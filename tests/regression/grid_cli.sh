@@ -1,0 +1,43 @@
+# grid end to end: two real laser logs mapped with their own poses and by laser SLAM from seeded
+# noisy odometry, scored against relations from the reference (regression bounds), bad input.
+source "$(dirname "$0")/common.sh"
+require_data laser/intel-corrected.log.gz
+require_data laser/aces-corrected.log.gz
+L=$DATA/laser
+
+# slam LOG NAME MAX_TRANS_M MAX_ROT_DEG
+slam() {
+  "$HEADWAY" grid "$L/$1" --out "$WORK/$2" --noisy-odometry 1 -q
+  for f in grid.pgm grid.yaml laser_trajectory.txt laser_graph.g2o log_poses.txt grid_summary.txt; do
+    [ -s "$WORK/$2/$f" ] || fail "$2: grid left no $f"
+  done
+  "$HEADWAY" evaluate --gt "$WORK/$2/log_poses.txt" --make-relations "$WORK/$2/rel.txt" >/dev/null
+  "$HEADWAY" evaluate --relations "$WORK/$2/rel.txt" --est "$WORK/$2/laser_trajectory.txt" \
+    >"$WORK/$2/eval.txt"
+  local t r
+  t=$(awk '$1 == "relations.translational_error" { print $2 }' "$WORK/$2/eval.txt")
+  r=$(awk '$1 == "relations.rotational_error" { print $2 }' "$WORK/$2/eval.txt")
+  echo "$2: laser SLAM relations error $t m, $r deg ($(grep '^loops:' "$WORK/$2/grid_summary.txt"))"
+  awk -v t="$t" -v r="$r" -v mt="$3" -v mr="$4" 'BEGIN { exit !(t < mt && r < mr) }' ||
+    fail "$2: relations error $t m / $r deg above $3 m / $4 deg"
+}
+# Measured 0.066 m / 0.72 deg and 0.053 m / 0.37 deg; odometry alone is metres off.
+slam intel-corrected.log.gz intel 0.10 1.0
+slam aces-corrected.log.gz aces 0.09 0.6
+
+# The log's own poses: a map, no SLAM outputs.
+"$HEADWAY" grid "$L/intel-corrected.log.gz" --out "$WORK/own" --log-poses -q
+[ -s "$WORK/own/grid.pgm" ] || fail "--log-poses wrote no grid"
+[ ! -e "$WORK/own/laser_trajectory.txt" ] || fail "--log-poses wrote a SLAM trajectory"
+# Deterministic: the same run twice gives the same trajectory.
+"$HEADWAY" grid "$L/aces-corrected.log.gz" --out "$WORK/aces2" --noisy-odometry 1 -q
+cmp -s "$WORK/aces/laser_trajectory.txt" "$WORK/aces2/laser_trajectory.txt" ||
+  fail "laser SLAM is not deterministic"
+
+# Bad input: named file and line, no partial output.
+expect_exit 1 "missing" "$HEADWAY" grid "$WORK/none.log" --out "$WORK/bad"
+printf 'FLASER 3 1.0 2.0\n' >"$WORK/short.log"
+expect_exit 1 "short.log:1" "$HEADWAY" grid "$WORK/short.log" --out "$WORK/bad"
+[ ! -e "$WORK/bad/grid.pgm" ] || fail "grid left a map after an error"
+expect_exit 2 "--out" "$HEADWAY" grid "$L/aces-corrected.log.gz"
+finish

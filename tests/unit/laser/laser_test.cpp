@@ -1,0 +1,182 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "../../../lib/laser/src/probability_grid.hpp"
+#include "../../../lib/laser/src/scan_matching.hpp"
+#include "headway/laser/occupancy.hpp"
+#include "headway/laser/odometry_noise.hpp"
+#include "headway/laser/slam.hpp"
+#include "test_helpers.hpp"
+
+namespace headway::laser {
+namespace {
+
+struct Segment {
+  Eigen::Vector2d a, b;
+};
+
+// A 20 m x 12 m hall with an inner block and some pillars: a loop around the block.
+std::vector<Segment> World() {
+  std::vector<Segment> w;
+  auto box = [&](double x0, double y0, double x1, double y1) {
+    w.push_back({{x0, y0}, {x1, y0}});
+    w.push_back({{x1, y0}, {x1, y1}});
+    w.push_back({{x1, y1}, {x0, y1}});
+    w.push_back({{x0, y1}, {x0, y0}});
+  };
+  box(-10, -6, 10, 6);
+  box(-6, -2.5, 6, 2.5);
+  box(-8.5, 4, -8, 4.5);
+  box(3, -5, 3.6, -4.4);
+  box(8, 1, 8.4, 1.2);
+  w.push_back({{-2, 2.5}, {-2, 3.5}});
+  w.push_back({{1, -2.5}, {1.5, -3.2}});
+  return w;
+}
+
+core::LaserScan CastScan(const std::vector<Segment>& world, const core::Pose2& pose, double noise,
+                         std::mt19937& rng, double stamp) {
+  core::LaserScan s;
+  s.stamp = stamp;
+  s.angle_min = -M_PI / 2;
+  s.angle_increment = M_PI / 360;
+  s.range_min = 0.05;
+  s.range_max = 30.0;
+  std::normal_distribution<double> g(0.0, noise);
+  for (int i = 0; i <= 360; ++i) {
+    const double a = pose.theta() + s.angle_min + i * s.angle_increment;
+    const Eigen::Vector2d d(std::cos(a), std::sin(a)), o = pose.translation();
+    double best = s.range_max;
+    for (const auto& seg : world) {
+      const Eigen::Vector2d e = seg.b - seg.a;
+      const double den = d.x() * e.y() - d.y() * e.x();
+      if (std::abs(den) < 1e-12) continue;
+      const Eigen::Vector2d w = seg.a - o;
+      const double t = (w.x() * e.y() - w.y() * e.x()) / den;
+      const double u = (w.x() * d.y() - w.y() * d.x()) / den;
+      if (t > 0 && u >= 0 && u <= 1) best = std::min(best, t);
+    }
+    s.ranges.push_back(static_cast<float>(best < s.range_max ? best + g(rng) : s.range_max));
+  }
+  return s;
+}
+
+// Laps around the inner block, 0.1 m apart, counter-clockwise.
+std::vector<core::Pose2> Path(int laps) {
+  std::vector<Eigen::Vector2d> corners{{-8, -4.2}, {8, -4.2}, {8, 4.2}, {-8, 4.2}};
+  std::vector<core::Pose2> path;
+  for (int lap = 0; lap < laps; ++lap) {
+    for (int c = 0; c < 4; ++c) {
+      const Eigen::Vector2d a = corners[c], b = corners[(c + 1) % 4];
+      const double heading = std::atan2(b.y() - a.y(), b.x() - a.x());
+      const int steps = static_cast<int>((b - a).norm() / 0.1);
+      for (int k = 0; k < steps; ++k) {
+        path.emplace_back(a.x() + (b - a).x() * k / steps, a.y() + (b - a).y() * k / steps,
+                          heading);
+      }
+    }
+  }
+  return path;
+}
+
+TEST(Occupancy, WallsOccupiedInteriorFreeOutsideUnknown) {
+  std::mt19937 rng(1);
+  const auto world = World();
+  std::vector<ScanInMap> scans;
+  for (const auto& p : Path(1)) {
+    if (scans.size() % 5 == 0)
+      scans.push_back(ProjectScan(CastScan(world, p, 0.0, rng, 0), p, 30, 30));
+    else
+      scans.emplace_back(ScanInMap{p.translation(), {}, {}});
+  }
+  const core::OccupancyGrid g = BuildOccupancyGrid(scans);
+  auto at = [&](double x, double y) {
+    const auto c = g.CellOf({x, y});
+    return c ? g.at(c->x(), c->y()) : core::kUnknownOccupancy;
+  };
+  EXPECT_GE(at(0.0, -6.01), 65);                      // outer wall
+  EXPECT_GE(at(0.0, -2.49), 65);                      // inner block wall, seen from the corridor
+  EXPECT_LE(at(0.0, -4.0), 19);                       // corridor
+  EXPECT_EQ(at(0.0, 0.0), core::kUnknownOccupancy);   // inside the block: never seen
+  EXPECT_EQ(at(0.0, -7.0), core::kUnknownOccupancy);  // beyond the outer wall
+}
+
+TEST(Occupancy, NoReturnOnlyClears) {
+  core::LaserScan s;
+  s.angle_min = 0;
+  s.angle_increment = 0.01;
+  s.range_min = 0.1;
+  s.range_max = 10.0;
+  s.ranges = {10.0f, 10.0f};  // no returns
+  const auto in_map = ProjectScan(s, core::Pose2(0, 0, 0), 8.0, 5.0);
+  EXPECT_TRUE(in_map.hits.empty());
+  ASSERT_EQ(in_map.clears.size(), 2u);
+  EXPECT_NEAR(in_map.clears[0].x(), 5.0, 1e-9);
+  const core::OccupancyGrid g = BuildOccupancyGrid({in_map, in_map, in_map, in_map});
+  for (auto v : g.data()) EXPECT_TRUE(v == core::kUnknownOccupancy || v <= 19);
+}
+
+// A submap from a few scans at the true poses; a perturbed scan is found again.
+TEST(ScanMatching, CorrelativeAndCeresRecoverAnOffset) {
+  std::mt19937 rng(2);
+  const auto world = World();
+  const auto path = Path(1);
+  internal::ProbabilityGrid grid(0.05, 0.7, 0.4, 0.12, 0.97, 0.5f);
+  for (int k = 0; k < 30; ++k) {
+    const auto s = CastScan(world, path[k], 0.01, rng, 0);
+    const auto m = ProjectScan(s, path[k], 30, 30);
+    grid.Insert(m.origin, m.hits, m.clears);
+  }
+  const core::Pose2 truth = path[32];
+  const auto scan = CastScan(world, truth, 0.01, rng, 0);
+  std::vector<Eigen::Vector2d> points;
+  for (const auto& p : scan.Points()) points.push_back(p);
+  const core::Pose2 guess(truth.x() + 0.09, truth.y() - 0.07, truth.theta() + 0.04);
+  const auto coarse = internal::CorrelativeSearch(grid, points, guess, 0.15, 0.09);
+  // The likelihood-field refinement, weakly tied to the correlative result (the stage's default).
+  const core::Pose2 fine =
+      internal::RefineWithCeres(grid, points, coarse.pose, {1.0, 0.1, 0.1, 0.3});
+  EXPECT_LT((fine.translation() - truth.translation()).norm(), 0.015);
+  EXPECT_LT(std::abs(fine.theta() - truth.theta()), 0.003);
+  EXPECT_GT(internal::Score(grid, points, fine, 0.5f), internal::Score(grid, points, guess, 0.5f));
+
+  internal::BranchAndBoundMatcher bnb(grid, 6, 0.1f);
+  const core::Pose2 far(truth.x() - 1.2, truth.y() + 0.8, truth.theta() - 0.2);
+  const auto found = bnb.Search(points, far, 2.0, 0.3, 0.5);
+  EXPECT_GT(found.score, 0.5);
+  EXPECT_LT((found.pose.translation() - truth.translation()).norm(), 0.08);
+  EXPECT_LT(std::abs(found.pose.theta() - truth.theta()), 0.01);
+}
+
+// Two laps with drifting odometry: the front end and the loops keep the relative error small.
+TEST(LaserSlam, ClosesLoopsOnASyntheticHall) {
+  std::mt19937 rng(3);
+  const auto world = World();
+  const auto path = Path(2);
+  std::vector<core::LaserScan> scans;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    scans.push_back(CastScan(world, path[k], 0.01, rng, 0.1 * k));
+  }
+  OdometryNoise noise;
+  noise.seed = 4;
+  const auto odom = NoisyOdometry(path, noise);
+  const SlamResult r = RunLaserSlam(scans, &odom);
+  ASSERT_EQ(r.poses.size(), path.size());
+  EXPECT_GT(r.stats.loops, 5u);
+  // Position error in the map frame of the first scan, against odometry alone.
+  double worst_odom = 0, worst_slam = 0;
+  for (std::size_t k = 50; k < path.size(); k += 7) {
+    const core::Pose2 t = path[0].Inverse() * path[k];
+    const core::Pose2 e = r.poses[k];
+    const core::Pose2 o = odom[0].Inverse() * odom[k];
+    worst_slam = std::max(worst_slam, (t.translation() - e.translation()).norm());
+    worst_odom = std::max(worst_odom, (t.translation() - o.translation()).norm());
+  }
+  EXPECT_LT(worst_slam, 0.15) << "odometry alone: " << worst_odom;
+  EXPECT_GT(worst_odom, 1.0);
+}
+
+}  // namespace
+}  // namespace headway::laser
