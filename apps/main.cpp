@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
   headway::apps::AddPoseCommand(app);
   headway::apps::AddOctreeCommand(app);
   headway::apps::AddGridCommand(app);
+  headway::apps::AddCostmapCommand(app);
+  headway::apps::AddPlanCommand(app);
   headway::apps::AddEvaluateCommand(app);
 
   auto command_name = [&app]() {

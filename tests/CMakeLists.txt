@@ -67,5 +67,9 @@ headway_add_test(laser_test
   SOURCES unit/laser/laser_test.cpp
   DEPENDS headway::laser)
 
+headway_add_test(navigation_test
+  SOURCES unit/navigation/navigation_test.cpp
+  DEPENDS headway::navigation)
+
 add_subdirectory(regression)
 add_subdirectory(bench)

@@ -17,5 +17,7 @@ void AddPoseCommand(CLI::App& root);
 void AddLoopcloseCommand(CLI::App& root);
 void AddOctreeCommand(CLI::App& root);
 void AddGridCommand(CLI::App& root);
+void AddCostmapCommand(CLI::App& root);
+void AddPlanCommand(CLI::App& root);
 
 }  // namespace headway::apps

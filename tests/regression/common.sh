@@ -4,7 +4,7 @@ HEADWAY=$1
 SOURCE_DIR=$2
 DATA=${HEADWAY_DATA:-$SOURCE_DIR/../shared/data}
 WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
+trap '[ -n "${KEEP_WORK:-}" ] || rm -rf "$WORK"' EXIT
 failures=0
 
 require_data() {

@@ -1,0 +1,229 @@
+// headway plan COSTMAP.yaml --start x,y,yaw --goal x,y,yaw --out WS: the global path (Dijkstra
+// or A*) and a timed-elastic-band local plan driven through a simulation in which obstacles
+// appear; path.txt, local_path.txt, plan.png.
+
+#include <cstdio>
+#include <filesystem>
+
+#include "commands/commands.hpp"
+#include "commands/footprint.hpp"
+#include "commands/options_file.hpp"
+#include "commands/workspace.hpp"
+#include "headway/core/frames.hpp"
+#include "headway/io/atomic_file.hpp"
+#include "headway/io/error.hpp"
+#include "headway/io/manifest.hpp"
+#include "headway/io/map_server.hpp"
+#include "headway/io/roadway_io.hpp"
+#include "headway/io/trajectory_io.hpp"
+#include "headway/navigation/global_planner.hpp"
+#include "headway/navigation/local_planner.hpp"
+#include "headway/render/map_images.hpp"
+
+namespace headway::apps {
+namespace fs = std::filesystem;
+namespace {
+
+struct PlanOptions {
+  navigation::GlobalPlannerOptions global;
+  navigation::LocalPlannerOptions local;
+  bool run_local = true;
+};
+
+template <typename Io>
+void Fields(Io& io, PlanOptions& o) {
+  io.Section("plan");
+  io.Field("run_local", o.run_local);
+  navigation::Fields(io, o.global);
+  navigation::Fields(io, o.local);
+  io.EndSection();
+}
+
+struct PlanArgs {
+  std::string costmap, out, start, goal, obstacles, footprint, config;
+  PlanOptions options;
+  bool dump_config = false, quiet = false;
+};
+
+// First and last keyframe body poses (x, y, body yaw) of a workspace.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> KeyframeEnds(const fs::path& ws) {
+  const io::Manifest m = io::ReadManifest(ws);
+  const core::Trajectory T = io::ReadTumTrajectory(DefaultPosesFile(ws));
+  if (T.empty()) throw io::DataError(DefaultPosesFile(ws), "", "no poses for --start/--goal");
+  std::vector<double> stamps;
+  if (fs::exists(ws / "keyframes.txt")) {
+    for (const auto& k : io::ReadKeyframes(ws / "keyframes.txt")) stamps.push_back(k.stamp);
+  }
+  if (stamps.empty()) stamps = {T.poses().front().stamp, T.poses().back().stamp};
+  auto body = [&](double stamp) {
+    const core::Pose3 T_map_body =
+        T[*T.Nearest(stamp)].pose * m.camera.mounting.T_body_camera.Inverse();
+    const auto angles = core::BodyAnglesFromRotation(T_map_body.RotationMatrix());
+    return Eigen::Vector3d(T_map_body.translation().x(), T_map_body.translation().y(), angles.yaw);
+  };
+  return {body(stamps.front()), body(stamps.back())};
+}
+
+// The static map the local planner drives in: lethal cells occupied, unknown kept.
+core::OccupancyGrid StaticMap(const core::CostGrid& costs) {
+  core::OccupancyGrid map(costs.width(), costs.height(), costs.resolution(), costs.origin(), 0);
+  for (std::size_t i = 0; i < costs.data().size(); ++i) {
+    const std::uint8_t c = costs.data()[i];
+    map.data()[i] = c == navigation::kLethal ? 100 : c == navigation::kUnknown ? -1 : 0;
+  }
+  return map;
+}
+
+void Run(PlanArgs& a) {
+  LoadOptions(a.config, a.options);
+  if (a.dump_config) return DumpOptions(a.options);
+  if (a.costmap.empty()) throw CLI::RequiredError("COSTMAP.yaml");
+  if (a.out.empty()) throw CLI::RequiredError("--out");
+  navigation::Validate(a.options.local);
+  const fs::path out = a.out;
+  const bool workspace = fs::exists(io::ManifestPath(out));
+  Eigen::Vector3d start, goal;
+  if (a.start.empty() || a.goal.empty()) {
+    if (!workspace) throw CLI::RequiredError("--start and --goal (--out is not a workspace)");
+    std::tie(start, goal) = KeyframeEnds(out);
+  }
+  if (!a.start.empty()) start = ParsePose("--start", a.start);
+  if (!a.goal.empty()) goal = ParsePose("--goal", a.goal);
+  navigation::CostmapOptions cm;
+  if (!a.footprint.empty()) cm.footprint = ParseFootprint(a.footprint);
+  const core::CostGrid costs = io::ReadCostMap(a.costmap);
+  std::vector<core::Obstacle> obstacles;
+  fs::path obstacles_file = a.obstacles;
+  if (obstacles_file.empty() && workspace) {
+    const fs::path seq_obstacles = io::ReadManifest(out).sequence / "obstacles.yaml";
+    if (fs::exists(seq_obstacles)) obstacles_file = seq_obstacles;
+  }
+  if (!obstacles_file.empty()) obstacles = io::ReadObstacles(obstacles_file);
+
+  const auto cell = [&](const Eigen::Vector3d& p, const char* what) {
+    const auto c = costs.CellOf(p.head<2>());
+    if (!c) {
+      throw io::DataError(a.costmap, "",
+                          std::string(what) + " (" + std::to_string(p.x()) + ", " +
+                              std::to_string(p.y()) + ") lies outside the map");
+    }
+    return *c;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto cells =
+      navigation::PlanCells(costs, cell(start, "--start"), cell(goal, "--goal"), a.options.global);
+  const double global_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!cells) {
+    throw io::DataError(a.costmap, "",
+                        "no path from the start to the goal: every route crosses a "
+                        "cost of 253 or more (or unknown cells)");
+  }
+  const auto path = navigation::PathPoses(costs, *cells, start, goal, a.options.global);
+  fs::create_directories(out);
+  io::WriteAtomically(out / "path.txt", [&](std::ostream& o) {
+    o << "# x y yaw (metres, radians; map frame, body yaw: 0 = heading +Y)\n";
+    char buf[128];
+    for (const auto& p : path) {
+      std::snprintf(buf, sizeof(buf), "%.4f %.4f %.6f\n", p.x(), p.y(), p.z());
+      o << buf;
+    }
+  });
+  std::vector<std::string> outputs{"path.txt", "plan.png", "plan_summary.txt"};
+  double length = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).head<2>().norm();
+  char buf[1024];
+  std::snprintf(buf, sizeof(buf),
+                "global_planner: %s\nglobal_cost: %.3f\ncells_expanded: %zu\npath_length_m: %.3f\n"
+                "seconds_global: %.4f\n",
+                a.options.global.astar ? "A*" : "Dijkstra", cells->cost, cells->expanded, length,
+                global_s);
+  std::string summary = buf;
+
+  render::CostImageLayers layers;
+  for (const auto& p : path) layers.global_path.push_back(p.head<2>());
+  navigation::LocalRun local;
+  if (a.options.run_local) {
+    local = navigation::RunLocalPlanner(StaticMap(costs), obstacles, path, cm, a.options.local);
+    io::WriteAtomically(out / "local_path.txt", [&](std::ostream& o) {
+      o << "# t x y yaw v omega (seconds, metres, radians, m/s, rad/s; map frame)\n";
+      for (const auto& s : local.steps) {
+        std::snprintf(buf, sizeof(buf), "%.3f %.4f %.4f %.6f %.4f %.5f\n", s.t, s.pose.x(),
+                      s.pose.y(), s.pose.z(), s.v, s.omega);
+        o << buf;
+      }
+    });
+    outputs.push_back("local_path.txt");
+    double min_clear = 1e9, max_v = 0, max_a = 0, ms_sum = 0, ms_max = 0;
+    double last_footprint = -1e9;
+    for (std::size_t i = 0; i < local.steps.size(); ++i) {
+      const auto& s = local.steps[i];
+      min_clear = std::min(min_clear, s.clearance);
+      max_v = std::max(max_v, std::abs(s.v));
+      if (i > 0)
+        max_a =
+            std::max(max_a, std::abs(s.v - local.steps[i - 1].v) / a.options.local.control_period);
+      ms_sum += s.band_ms;
+      ms_max = std::max(ms_max, s.band_ms);
+      layers.local_path.push_back(s.pose.head<2>());
+      if (s.t - last_footprint >= 8.0) {
+        layers.footprints.push_back({s.pose, cm.footprint});
+        last_footprint = s.t;
+      }
+      for (const auto& ob : obstacles) {
+        const auto outline = navigation::ObstacleOutline(ob, s.t);
+        if (!outline.empty() && i % 25 == 0) layers.obstacles.push_back(outline);
+      }
+    }
+    std::snprintf(buf, sizeof(buf),
+                  "local_reached_goal: %s\nlocal_steps: %zu\nlocal_seconds_simulated: %.1f\n"
+                  "local_min_clearance_m: %.3f\nlocal_max_velocity: %.3f\nlocal_max_acceleration: "
+                  "%.3f\nband_ms_mean: %.2f\nband_ms_max: %.2f\nobstacles: %zu\n",
+                  local.reached ? "yes" : "no", local.steps.size(),
+                  local.steps.empty() ? 0.0 : local.steps.back().t, min_clear, max_v, max_a,
+                  ms_sum / std::max<std::size_t>(1, local.steps.size()), ms_max, obstacles.size());
+    summary += buf;
+  }
+  io::WriteBytesAtomically(out / "plan.png", render::RenderCostmap(costs, layers));
+  io::WriteAtomically(out / "plan_summary.txt", [&](std::ostream& o) { o << summary; });
+  if (workspace) {
+    std::vector<fs::path> inputs{a.costmap};
+    if (!obstacles_file.empty()) inputs.push_back(obstacles_file);
+    io::RecordStage(out, "plan", FlattenOptions(a.options), inputs, outputs);
+  }
+  if (!a.quiet) {
+    std::printf("plan: %s path %.1f m (cost %.0f, %zu cells expanded, %.3f s)",
+                a.options.global.astar ? "A*" : "Dijkstra", length, cells->cost, cells->expanded,
+                global_s);
+    if (a.options.run_local) {
+      std::printf("; local plan %s the goal in %.1f s", local.reached ? "reached" : "did not reach",
+                  local.steps.empty() ? 0.0 : local.steps.back().t);
+    }
+    std::printf("\n");
+  }
+}
+
+}  // namespace
+
+void AddPlanCommand(CLI::App& root) {
+  auto a = std::make_shared<PlanArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "plan",
+      "Global path (Dijkstra or A*) on a cost map and a timed-elastic-band local plan through "
+      "appearing obstacles; writes path.txt, local_path.txt, plan.png");
+  cmd->add_option("COSTMAP.yaml", a->costmap, "Raw cost map (costmap.yaml)");
+  cmd->add_option("--out", a->out,
+                  "Output folder (in a workspace: start/goal default to its "
+                  "first and last keyframe, obstacles to its sequence's)");
+  cmd->add_option("--start", a->start, "x,y,yaw: metres, radians (body yaw, 0 = heading +Y)");
+  cmd->add_option("--goal", a->goal, "x,y,yaw");
+  cmd->add_option("--obstacles", a->obstacles, "obstacles.yaml: appear and move during the run");
+  cmd->add_option("--footprint", a->footprint, "Body-frame polygon x1,y1;x2,y2;...");
+  cmd->add_flag("--astar", a->options.global.astar, "A* instead of Dijkstra (same optimal cost)");
+  cmd->add_option("--config", a->config, "YAML options (section plan; see --dump-config)");
+  cmd->add_flag("--dump-config", a->dump_config, "Print the options and exit");
+  cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
+  cmd->callback([a]() { Run(*a); });
+}
+
+}  // namespace headway::apps
