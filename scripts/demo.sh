@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The main job on data Headway makes itself, after scripts/setup.sh has built it: simulate the
-# `small` roadway (RGB-D, laser, track odometry, ground truth), run the stages that exist so far
-# on it (extract, match, odometry, loopclose, optimize, pose) and evaluate the trajectories
-# and the track odometry against the truth. With the shared real data (HEADWAY_DATA, default
+# `small` roadway (RGB-D, laser, track odometry, ground truth), run every stage on it (extract,
+# match, odometry, loopclose, optimize, pose, octree, grid, costmap, plan) and evaluate the
+# trajectories and the track odometry against the truth. With the shared real data (HEADWAY_DATA, default
 # ../shared/data) it also runs the front end on the real 7-Scenes frames.
 # Outputs go to demo/ (or $1).
 set -euo pipefail
@@ -22,6 +22,17 @@ echo "== loopclose, optimize, pose"
 "$HEADWAY" loopclose "$OUT/ws"
 "$HEADWAY" optimize "$OUT/ws" -q
 "$HEADWAY" pose "$OUT/ws"
+echo "== octree: cloud.pcd, map.bt, octree_grid; grid: the laser map at the camera poses"
+"$HEADWAY" octree "$OUT/ws"
+"$HEADWAY" grid "$OUT/ws"
+echo "== grid: laser SLAM from the track odometry alone"
+"$HEADWAY" grid "$OUT/small" --out "$OUT/laser_slam"
+echo "== costmap and plan: along the small roadway's seen part, through its obstacles"
+"$HEADWAY" costmap "$OUT/ws/grid.yaml" --out "$OUT/ws"
+# The small preset's roadway is seen by the laser from 1 m to 11 m ahead of the start; its
+# obstacles (the sequence's obstacles.yaml) appear on the way and may block the 2.5 m machine:
+# the local plan then stops before them and says so.
+"$HEADWAY" plan "$OUT/ws/costmap.yaml" --start 0,4,0 --goal 0,9,0 --out "$OUT/ws"
 echo "== evaluate: visual odometry, then the optimised trajectory, against the ground truth"
 "$HEADWAY" evaluate --gt "$OUT/small/groundtruth.txt" --est "$OUT/ws/odometry.txt" \
   --plot "$OUT/odometry_ate.png" --json "$OUT/odometry_eval.json"
