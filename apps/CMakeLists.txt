@@ -1,6 +1,6 @@
 add_executable(headway main.cpp commands/evaluate.cpp commands/simulate.cpp commands/extract.cpp
   commands/match.cpp commands/odometry.cpp commands/optimize.cpp commands/pose.cpp commands/loopclose.cpp
-  commands/octree.cpp commands/grid.cpp commands/costmap.cpp commands/plan.cpp)
+  commands/octree.cpp commands/grid.cpp commands/costmap.cpp commands/plan.cpp commands/run.cpp)
 target_include_directories(headway PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The shipped vocabulary, found from the build tree.
 target_compile_definitions(headway PRIVATE HEADWAY_DATASETS_DIR="${PROJECT_SOURCE_DIR}/datasets")

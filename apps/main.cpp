@@ -14,18 +14,7 @@ int main(int argc, char** argv) {
       "headway"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "headway 0.1.0");
-  headway::apps::AddSimulateCommand(app);
-  headway::apps::AddExtractCommand(app);
-  headway::apps::AddMatchCommand(app);
-  headway::apps::AddOdometryCommand(app);
-  headway::apps::AddLoopcloseCommand(app);
-  headway::apps::AddOptimizeCommand(app);
-  headway::apps::AddPoseCommand(app);
-  headway::apps::AddOctreeCommand(app);
-  headway::apps::AddGridCommand(app);
-  headway::apps::AddCostmapCommand(app);
-  headway::apps::AddPlanCommand(app);
-  headway::apps::AddEvaluateCommand(app);
+  headway::apps::AddAllCommands(app);
 
   auto command_name = [&app]() {
     for (const auto* sub : app.get_subcommands()) return sub->get_name();

@@ -29,10 +29,14 @@ echo "== grid: laser SLAM from the track odometry alone"
 "$HEADWAY" grid "$OUT/small" --out "$OUT/laser_slam"
 echo "== costmap and plan: along the small roadway's seen part, through its obstacles"
 "$HEADWAY" costmap "$OUT/ws/grid.yaml" --out "$OUT/ws"
-# The small preset's roadway is seen by the laser from 1 m to 11 m ahead of the start; its
-# obstacles (the sequence's obstacles.yaml) appear on the way and may block the 2.5 m machine:
-# the local plan then stops before them and says so.
-"$HEADWAY" plan "$OUT/ws/costmap.yaml" --start 0,4,0 --goal 0,9,0 --out "$OUT/ws"
+# The small preset's roadway (4.5 m) is seen by the laser from 1 m to 11 m ahead of the start.
+# With the 2.5 m machine's inscribed radius the free band is about 2 m wide, and map noise at
+# the estimated poses can close it: the planner then says there is no path (not a demo failure);
+# obstacles (the sequence's obstacles.yaml) that appear on the way stop the local plan before them.
+"$HEADWAY" plan "$OUT/ws/costmap.yaml" --start 0,4,0 --goal 0,9,0 --out "$OUT/ws" ||
+  echo "demo: plan found no route for the machine's footprint in this map"
+echo "== run: the whole pipeline in one command, with a report"
+"$HEADWAY" run "$OUT/small" --out "$OUT/run" --start 0,4,0 --goal 0,9,0
 echo "== evaluate: visual odometry, then the optimised trajectory, against the ground truth"
 "$HEADWAY" evaluate --gt "$OUT/small/groundtruth.txt" --est "$OUT/ws/odometry.txt" \
   --plot "$OUT/odometry_ate.png" --json "$OUT/odometry_eval.json"

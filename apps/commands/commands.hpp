@@ -19,5 +19,10 @@ void AddOctreeCommand(CLI::App& root);
 void AddGridCommand(CLI::App& root);
 void AddCostmapCommand(CLI::App& root);
 void AddPlanCommand(CLI::App& root);
+void AddRunCommand(CLI::App& root);
+void AddBatchCommand(CLI::App& root);
+
+// Every subcommand, in `headway --help` order (main and `run` use it).
+void AddAllCommands(CLI::App& root);
 
 }  // namespace headway::apps

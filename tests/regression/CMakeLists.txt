@@ -1,6 +1,6 @@
 # End-to-end runs of the headway binary on real and generated data; each script skips (exit 77)
 # when the real data it needs is absent.
-foreach(script evaluate_cli simulate_cli frontend_cli backend_cli maps_cli grid_cli navigation_cli)
+foreach(script evaluate_cli simulate_cli frontend_cli backend_cli maps_cli grid_cli navigation_cli run_cli)
   add_test(NAME regression.${script}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh $<TARGET_FILE:headway>
                    ${PROJECT_SOURCE_DIR})

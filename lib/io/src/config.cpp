@@ -1,5 +1,6 @@
 #include "headway/io/config.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <optional>
 
@@ -26,6 +27,27 @@ ConfigReader::ConfigReader(const std::filesystem::path& file) : impl_(std::make_
 }
 
 ConfigReader::~ConfigReader() = default;
+
+std::map<std::string, std::string> SplitConfigSections(const std::filesystem::path& file,
+                                                       const std::vector<std::string>& sections) {
+  YAML::Node root = internal::LoadYamlFile(file);
+  std::map<std::string, std::string> out;
+  if (root.IsNull()) return out;
+  if (!root.IsMap()) throw DataError(file, "line 1", "a config file must be a map of sections");
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(sections.begin(), sections.end(), key) == sections.end()) {
+      std::string known;
+      for (const auto& s : sections) known += (known.empty() ? "" : ", ") + s;
+      throw DataError(file, "line " + std::to_string(internal::LineOf(kv.first)),
+                      "unknown section '" + key + "' (known: " + known + ")");
+    }
+    YAML::Emitter e;
+    e << YAML::BeginMap << YAML::Key << key << YAML::Value << kv.second << YAML::EndMap;
+    out[key] = std::string(e.c_str()) + "\n";
+  }
+  return out;
+}
 
 void ConfigReader::Section(const std::string& name) {
   const internal::YamlMap* top = impl_->Top();

@@ -56,7 +56,9 @@ double StepCost(const core::CostGrid& g, const Eigen::Vector2i& from, const Eige
 
 std::optional<GridPath> PlanCells(const core::CostGrid& g, const Eigen::Vector2i& start,
                                   const Eigen::Vector2i& goal, const GlobalPlannerOptions& o) {
-  if (!Traversable(g, start.x(), start.y(), o) || !Traversable(g, goal.x(), goal.y(), o)) {
+  // The start cell is where the machine is: like ROS global_planner (which clears the robot's
+  // cell) it is left whatever its cost; the goal must be reachable.
+  if (!g.Contains(start.x(), start.y()) || !Traversable(g, goal.x(), goal.y(), o)) {
     return std::nullopt;
   }
   // A border of blocked cells round the grid spares bounds checks in the inner loop.

@@ -44,6 +44,12 @@ class ConfigReader {
   std::unique_ptr<Impl> impl_;
 };
 
+// A whole-pipeline config (`headway run --config`): one top-level section per stage. Returns, per
+// section present, the YAML text of a file holding only that section (for the stage's own
+// --config). Throws DataError naming the file and line of a top-level key not in `sections`.
+std::map<std::string, std::string> SplitConfigSections(const std::filesystem::path& file,
+                                                       const std::vector<std::string>& sections);
+
 class ConfigWriter {
  public:
   ConfigWriter();

@@ -40,7 +40,8 @@ struct GridPath {
   std::size_t expanded = 0;            // cells popped
 };
 
-// Optimal cell path, or nullopt when the goal cannot be reached (or start/goal are blocked).
+// Optimal cell path, or nullopt when the goal cannot be reached (or is itself blocked). The start
+// cell may have any cost (the machine stands there); steps into cells follow the rules above.
 std::optional<GridPath> PlanCells(const core::CostGrid& costs, const Eigen::Vector2i& start,
                                   const Eigen::Vector2i& goal, const GlobalPlannerOptions& options);
 

@@ -1,0 +1,39 @@
+# headway run end to end on the real 7-Scenes frames: every stage, report.json/report.html,
+# a second run that skips every stage, a bad config, and batch over a list.
+source "$(dirname "$0")/common.sh"
+require_data rgbd/7scenes_0000_0599
+SEQ=$DATA/rgbd/7scenes_0000_0599
+printf 'octree:\n  band_min: -1.5\n  band_max: 0.3\n' >"$WORK/run.yaml"
+"$HEADWAY" run "$SEQ" --out "$WORK/ws" --config "$WORK/run.yaml" >"$WORK/run1.out"
+cat "$WORK/run1.out"
+for f in report.json report.html evaluation.json ate.png trajectory.txt cloud.pcd map.bt costmap.yaml; do
+  [ -s "$WORK/ws/$f" ] || fail "run left no $f"
+done
+grep -q '"name": "grid", "status": "not applicable"' "$WORK/ws/report.json" ||
+  fail "grid should not apply without laser data"
+grep -q '"name": "evaluate", "status": "ran"' "$WORK/ws/report.json" || fail "evaluate did not run"
+grep -q 'data:image/png;base64,' "$WORK/ws/report.html" || fail "report.html has no inline pictures"
+ate=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/ws/evaluation.txt")
+echo "7-Scenes through run: ATE $ate m"
+awk -v a="$ate" 'BEGIN { exit !(a > 0 && a < 0.10) }' || fail "ATE $ate m out of bounds"
+
+# Nothing changed: every recorded stage is skipped (pose and evaluate are cheap and rerun).
+"$HEADWAY" run "$SEQ" --out "$WORK/ws" --config "$WORK/run.yaml" >"$WORK/run2.out"
+! grep -v -E 'evaluate|pose' "$WORK/run2.out" | grep -q ': ran ' || { cat "$WORK/run2.out"; fail "an unchanged stage ran again"; }
+grep -q 'octree: skipped' "$WORK/run2.out" || fail "octree was not skipped"
+# A changed option reruns that stage and the ones after it that read its outputs.
+printf 'octree:\n  band_min: -1.4\n  band_max: 0.3\n' >"$WORK/run.yaml"
+"$HEADWAY" run "$SEQ" --out "$WORK/ws" --config "$WORK/run.yaml" >"$WORK/run3.out"
+grep -q 'octree: ran' "$WORK/run3.out" || fail "a changed octree option did not rerun octree"
+grep -q 'extract: skipped' "$WORK/run3.out" || fail "extract reran without a change"
+
+printf 'octre:\n  band_min: 0\n' >"$WORK/bad.yaml"
+expect_exit 1 "bad.yaml:line 1: unknown section 'octre'" "$HEADWAY" run "$SEQ" --out "$WORK/ws2" \
+  --config "$WORK/bad.yaml"
+expect_exit 2 "from" "$HEADWAY" run "$SEQ" --out "$WORK/ws2" --from plan --to extract
+
+# batch: the same workspace (up to date) from a list, one process.
+printf '# sequences\n%s %s\n' "$SEQ" "$WORK/ws" >"$WORK/list.txt"
+"$HEADWAY" batch "$WORK/list.txt" --config "$WORK/run.yaml" --jobs 2 >"$WORK/batch.out"
+grep -q "1 runs, 0 failed" "$WORK/batch.out" || { cat "$WORK/batch.out"; fail "batch failed"; }
+finish
