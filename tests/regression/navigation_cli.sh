@@ -2,10 +2,12 @@
 # the cost map, a global path from one end to the other, and a local plan past an obstacle that
 # appears on the path mid-run (clearance, limits, goal); bad input.
 source "$(dirname "$0")/common.sh"
-printf 'roadway:\n  width: 8\n  drive_length: 30\n' >"$WORK/wide.yaml"
+# Camera at 2 Hz: the laser (20 Hz) makes the map; the camera poses are interpolated for it.
+printf 'roadway:\n  width: 8\n  drive_length: 30\ncamera:\n  rate: 2\n' >"$WORK/wide.yaml"
+printf 'grid:\n  max_pose_gap: 0.6\n' >"$WORK/grid.yaml"
 "$HEADWAY" simulate --preset small --config "$WORK/wide.yaml" --out "$WORK/seq" -q
 "$HEADWAY" extract "$WORK/seq" --out "$WORK/ws" -q
-"$HEADWAY" grid "$WORK/ws" --poses "$WORK/seq/groundtruth.txt" -q
+"$HEADWAY" grid "$WORK/ws" --poses "$WORK/seq/groundtruth.txt" --config "$WORK/grid.yaml" -q
 "$HEADWAY" costmap "$WORK/ws/grid.yaml" --out "$WORK/ws" -q
 for f in costmap.pgm costmap.yaml costmap.png; do
   [ -s "$WORK/ws/$f" ] || fail "costmap left no $f"
