@@ -53,16 +53,18 @@ double DistanceToOutline(const std::vector<Eigen::Vector2d>& poly, const Eigen::
 }
 
 // Points of the footprint with their depth inside it: the outline every `step` (depth 0) and an
-// interior lattice of the same step. An obstacle at distance d from a point of depth delta is
+// interior lattice every `interior_step`. An obstacle at distance d from a point of depth delta is
 // d - delta from leaving the footprint: negative when it lies inside (a disc the machine would
 // drive over is seen, not only one touching the outline).
 struct Sample {
   Eigen::Vector2d point;
   double depth;
 };
-std::vector<Sample> FootprintSamples(const std::vector<Eigen::Vector2d>& fp, double step) {
+std::vector<Sample> FootprintSamples(const std::vector<Eigen::Vector2d>& fp, double step,
+                                     double interior_step) {
   std::vector<Sample> out;
   for (const auto& p : Outline(fp, step)) out.push_back({p, 0.0});
+  step = interior_step;
   Eigen::Vector2d lo = fp.front(), hi = fp.front();
   for (const auto& p : fp) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   for (double y = lo.y() + step; y < hi.y(); y += step) {
@@ -281,7 +283,7 @@ double FootprintClearance(const ClearanceField& field, const std::vector<Eigen::
                           const Eigen::Vector3d& pose) {
   const double phi = HeadingOfYaw(pose.z());
   double best = kFieldCap;
-  for (const auto& q : FootprintSamples(fp, 0.05)) {
+  for (const auto& q : FootprintSamples(fp, 0.05, 0.25)) {
     double mx, my;
     BodyToMap(pose.x(), pose.y(), phi, q.point, &mx, &my);
     best = std::min(best, field.At(mx, my) - q.depth);
@@ -299,7 +301,7 @@ Band OptimizeBand(const Band& in, const std::vector<Eigen::Vector2d>& via,
   for (std::size_t i = 0; i < n; ++i)
     x[i] = {band.poses[i].x(), band.poses[i].y(), band.poses[i].z()};
   std::vector<double> dt = band.dt;
-  const std::vector<Sample> samples = FootprintSamples(footprint, 0.5);
+  const std::vector<Sample> samples = FootprintSamples(footprint, 0.5, 1.0);
   ceres::Problem problem;
   for (std::size_t i = 0; i < n; ++i) problem.AddParameterBlock(x[i].data(), 3);
   problem.SetParameterBlockConstant(x[0].data());

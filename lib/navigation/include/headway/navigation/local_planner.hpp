@@ -83,7 +83,7 @@ class ClearanceField {
 
 // Clearance of the footprint (body frame polygon) at a pose: the smallest distance from its
 // outline to a lethal cell, negative by the depth of a lethal cell inside it (sampled on the
-// outline and an interior lattice every 5 cm).
+// outline every 5 cm and an interior lattice every 25 cm, which finds any lethal cell inside).
 double FootprintClearance(const ClearanceField& field,
                           const std::vector<Eigen::Vector2d>& footprint,
                           const Eigen::Vector3d& pose);
