@@ -52,6 +52,11 @@ for r in $readers; do
     -rss_limit_mb=4096 -artifact_prefix="build-fuzz/crash-$r-" >"$log" 2>&1 || found=1
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || true)
   [ -n "$execs" ] || execs=$(grep -oE '#[0-9]+' "$log" | tail -1 | tr -d '#')
-  echo "fuzz: $r: ${execs:-?} executions in ${SECONDS_EACH} s$(grep -q 'ERROR\|crash-' "$log" && echo ', CRASH (see '"$log"')')"
+  crashed=""
+  if grep -qE '^==[0-9]+==ERROR|SUMMARY: (Address|Undefined)|deadly signal|Test unit written' "$log"; then
+    crashed=", CRASH (see $log)"
+    found=1
+  fi
+  echo "fuzz: $r: ${execs:-?} executions in ${SECONDS_EACH} s$crashed"
 done
 exit $found
