@@ -84,31 +84,74 @@ std::optional<GridPath> PlanCells(const core::CostGrid& g, const Eigen::Vector2i
   };
   const std::int32_t offset[8] = {1, -1, w, -w, w + 1, -w + 1, w - 1, -w - 1};
   const double length[8] = {1, 1, 1, 1, M_SQRT2, M_SQRT2, M_SQRT2, M_SQRT2};
-  using Entry = std::pair<double, std::int32_t>;  // priority, cell index
-  std::vector<Entry> storage;
-  storage.reserve(1 << 16);
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open(std::greater<Entry>(),
-                                                                           std::move(storage));
-  dist[static_cast<std::size_t>(s)] = 0.0;
-  open.push({heuristic(s), s});
   GridPath path;
-  while (!open.empty()) {
-    const std::int32_t i = open.top().second;
-    open.pop();
-    if (done[static_cast<std::size_t>(i)]) continue;
-    done[static_cast<std::size_t>(i)] = 1;
-    ++path.expanded;
-    if (i == target) break;
-    const double di = dist[static_cast<std::size_t>(i)];
-    for (int k = 0; k < 8; ++k) {
-      const std::int32_t j = i + offset[k];
-      const double e = enter[static_cast<std::size_t>(j)];
-      if (e < 0.0 || done[static_cast<std::size_t>(j)]) continue;
-      const double d = di + length[k] * e;
-      if (d < dist[static_cast<std::size_t>(j)]) {
-        dist[static_cast<std::size_t>(j)] = d;
-        parent[static_cast<std::size_t>(j)] = i;
-        open.push({d + heuristic(j), j});
+  dist[static_cast<std::size_t>(s)] = 0.0;
+  if (!o.astar && o.neutral_cost > 0.0 && o.cost_factor >= 0.0) {
+    // Dijkstra with buckets of width w = the cheapest step (neutral cost, one cell): a cell in
+    // bucket b has its distance in [b w, (b + 1) w) and a step from it lands at least one bucket
+    // later, so every cell of the current bucket is final; the buckets form a ring (exact, O(1)
+    // per operation; Dial 1969).
+    const double bw = o.neutral_cost;
+    const double max_step = M_SQRT2 * (o.neutral_cost + o.cost_factor * kUnknown);
+    const std::size_t ring = static_cast<std::size_t>(std::ceil(max_step / bw)) + 2;
+    const double inv_bw = 1.0 / bw;
+    std::vector<std::vector<std::int32_t>> buckets(ring);
+    buckets[0].push_back(s);
+    std::size_t pending = 1;
+    bool reached = false;
+    for (std::size_t b = 0; pending > 0 && !reached; ++b) {
+      std::vector<std::int32_t>& bucket = buckets[b % ring];
+      for (std::size_t q = 0; q < bucket.size(); ++q) {
+        const std::int32_t i = bucket[q];
+        --pending;
+        const double di = dist[static_cast<std::size_t>(i)];
+        // Stale entries: the cell moved to an earlier bucket since, or is settled.
+        if (done[static_cast<std::size_t>(i)] || static_cast<std::size_t>(di * inv_bw) != b)
+          continue;
+        done[static_cast<std::size_t>(i)] = 1;
+        ++path.expanded;
+        if (i == target) reached = true;
+        for (int k = 0; k < 8; ++k) {
+          const std::int32_t j = i + offset[k];
+          const double e = enter[static_cast<std::size_t>(j)];
+          if (e < 0.0 || done[static_cast<std::size_t>(j)]) continue;
+          const double d = di + length[k] * e;
+          if (d < dist[static_cast<std::size_t>(j)]) {
+            dist[static_cast<std::size_t>(j)] = d;
+            parent[static_cast<std::size_t>(j)] = i;
+            buckets[static_cast<std::size_t>(d * inv_bw) % ring].push_back(j);
+            ++pending;
+          }
+        }
+      }
+      bucket.clear();
+    }
+  } else {
+    // A*: a binary heap on g + h.
+    using Entry = std::pair<double, std::int32_t>;  // priority, cell index
+    std::vector<Entry> storage;
+    storage.reserve(1 << 16);
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open(std::greater<Entry>(),
+                                                                             std::move(storage));
+    open.push({heuristic(s), s});
+    while (!open.empty()) {
+      const std::int32_t i = open.top().second;
+      open.pop();
+      if (done[static_cast<std::size_t>(i)]) continue;
+      done[static_cast<std::size_t>(i)] = 1;
+      ++path.expanded;
+      if (i == target) break;
+      const double di = dist[static_cast<std::size_t>(i)];
+      for (int k = 0; k < 8; ++k) {
+        const std::int32_t j = i + offset[k];
+        const double e = enter[static_cast<std::size_t>(j)];
+        if (e < 0.0 || done[static_cast<std::size_t>(j)]) continue;
+        const double d = di + length[k] * e;
+        if (d < dist[static_cast<std::size_t>(j)]) {
+          dist[static_cast<std::size_t>(j)] = d;
+          parent[static_cast<std::size_t>(j)] = i;
+          open.push({d + heuristic(j), j});
+        }
       }
     }
   }
