@@ -24,6 +24,12 @@ double CellCost(const core::CostGrid& g, int x, int y) {
   return c == kUnknown ? kInscribed - 1 : c;  // unknown, where allowed, as the worst free cost
 }
 
+// Cost per cell of length of entering a traversable cell, rounded to float once so that the
+// planner's compact table and StepCost agree exactly.
+double EnterCost(const core::CostGrid& g, int x, int y, const GlobalPlannerOptions& o) {
+  return static_cast<float>(o.neutral_cost + o.cost_factor * CellCost(g, x, y));
+}
+
 // The straight segment between two cells costs no more than `budget` and stays traversable.
 double SegmentCost(const core::CostGrid& g, const Eigen::Vector2i& a, const Eigen::Vector2i& b,
                    const GlobalPlannerOptions& o) {
@@ -37,7 +43,7 @@ double SegmentCost(const core::CostGrid& g, const Eigen::Vector2i& a, const Eige
     const int y =
         static_cast<int>(std::lround(a.y() + (b.y() - a.y()) * static_cast<double>(i) / n));
     if (!Traversable(g, x, y, o)) return kInf;
-    cost += length * (o.neutral_cost + o.cost_factor * CellCost(g, x, y));
+    cost += length * EnterCost(g, x, y, o);
   }
   return cost;
 }
@@ -51,7 +57,7 @@ double StepCost(const core::CostGrid& g, const Eigen::Vector2i& from, const Eige
                 const GlobalPlannerOptions& o) {
   if (!Traversable(g, to.x(), to.y(), o)) return kInf;
   const double length = (from.x() != to.x() && from.y() != to.y()) ? M_SQRT2 : 1.0;
-  return length * (o.neutral_cost + o.cost_factor * CellCost(g, to.x(), to.y()));
+  return length * EnterCost(g, to.x(), to.y(), o);
 }
 
 std::optional<GridPath> PlanCells(const core::CostGrid& g, const Eigen::Vector2i& start,
@@ -64,12 +70,12 @@ std::optional<GridPath> PlanCells(const core::CostGrid& g, const Eigen::Vector2i
   // A border of blocked cells round the grid spares bounds checks in the inner loop.
   const int w = g.width() + 2, h = g.height() + 2;
   const std::size_t size = static_cast<std::size_t>(w) * h;
-  std::vector<double> enter(size, -1.0);  // cost per cell of length of entering; < 0 blocked
+  std::vector<float> enter(size, -1.0f);  // EnterCost of each cell; < 0 blocked
   for (int y = 0; y < g.height(); ++y) {
     for (int x = 0; x < g.width(); ++x) {
       if (Traversable(g, x, y, o)) {
         enter[static_cast<std::size_t>(y + 1) * w + x + 1] =
-            o.neutral_cost + o.cost_factor * CellCost(g, x, y);
+            static_cast<float>(EnterCost(g, x, y, o));
       }
     }
   }
