@@ -2,6 +2,7 @@
 set -euo pipefail
 HEADWAY=$1
 SOURCE_DIR=$2
+BASELINE_TOOL=${3:-}
 DATA=${HEADWAY_DATA:-$SOURCE_DIR/../shared/data}
 WORK=$(mktemp -d)
 trap '[ -n "${KEEP_WORK:-}" ] || rm -rf "$WORK"' EXIT
@@ -32,6 +33,18 @@ expect_exit() {
     fail "stderr does not match '$pattern': $*"
     cat "$WORK/err"
   fi
+}
+
+# metric NAME VALUE: records a metric for compare_baseline.
+metric() {
+  echo "$1 $2" >>"$WORK/metrics.txt"
+}
+
+# Compares the recorded metrics with tests/regression/baseline.json (a table; fails on regression).
+compare_baseline() {
+  [ -n "$BASELINE_TOOL" ] || { echo "(no baseline tool given: metrics not compared)"; return 0; }
+  "$BASELINE_TOOL" "$WORK/metrics.txt" "$SOURCE_DIR/tests/regression/baseline.json" ||
+    fail "a metric regressed against tests/regression/baseline.json"
 }
 
 finish() {

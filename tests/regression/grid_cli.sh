@@ -18,6 +18,8 @@ slam() {
   t=$(awk '$1 == "relations.translational_error" { print $2 }' "$WORK/$2/eval.txt")
   r=$(awk '$1 == "relations.rotational_error" { print $2 }' "$WORK/$2/eval.txt")
   echo "$2: laser SLAM relations error $t m, $r deg ($(grep '^loops:' "$WORK/$2/grid_summary.txt"))"
+  metric "$2_slam.relations_trans_m" "$t"
+  metric "$2_slam.relations_rot_deg" "$r"
   awk -v t="$t" -v r="$r" -v mt="$3" -v mr="$4" 'BEGIN { exit !(t < mt && r < mr) }' ||
     fail "$2: relations error $t m / $r deg above $3 m / $4 deg"
 }
@@ -40,4 +42,5 @@ printf 'FLASER 3 1.0 2.0\n' >"$WORK/short.log"
 expect_exit 1 "short.log:1" "$HEADWAY" grid "$WORK/short.log" --out "$WORK/bad"
 [ ! -e "$WORK/bad/grid.pgm" ] || fail "grid left a map after an error"
 expect_exit 2 "--out" "$HEADWAY" grid "$L/aces-corrected.log.gz"
+compare_baseline
 finish

@@ -52,4 +52,7 @@ expect_exit 2 "--start" "$HEADWAY" plan "$WORK/ws/costmap.yaml" --start 0,six,0 
 expect_exit 2 "footprint" "$HEADWAY" costmap "$WORK/ws/grid.yaml" --footprint "1,1;2" \
   --out "$WORK/bad"
 [ ! -e "$WORK/bad/path.txt" ] || fail "plan left a path after an error"
+metric wide_roadway_plan.local_min_clearance_m "$(awk '$1 == "local_min_clearance_m:" { print $2 }' "$S")"
+metric wide_roadway_plan.global_cost "$a"
+compare_baseline
 finish

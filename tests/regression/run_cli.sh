@@ -16,6 +16,11 @@ grep -q 'data:image/png;base64,' "$WORK/ws/report.html" || fail "report.html has
 ate=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/ws/evaluation.txt")
 echo "7-Scenes through run: ATE $ate m"
 awk -v a="$ate" 'BEGIN { exit !(a > 0 && a < 0.10) }' || fail "ATE $ate m out of bounds"
+metric 7scenes_run.ate_rmse_m "$ate"
+metric 7scenes_run.rpe_trans_rmse_m \
+  "$(awk '$1 == "translational_error.rmse" { print $2 }' "$WORK/ws/evaluation.txt")"
+metric 7scenes_run.octree_occupied_leaves \
+  "$(awk '$1 == "occupied_leaves:" { print $2 }' "$WORK/ws/octree_summary.txt")"
 
 # Nothing changed: every recorded stage is skipped (pose and evaluate are cheap and rerun).
 "$HEADWAY" run "$SEQ" --out "$WORK/ws" --config "$WORK/run.yaml" >"$WORK/run2.out"
@@ -36,4 +41,5 @@ expect_exit 2 "from" "$HEADWAY" run "$SEQ" --out "$WORK/ws2" --from plan --to ex
 printf '# sequences\n%s %s\n' "$SEQ" "$WORK/ws" >"$WORK/list.txt"
 "$HEADWAY" batch "$WORK/list.txt" --config "$WORK/run.yaml" --jobs 2 >"$WORK/batch.out"
 grep -q "1 runs, 0 failed" "$WORK/batch.out" || { cat "$WORK/batch.out"; fail "batch failed"; }
+compare_baseline
 finish
