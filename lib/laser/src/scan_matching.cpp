@@ -85,12 +85,21 @@ struct DistanceAdapter {
   void GetValue(int row, int col, double* f) const { *f = crop->At(col, row); }
 };
 
-// Residual per point: its distance to the nearest occupied cell (the likelihood field of Thrun
-// et al.), capped so that points far from any wall are not dragged.
-struct DistanceCost {
-  DistanceCost(const ProbabilityGrid& grid, const DistanceCrop& crop,
-               const std::vector<Eigen::Vector2d>& points, double scale)
-      : adapter{&crop}, interpolator(adapter), grid(grid), points(points), scale(scale) {}
+// Residual per point of a scan at pose (x, y, theta) on a field read through `Adapter`
+// (bicubic; cell centres at integer + 0.5 in cell units):
+// - the probability grid, residual 1 - P (Cartographer's occupied-space cost);
+// - the capped distance to the nearest occupied cell, residual d (the likelihood field of Thrun
+//   et al.; the cap keeps points far from any wall from being dragged).
+template <typename Adapter>
+struct PointsOnFieldCost {
+  PointsOnFieldCost(Adapter adapter, const ProbabilityGrid& grid,
+                    const std::vector<Eigen::Vector2d>& points, double scale, bool one_minus)
+      : adapter(adapter),
+        interpolator(this->adapter),
+        grid(grid),
+        points(points),
+        scale(scale),
+        one_minus(one_minus) {}
   template <typename T>
   bool operator()(const T* const pose, T* residual) const {
     const T c = ceres::cos(pose[2]), s = ceres::sin(pose[2]);
@@ -98,46 +107,19 @@ struct DistanceCost {
     for (std::size_t i = 0; i < points.size(); ++i) {
       const T x = c * points[i].x() - s * points[i].y() + pose[0];
       const T y = s * points[i].x() + c * points[i].y() + pose[1];
-      const T col = (x - grid.origin().x()) * inv - 0.5;
-      const T row = (y - grid.origin().y()) * inv - 0.5;
-      T d;
-      interpolator.Evaluate(row, col, &d);
-      residual[i] = scale * d;
+      T v;
+      interpolator.Evaluate((y - grid.origin().y()) * inv - 0.5,
+                            (x - grid.origin().x()) * inv - 0.5, &v);
+      residual[i] = scale * (one_minus ? T(1.0) - v : v);
     }
     return true;
   }
-  DistanceAdapter adapter;
-  ceres::BiCubicInterpolator<DistanceAdapter> interpolator;
+  Adapter adapter;
+  ceres::BiCubicInterpolator<Adapter> interpolator;
   const ProbabilityGrid& grid;
   const std::vector<Eigen::Vector2d>& points;
   double scale;
-};
-
-struct OccupiedSpaceCost {
-  OccupiedSpaceCost(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
-                    double scale)
-      : adapter{&grid}, interpolator(adapter), grid(grid), points(points), scale(scale) {}
-  template <typename T>
-  bool operator()(const T* const pose, T* residual) const {
-    const T c = ceres::cos(pose[2]), s = ceres::sin(pose[2]);
-    const double inv = 1.0 / grid.resolution();
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      const T x = c * points[i].x() - s * points[i].y() + pose[0];
-      const T y = s * points[i].x() + c * points[i].y() + pose[1];
-      // Cell centres sit at integer + 0.5 in cell units.
-      const T col = (x - grid.origin().x()) * inv - 0.5;
-      const T row = (y - grid.origin().y()) * inv - 0.5;
-      T p;
-      interpolator.Evaluate(row, col, &p);
-      residual[i] = scale * (1.0 - p);
-    }
-    return true;
-  }
-  GridAdapter adapter;
-  ceres::BiCubicInterpolator<GridAdapter> interpolator;
-  const ProbabilityGrid& grid;
-  const std::vector<Eigen::Vector2d>& points;
-  double scale;
+  bool one_minus;
 };
 
 struct PriorCost {
@@ -225,15 +207,18 @@ core::Pose2 RefineWithCeres(const ProbabilityGrid& grid, const std::vector<Eigen
     const Eigen::Vector2d margin = Eigen::Vector2d::Constant(0.5);
     crop = std::make_unique<DistanceCrop>(grid, grid.CellOf(lo - margin), grid.CellOf(hi + margin),
                                           w.distance_cap);
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<DistanceCost, ceres::DYNAMIC, 3>(
-                                 new DistanceCost(grid, *crop, points, scale / w.distance_cap),
+    using Cost = PointsOnFieldCost<DistanceAdapter>;
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<Cost, ceres::DYNAMIC, 3>(
+            new Cost(DistanceAdapter{crop.get()}, grid, points, scale / w.distance_cap, false),
+            static_cast<int>(points.size())),
+        nullptr, pose);
+  } else {
+    using Cost = PointsOnFieldCost<GridAdapter>;
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Cost, ceres::DYNAMIC, 3>(
+                                 new Cost(GridAdapter{&grid}, grid, points, scale, true),
                                  static_cast<int>(points.size())),
                              nullptr, pose);
-  } else {
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<OccupiedSpaceCost, ceres::DYNAMIC, 3>(
-            new OccupiedSpaceCost(grid, points, scale), static_cast<int>(points.size())),
-        nullptr, pose);
   }
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorCost, 3, 3>(
                                new PriorCost(initial, w.translation, w.rotation)),
