@@ -122,7 +122,6 @@ void Run(PlanArgs& a) {
   const auto path = navigation::PathPoses(costs, *cells, start, goal, a.options.global);
   fs::create_directories(out);
   io::WriteAtomically(out / "path.txt", [&](std::ostream& o) {
-    o << "# x y yaw (metres, radians; map frame, body yaw: 0 = heading +Y)\n";
     char buf[128];
     for (const auto& p : path) {
       std::snprintf(buf, sizeof(buf), "%.4f %.4f %.6f\n", p.x(), p.y(), p.z());
@@ -146,7 +145,6 @@ void Run(PlanArgs& a) {
   if (a.options.run_local) {
     local = navigation::RunLocalPlanner(StaticMap(costs), obstacles, path, cm, a.options.local);
     io::WriteAtomically(out / "local_path.txt", [&](std::ostream& o) {
-      o << "# t x y yaw v omega (seconds, metres, radians, m/s, rad/s; map frame)\n";
       for (const auto& s : local.steps) {
         std::snprintf(buf, sizeof(buf), "%.3f %.4f %.4f %.6f %.4f %.5f\n", s.t, s.pose.x(),
                       s.pose.y(), s.pose.z(), s.v, s.omega);

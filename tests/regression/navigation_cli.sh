@@ -36,7 +36,7 @@ awk '$1 == "local_min_clearance_m:" { exit !($2 >= 0.3) }' "$S" || fail "clearan
 awk '$1 == "local_max_velocity:" { exit !($2 <= 0.5 + 1e-6) }' "$S" || fail "velocity above limit"
 awk '$1 == "local_max_acceleration:" { exit !($2 <= 0.2 + 1e-6) }' "$S" || fail "acceleration above limit"
 # The machine left the midline to pass the disc.
-awk '!/^#/ { if ($2 < -0.5) moved = 1 } END { exit !moved }' "$WORK/ws/local_path.txt" ||
+awk '{ if ($2 < -0.5) moved = 1 } END { exit !moved }' "$WORK/ws/local_path.txt" ||
   fail "the local path did not go round the obstacle"
 # A* finds the same optimal cost.
 "$HEADWAY" plan "$WORK/ws/costmap.yaml" --start 0,6,0 --goal "$goal" --astar --out "$WORK/astar" \
