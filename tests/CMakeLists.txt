@@ -35,7 +35,7 @@ headway_add_test(io_test
 
 headway_add_test(eval_test
   SOURCES unit/eval/ate_test.cpp unit/eval/rpe_test.cpp unit/eval/drift_test.cpp
-          unit/eval/relations_test.cpp unit/eval/reference_eval_test.cpp
+          unit/eval/relations_test.cpp unit/eval/reference_eval_test.cpp unit/eval/loops_test.cpp
   DEPENDS headway::eval headway::io)
 
 headway_add_test(sim_test

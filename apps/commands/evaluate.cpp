@@ -1,19 +1,26 @@
 // headway evaluate: ATE, RPE, drift and the relation metric of an estimated trajectory.
 
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <map>
 #include <stdexcept>
 
 #include "commands/commands.hpp"
+#include "headway/eval/loops.hpp"
 #include "headway/eval/plot.hpp"
 #include "headway/eval/report.hpp"
 #include "headway/io/atomic_file.hpp"
+#include "headway/io/error.hpp"
+#include "headway/io/g2o.hpp"
 #include "headway/io/trajectory_io.hpp"
 
 namespace headway::apps {
 namespace {
 
 struct EvaluateArgs {
-  std::string gt, est, plot, json, relations, make_relations;
+  std::string gt, est, plot, json, relations, make_relations, loops;
+  eval::LoopEvalOptions loop;
   eval::AteOptions ate;
   eval::RpeOptions rpe;
   std::string delta_unit = "seconds";
@@ -22,7 +29,46 @@ struct EvaluateArgs {
   bool quiet = false;
 };
 
+// Loops of a workspace (loops.g2o's edges between keyframes that are not consecutive, as
+// keyframes.txt lists them) against the ground truth.
+void EvaluateWorkspaceLoops(const EvaluateArgs& args) {
+  if (args.gt.empty()) throw CLI::RequiredError("--gt (for --loops)");
+  const std::filesystem::path ws = args.loops;
+  const auto keyframes = io::ReadKeyframes(ws / "keyframes.txt");
+  const auto graph = io::ReadPoseGraph3(ws / "loops.g2o").graph;
+  std::map<int, std::size_t> order;
+  std::vector<double> stamps;
+  for (const auto& k : keyframes) {
+    order[static_cast<int>(k.frame)] = stamps.size();
+    stamps.push_back(k.stamp);
+  }
+  std::vector<eval::LoopClaim> claims;
+  for (const auto& e : graph.edges) {
+    const auto a = order.find(e.from), b = order.find(e.to);
+    if (a == order.end() || b == order.end()) {
+      throw io::DataError(ws / "loops.g2o",
+                          "edge " + std::to_string(e.from) + " " + std::to_string(e.to),
+                          "names a frame keyframes.txt does not list");
+    }
+    if (a->second + 1 == b->second || b->second + 1 == a->second) continue;  // odometry edge
+    const bool forward = a->second < b->second;
+    claims.push_back({stamps[forward ? a->second : b->second],
+                      stamps[forward ? b->second : a->second],
+                      forward ? e.T_from_to : e.T_from_to.Inverse()});
+  }
+  const auto r = eval::EvaluateLoops(io::ReadTumTrajectory(args.gt), stamps, claims, args.loop);
+  if (args.quiet) return;
+  std::printf(
+      "loops %zu\nloops.true %zu\nloops.false %zu\nloops.without_groundtruth %zu\n"
+      "loops.precision %.4f\nrevisits %zu\nrevisits.recalled %zu\nloops.recall %.4f\n"
+      "loops.translation_error.rmse %.4f m\nloops.translation_error.max %.4f m\n"
+      "loops.rotation_error.rmse %.4f deg\n",
+      r.loops, r.true_loops, r.false_loops, r.unmatched, r.precision, r.revisits, r.recalled,
+      r.recall, r.translation_error.rmse, r.translation_error.max, r.rotation_error_deg.rmse);
+}
+
 void Run(EvaluateArgs& args) {
+  if (!args.loops.empty()) return EvaluateWorkspaceLoops(args);
   if (!eval::ParseDeltaUnit(args.delta_unit, &args.rpe.unit)) {
     throw CLI::ValidationError("--delta-unit", "must be frames, seconds or metres");
   }
@@ -116,6 +162,16 @@ void AddEvaluateCommand(CLI::App& root) {
                   "Maximum distance between the poses of a random pair, metres")
       ->capture_default_str();
   cmd->add_option("--seed", args->make.seed, "Seed for --make-relations")->capture_default_str();
+  cmd->add_option("--loops", args->loops,
+                  "Workspace: precision and recall of loops.g2o's loops against --gt (a loop is "
+                  "true within --loop-tolerance of the truth; a revisit is a keyframe within "
+                  "--revisit of one seen --min-gap s earlier)");
+  cmd->add_option("--loop-tolerance", args->loop.max_translation, "True loop: metres from truth")
+      ->capture_default_str();
+  cmd->add_option("--revisit", args->loop.revisit_distance, "Revisit: metres between cameras")
+      ->capture_default_str();
+  cmd->add_option("--min-gap", args->loop.min_gap, "Revisit: seconds between the visits")
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   cmd->callback([args]() { Run(*args); });
 }

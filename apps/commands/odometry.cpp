@@ -38,11 +38,12 @@ std::string Summary(const odometry::OdometryResult& r, double read_seconds) {
   std::snprintf(buf, sizeof(buf),
                 "frames: %zu\nkeyframes: %zu\nlost_frames: %zu\nregistered_by_features: %zu\n"
                 "mean_inliers: %.1f\nicp_frames: %zu\nmean_icp_normalised_residual: %.3f\n"
-                "seconds_reading_inputs: %.3f\nseconds_depth_wait: %.3f\nseconds_ransac: %.3f\n"
+                "seconds_reading_inputs: %.3f\nseconds_depth_wait: %.3f\n"
+                "seconds_keyframe_matching: %.3f\nseconds_ransac: %.3f\n"
                 "seconds_icp: %.3f\nseconds_total: %.3f\nframes_per_second: %.1f\n",
                 n, r.keyframes.size(), r.lost_frames, with_features,
                 with_features ? inliers / with_features : 0.0, icp_frames,
-                icp_frames ? icp_rms / icp_frames : 0.0, read_seconds, r.times.depth,
+                icp_frames ? icp_rms / icp_frames : 0.0, read_seconds, r.times.depth, r.times.match,
                 r.times.ransac, r.times.icp, r.times.total, n / std::max(1e-9, r.times.total));
   std::string text = buf;
   if (!lost.empty()) text += "lost:" + lost + "\n";

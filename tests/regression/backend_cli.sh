@@ -15,8 +15,18 @@ cat "$WORK/loops.out"
 before=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/odo.txt")
 after=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/opt.txt")
 echo "ATE odometry $before m, after loopclose + optimize $after m"
-awk -v a="$after" -v b="$before" 'BEGIN { exit !(3 * a < b) }' ||
-  fail "optimize with loops did not cut the ATE 3-fold ($before -> $after)"
+# The keyframe-tracking odometry already holds `small` to ~3 cm; the loops must still halve it
+# and end under 2 cm (on the 120 m `roadway` they cut it 13.6-fold: docs/backend.md).
+awk -v a="$after" -v b="$before" 'BEGIN { exit !(2 * a < b && a < 0.02) }' ||
+  fail "optimize with loops did not halve the ATE to under 2 cm ($before -> $after)"
+# Every accepted loop true, and (nearly) every revisiting keyframe closes one.
+"$HEADWAY" evaluate --gt "$SEQ/groundtruth.txt" --loops "$WORK/ws" >"$WORK/loopeval.txt"
+cat "$WORK/loopeval.txt"
+awk '$1 == "loops.false" { f = $2 } $1 == "loops.recall" { r = $2 }
+     END { exit !(f == 0 && r >= 0.9) }' "$WORK/loopeval.txt" ||
+  fail "false loops accepted or recall below 0.9"
+metric small_loops.recall "$(awk '$1 == "loops.recall" { print $2 }' "$WORK/loopeval.txt")"
+metric small_optimized.ate_rmse_m "$after"
 for f in optimized.g2o trajectory.txt optimize_summary.txt; do
   [ -s "$WORK/ws/$f" ] || fail "optimize left no $f"
 done
@@ -52,4 +62,5 @@ expect_exit 1 "bad.g2o:2: expected 12 fields" "$HEADWAY" optimize "$WORK/bad.g2o
 expect_exit 2 "out" "$HEADWAY" optimize "$WORK/bad.g2o"
 printf '1 2 3 4 5 6\n' >"$WORK/few.txt"
 expect_exit 1 "at least 3 control points" "$HEADWAY" pose "$WORK/ws" --control "$WORK/few.txt"
+compare_baseline
 finish

@@ -2,21 +2,64 @@
 
 #include <algorithm>
 #include <atomic>
-#include <opencv2/core.hpp>
-#include <opencv2/features2d.hpp>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <thread>
 
 namespace headway::features {
 namespace {
 
-cv::Mat Descriptors(const core::FrameFeatures& f) {
-  cv::Mat d(static_cast<int>(f.keypoints.size()), 32, CV_8U);
+constexpr int kWords = 4;  // a 256-bit ORB descriptor as four 64-bit words
+
+std::vector<std::uint64_t> Words(const core::FrameFeatures& f) {
+  std::vector<std::uint64_t> w(f.keypoints.size() * kWords);
   for (std::size_t i = 0; i < f.keypoints.size(); ++i) {
-    std::copy(f.keypoints[i].descriptor.begin(), f.keypoints[i].descriptor.end(),
-              d.ptr<std::uint8_t>(static_cast<int>(i)));
+    std::memcpy(&w[i * kWords], f.keypoints[i].descriptor.data(), sizeof(core::Descriptor));
   }
-  return d;
+  return w;
+}
+
+// Best and second best distance of every row of `a` over `b`, and the best row of `a` for every
+// element of `b`: the full brute-force distance matrix, one pass, never stored. Ties go to the
+// lowest index, as cv::BFMatcher's; the popcount instruction where the CPU has it.
+struct Nearest {
+  std::vector<int> row_best, row_arg, row_second;  // per element of a
+  std::vector<int> col_best, col_arg;              // per element of b
+};
+
+__attribute__((target_clones("popcnt", "default"))) void ScanDistances(const std::uint64_t* a,
+                                                                       std::size_t na,
+                                                                       const std::uint64_t* b,
+                                                                       std::size_t nb, Nearest& n) {
+  n.row_best.assign(na, 257);
+  n.row_second.assign(na, 257);
+  n.row_arg.assign(na, -1);
+  n.col_best.assign(nb, 257);
+  n.col_arg.assign(nb, -1);
+  for (std::size_t i = 0; i < na; ++i) {
+    const std::uint64_t* x = a + i * kWords;
+    int best = 257, second = 257, arg = -1;
+    for (std::size_t j = 0; j < nb; ++j) {
+      const std::uint64_t* y = b + j * kWords;
+      const int d = __builtin_popcountll(x[0] ^ y[0]) + __builtin_popcountll(x[1] ^ y[1]) +
+                    __builtin_popcountll(x[2] ^ y[2]) + __builtin_popcountll(x[3] ^ y[3]);
+      if (d < best) {
+        second = best;
+        best = d;
+        arg = static_cast<int>(j);
+      } else if (d < second) {
+        second = d;
+      }
+      if (d < n.col_best[j]) {
+        n.col_best[j] = d;
+        n.col_arg[j] = static_cast<int>(i);
+      }
+    }
+    n.row_best[i] = best;
+    n.row_second[i] = second;
+    n.row_arg[i] = arg;
+  }
 }
 
 }  // namespace
@@ -40,42 +83,34 @@ core::FrameMatches MatchPair(const core::FrameFeatures& a, const core::FrameFeat
   out.frame_a = a.frame;
   out.frame_b = b.frame;
   if (a.keypoints.empty() || b.keypoints.empty()) return out;
-  const cv::Mat da = Descriptors(a), db = Descriptors(b);
-  std::vector<cv::DMatch> matches;
-  if (o.ratio > 0.0) {
-    cv::BFMatcher matcher(cv::NORM_HAMMING, false);
-    std::vector<std::vector<cv::DMatch>> ab, ba;
-    matcher.knnMatch(da, db, ab, 2);
-    if (o.cross_check) matcher.knnMatch(db, da, ba, 1);
-    for (const auto& m : ab) {
-      if (m.empty()) continue;
-      if (m.size() == 2 && m[0].distance >= o.ratio * m[1].distance) continue;
-      if (o.cross_check &&
-          (ba[static_cast<std::size_t>(m[0].trainIdx)].empty() ||
-           ba[static_cast<std::size_t>(m[0].trainIdx)][0].trainIdx != m[0].queryIdx)) {
-        continue;
-      }
-      matches.push_back(m[0]);
+  const std::vector<std::uint64_t> wa = Words(a), wb = Words(b);
+  Nearest n;
+  ScanDistances(wa.data(), a.keypoints.size(), wb.data(), b.keypoints.size(), n);
+  struct Candidate {
+    std::uint32_t query, train;
+    int distance;
+  };
+  std::vector<Candidate> matches;
+  for (std::size_t i = 0; i < a.keypoints.size(); ++i) {
+    const int j = n.row_arg[i];
+    if (o.ratio > 0.0 && b.keypoints.size() >= 2 && n.row_best[i] >= o.ratio * n.row_second[i]) {
+      continue;
     }
-  } else {
-    cv::BFMatcher matcher(cv::NORM_HAMMING, o.cross_check);
-    matcher.match(da, db, matches);
+    if (o.cross_check && n.col_arg[static_cast<std::size_t>(j)] != static_cast<int>(i)) continue;
+    matches.push_back(
+        {static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), n.row_best[i]});
   }
   if (matches.empty()) return out;
-  float min_distance = matches[0].distance;
+  int min_distance = matches[0].distance;
   for (const auto& m : matches) min_distance = std::min(min_distance, m.distance);
   // The paper's filter: a match is kept when its distance is under twice the minimum distance,
   // with a floor so that a single near-perfect match does not reject everything.
   const double limit = std::max(o.min_factor * min_distance, static_cast<double>(o.distance_floor));
   for (const auto& m : matches) {
     if (m.distance < limit) {
-      out.matches.push_back({static_cast<std::uint32_t>(m.queryIdx),
-                             static_cast<std::uint32_t>(m.trainIdx),
-                             static_cast<std::uint32_t>(std::lround(m.distance))});
+      out.matches.push_back({m.query, m.train, static_cast<std::uint32_t>(m.distance)});
     }
   }
-  std::sort(out.matches.begin(), out.matches.end(),
-            [](const core::Match& x, const core::Match& y) { return x.query < y.query; });
   return out;
 }
 
@@ -92,8 +127,6 @@ std::vector<core::FrameMatches> MatchSequence(const std::vector<core::FrameFeatu
   const int threads = o.threads > 0
                           ? o.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const int cv_threads = cv::getNumThreads();
-  cv::setNumThreads(1);
   std::atomic<std::size_t> next{0};
   auto worker = [&]() {
     for (std::size_t i = next++; i < pairs.size(); i = next++) {
@@ -103,7 +136,6 @@ std::vector<core::FrameMatches> MatchSequence(const std::vector<core::FrameFeatu
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
-  cv::setNumThreads(cv_threads);
   return out;
 }
 

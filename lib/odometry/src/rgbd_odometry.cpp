@@ -94,6 +94,7 @@ bool OdometryOptions::IsValid(std::string* why) const {
         "odometry.icp: iterations >= 1, voxel > 0, 0 < min_distance <= max_distance, "
         "huber > 0, min_correspondences >= 6, max_depth > 0");
   }
+  if (!keyframe_match.IsValid(why)) return false;
   if (!(keyframes.threshold > 0) || keyframes.weight_translation < 0 ||
       keyframes.weight_rotation < 0) {
     return fail("odometry.keyframes: threshold > 0, weights >= 0");
@@ -158,10 +159,15 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
     Registration r;
     r.status.reference = ref;
     const auto it = by_pair.find({ref, cur});
-    const internal::FeaturePairs all =
-        it == by_pair.end()
-            ? internal::FeaturePairs{}
-            : LiftMatches(frames[ref], frames[cur], *it->second, o.icp.feature_pixel_sigma, focal);
+    internal::FeaturePairs all;
+    if (it != by_pair.end()) {
+      all = LiftMatches(frames[ref], frames[cur], *it->second, o.icp.feature_pixel_sigma, focal);
+    } else if (ref + 1 < cur) {  // a keyframe beyond the match window
+      const auto t0 = Clock::now();
+      const core::FrameMatches m = features::MatchPair(frames[ref], frames[cur], o.keyframe_match);
+      result.times.match += Since(t0);
+      all = LiftMatches(frames[ref], frames[cur], m, o.icp.feature_pixel_sigma, focal);
+    }
     r.status.matches = static_cast<int>(all.ref.size());
     auto t0 = Clock::now();
     const internal::RansacResult ransac = internal::EstimateRigidRansac(
@@ -223,7 +229,7 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
     launch(k + kAhead - 1);
     const core::Pose3 predicted = T_c0[k - 1] * velocity;
     Registration reg;
-    if (o.keyframe_tracking && kf + 1 < k && by_pair.count({kf, k})) {
+    if (o.keyframe_tracking && kf + 1 < k) {
       reg = register_pair(kf, k, T_c0[kf].Inverse() * predicted);
       if (reg.status.inliers < o.ransac.min_inliers) reg.ok = false;  // features must agree
     }

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
@@ -104,6 +105,49 @@ TEST(Extract, RealTumFramesAreBucketedAndLifted) {
     for (std::size_t j = 0; j < one.frames[i].keypoints.size(); ++j) {
       EXPECT_EQ(one.frames[i].keypoints[j].descriptor, r.frames[i].keypoints[j].descriptor);
       EXPECT_EQ(one.frames[i].keypoints[j].u, r.frames[i].keypoints[j].u);
+    }
+  }
+}
+
+// The matcher's own scan must pick exactly what cv::BFMatcher picks (mutual best, ties to the
+// lowest index, two best for the ratio test) before the paper's filter.
+TEST(Match, SameMatchesAsOpenCvsBruteForceMatcherOnRealFrames) {
+  HEADWAY_REQUIRE_DATA(root, "tum/rgbd_dataset_freiburg1_desk_excerpt9");
+  const ExtractResult r = ExtractFeatures(io::ReadSequence(root));
+  auto descriptors = [](const core::FrameFeatures& f) {
+    cv::Mat d(static_cast<int>(f.keypoints.size()), 32, CV_8U);
+    for (std::size_t i = 0; i < f.keypoints.size(); ++i) {
+      std::copy(f.keypoints[i].descriptor.begin(), f.keypoints[i].descriptor.end(),
+                d.ptr<std::uint8_t>(static_cast<int>(i)));
+    }
+    return d;
+  };
+  for (double ratio : {0.0, 0.8}) {
+    MatchOptions o;
+    o.ratio = ratio;
+    o.distance_floor = 256;  // keep every mutual match: compare the matcher, not the filter
+    for (std::size_t k = 1; k < r.frames.size(); ++k) {
+      const auto& fa = r.frames[k - 1];
+      const auto& fb = r.frames[k];
+      const cv::Mat da = descriptors(fa), db = descriptors(fb);
+      std::vector<cv::DMatch> expected;
+      cv::BFMatcher bf(cv::NORM_HAMMING, false);
+      std::vector<std::vector<cv::DMatch>> ab, ba;
+      bf.knnMatch(da, db, ab, 2);
+      bf.knnMatch(db, da, ba, 1);
+      for (const auto& m : ab) {
+        if (m.size() == 2 && ratio > 0 && m[0].distance >= ratio * m[1].distance) continue;
+        if (ba[static_cast<std::size_t>(m[0].trainIdx)][0].trainIdx != m[0].queryIdx) continue;
+        expected.push_back(m[0]);
+      }
+      const core::FrameMatches got = MatchPair(fa, fb, o);
+      ASSERT_EQ(got.matches.size(), expected.size()) << "pair " << k << " ratio " << ratio;
+      EXPECT_GT(got.matches.size(), 300u);
+      for (std::size_t i = 0; i < expected.size(); ++i) {
+        EXPECT_EQ(got.matches[i].query, static_cast<std::uint32_t>(expected[i].queryIdx));
+        EXPECT_EQ(got.matches[i].train, static_cast<std::uint32_t>(expected[i].trainIdx));
+        EXPECT_EQ(got.matches[i].distance, static_cast<std::uint32_t>(expected[i].distance));
+      }
     }
   }
 }

@@ -81,7 +81,9 @@ TEST(Loopclose, TrueLoopsOnTheWayBackAndABetterTrajectory) {
   }
   const double ate_before = eval::ComputeAte(gt, before).error.rmse;
   const double ate_after = eval::ComputeAte(gt, after).error.rmse;
-  EXPECT_LT(ate_after * 3.0, ate_before) << ate_before << " -> " << ate_after;
+  // The odometry holds `small` to ~3 cm already: the loops halve that and end under 2 cm.
+  EXPECT_LT(ate_after * 2.0, ate_before) << ate_before << " -> " << ate_after;
+  EXPECT_LT(ate_after, 0.02);
 
   // 10 % false loops injected (random keyframe pairs, a metre or two off, as confident as the
   // true loops): with the Cauchy loss on loops the ATE stays within 1.2 x of the clean result.

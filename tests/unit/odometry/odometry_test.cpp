@@ -74,16 +74,17 @@ void RunSimulated(const std::string& preset, double max_drift_pct, std::size_t* 
   *lost = r.lost_frames;
 }
 
-// Regression bounds, not targets: measured 3.1 % (small) and 12.4 % (dark) over 5 m.
+// small: the target, 1 % of the distance (measured 0.91 % over 5 m); dark: a regression
+// bound (measured 4.3 %).
 TEST(Odometry, SimulatedSmallRoadway) {
   std::size_t lost = 0;
-  RunSimulated("small", 4.5, &lost);
+  RunSimulated("small", 1.0, &lost);
   EXPECT_EQ(lost, 0u);
 }
 
 TEST(Odometry, SimulatedDarkRoadwayCompletes) {
   std::size_t lost = 0;
-  RunSimulated("dark", 20.0, &lost);
+  RunSimulated("dark", 6.0, &lost);
   EXPECT_LE(lost, 10u);
 }
 

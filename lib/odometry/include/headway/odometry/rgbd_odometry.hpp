@@ -11,6 +11,7 @@
 #include "headway/core/features.hpp"
 #include "headway/core/pose_graph.hpp"
 #include "headway/core/trajectory.hpp"
+#include "headway/features/match.hpp"
 #include "headway/io/sequence.hpp"
 #include "headway/io/trajectory_io.hpp"
 
@@ -42,7 +43,7 @@ struct IcpOptions {
 
 struct KeyframeOptions {
   double weight_translation = 1.0;  // per metre
-  double weight_rotation = 1.0;     // per radian
+  double weight_rotation = 3.0;     // per radian: 0.1 is 10 cm or 1.9 degrees
   double threshold = 0.1;           // motion index that makes a new keyframe
 };
 
@@ -50,9 +51,12 @@ struct OdometryOptions {
   RansacOptions ransac;
   IcpOptions icp;
   KeyframeOptions keyframes;
-  // Register against the latest keyframe when it is within the matches' window (needs
-  // `match --window` >= 2) and has at least ransac.min_inliers inliers; else the previous frame.
+  // Register each frame against the latest keyframe when that has at least ransac.min_inliers
+  // RANSAC inliers, else against the previous frame: drift then grows per keyframe, not per
+  // frame. The pair's matches come from matches.hwm when its window holds them, else they are
+  // made here with `keyframe_match` (the same brute-force matcher as `headway match`).
   bool keyframe_tracking = true;
+  features::MatchOptions keyframe_match;
   std::uint64_t seed = 1;
 
   bool IsValid(std::string* why) const;
@@ -68,7 +72,7 @@ struct FrameStatus {
 };
 
 struct StageTimes {
-  double depth = 0.0, ransac = 0.0, icp = 0.0, total = 0.0;  // seconds
+  double depth = 0.0, match = 0.0, ransac = 0.0, icp = 0.0, total = 0.0;  // seconds
 };
 
 struct OdometryResult {
@@ -104,6 +108,12 @@ void Fields(Io& io, OdometryOptions& o) {
   io.Section("odometry");
   io.Field("keyframe_tracking", o.keyframe_tracking);
   io.Field("seed", o.seed);
+  io.Section("keyframe_match");
+  io.Field("min_factor", o.keyframe_match.min_factor);
+  io.Field("distance_floor", o.keyframe_match.distance_floor);
+  io.Field("cross_check", o.keyframe_match.cross_check);
+  io.Field("ratio", o.keyframe_match.ratio);
+  io.EndSection();
   io.Section("ransac");
   io.Field("max_iterations", o.ransac.max_iterations);
   io.Field("confidence", o.ransac.confidence);
