@@ -102,7 +102,12 @@ void Run(EvaluateArgs& args) {
   if (gt) {
     if (gt->empty()) throw std::invalid_argument(args.gt + ": the ground truth has no poses");
     report.ate = eval::ComputeAte(*gt, est, args.ate);
-    report.rpe = eval::ComputeRpe(*gt, est, args.rpe);
+    try {
+      report.rpe = eval::ComputeRpe(*gt, est, args.rpe);
+    } catch (const std::invalid_argument& e) {
+      // A trajectory shorter than the RPE delta still has an ATE and drift.
+      if (!args.quiet) std::cerr << "evaluate: no RPE: " << e.what() << "\n";
+    }
     args.drift.scale = report.ate->alignment.scale;
     report.drift = eval::ComputeDrift(*gt, est, report.ate->pairs, args.drift);
   }

@@ -7,6 +7,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/options_file.hpp"
+#include "commands/progress.hpp"
 #include "headway/io/feature_io.hpp"
 #include "headway/io/manifest.hpp"
 
@@ -16,7 +17,7 @@ namespace {
 struct ExtractArgs {
   std::string sequence, out, config;
   features::ExtractOptions options;
-  bool dump_config = false, quiet = false;
+  bool dump_config = false, quiet = false, progress = false;
 };
 
 void Run(ExtractArgs& a) {
@@ -25,7 +26,9 @@ void Run(ExtractArgs& a) {
   if (a.sequence.empty()) throw CLI::RequiredError("SEQ");
   if (a.out.empty()) throw CLI::RequiredError("--out");
   const io::Sequence seq = io::ReadSequence(a.sequence);
-  const features::ExtractResult r = features::ExtractFeatures(seq, a.options);
+  ProgressBar bar("extract", "frames", !a.quiet || a.progress);
+  const features::ExtractResult r = features::ExtractFeatures(seq, a.options, bar.Callback());
+  bar.Finish();
   const std::filesystem::path ws = a.out;
   std::filesystem::create_directories(ws);
   io::WriteFeatures(ws / "features.hwf", r.frames);
@@ -73,6 +76,7 @@ void AddExtractCommand(CLI::App& root) {
   cmd->add_option("--threads", a->options.threads, "Worker threads (0: all cores)");
   cmd->add_flag("--dump-config", a->dump_config, "Print the options and exit");
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
+  AddProgressFlag(cmd, &a->progress);
   cmd->callback([a]() { Run(*a); });
 }
 

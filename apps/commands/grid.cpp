@@ -6,6 +6,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/options_file.hpp"
+#include "commands/progress.hpp"
 #include "commands/workspace.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/cloud_io.hpp"
@@ -26,7 +27,8 @@ namespace {
 struct GridArgs {
   std::string input, out, poses, odom, config;
   laser::GridOptions options;
-  bool log_poses = false, slam = false, no_odometry = false, dump_config = false, quiet = false;
+  bool log_poses = false, slam = false, no_odometry = false, dump_config = false, quiet = false,
+       progress = false;
   std::int64_t noisy_seed = -1;
 };
 
@@ -196,7 +198,10 @@ void Run(GridArgs& a) {
     } else {
       mode = "laser SLAM, no odometry";
     }
-    slam = laser::RunLaserSlam(scans, odometry ? &*odometry : nullptr, a.options.slam);
+    ProgressBar bar("grid: laser SLAM", "scans", !a.quiet || a.progress);
+    slam =
+        laser::RunLaserSlam(scans, odometry ? &*odometry : nullptr, a.options.slam, bar.Callback());
+    bar.Finish();
     // Map frame: the log's frame at the first scan when it has poses, the body frame at the
     // first frame for a sequence, else the first scan's laser frame.
     core::Pose2 T_map_first;
@@ -214,7 +219,14 @@ void Run(GridArgs& a) {
     for (auto& [id, v] : slam->graph.vertices) v = T_map_first * v;
   }
 
-  const core::OccupancyGrid grid = laser::BuildOccupancyGrid(projected, a.options.occupancy);
+  // The body origin's path, where the machine itself stood.
+  std::vector<Eigen::Vector2d> body_path;
+  const core::Pose3 T_laser_body = T_body_laser.Inverse();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (valid[k]) body_path.push_back((poses[k].ToPose3() * T_laser_body).translation().head<2>());
+  }
+  const core::OccupancyGrid grid =
+      laser::BuildOccupancyGrid(projected, a.options.occupancy, body_path);
   io::WriteOccupancyMap(in.out / "grid.yaml", grid);
   if (slam) {
     io::WriteTumTrajectory(in.out / "laser_trajectory.txt", ToTum(scans, poses, valid));
@@ -283,6 +295,7 @@ void AddGridCommand(CLI::App& root) {
   cmd->add_option("--config", a->config, "YAML options (section grid; see --dump-config)");
   cmd->add_flag("--dump-config", a->dump_config, "Print the options and exit");
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
+  AddProgressFlag(cmd, &a->progress);
   cmd->callback([a]() { Run(*a); });
 }
 

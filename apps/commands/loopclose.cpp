@@ -7,6 +7,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/options_file.hpp"
+#include "commands/progress.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/feature_io.hpp"
@@ -27,7 +28,7 @@ struct LoopArgs {
   std::string train, config;
   loopclose::LoopOptions options;
   loopclose::TrainOptions train_options;
-  bool dump_config = false, quiet = false;
+  bool dump_config = false, quiet = false, progress = false;
 };
 
 void Train(const LoopArgs& a) {
@@ -59,7 +60,10 @@ void Run(LoopArgs& a) {
   const auto graph = io::ReadPoseGraph3(ws / "graph.g2o").graph;
   const auto keyframes = io::ReadKeyframes(ws / "keyframes.txt");
   const core::Vocabulary vocabulary = io::ReadVocabulary(a.vocabulary);
-  const auto r = loopclose::DetectLoops(seq, frames, keyframes, graph, vocabulary, a.options);
+  ProgressBar bar("loopclose", "keyframes", !a.quiet || a.progress);
+  const auto r = loopclose::DetectLoops(seq, frames, keyframes, graph, vocabulary, a.options, {},
+                                        bar.Callback());
+  bar.Finish();
   core::PoseGraph3 with_loops = graph;
   std::string table = "# from to score inliers\n";
   for (const auto& l : r.loops) {
@@ -100,6 +104,7 @@ void AddLoopcloseCommand(CLI::App& root) {
       ->capture_default_str();
   cmd->add_flag("--dump-config", a->dump_config, "Print the options and exit");
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
+  AddProgressFlag(cmd, &a->progress);
   cmd->callback([a]() { Run(*a); });
 }
 

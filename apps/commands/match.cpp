@@ -7,6 +7,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/options_file.hpp"
+#include "commands/progress.hpp"
 #include "headway/io/feature_io.hpp"
 #include "headway/io/manifest.hpp"
 
@@ -16,7 +17,7 @@ namespace {
 struct MatchArgs {
   std::string workspace, config;
   features::MatchOptions options;
-  bool dump_config = false, quiet = false;
+  bool dump_config = false, quiet = false, progress = false;
 };
 
 void Run(MatchArgs& a) {
@@ -27,7 +28,9 @@ void Run(MatchArgs& a) {
   io::ReadManifest(ws);  // a workspace made by extract
   const auto t0 = std::chrono::steady_clock::now();
   const auto frames = io::ReadFeatures(ws / "features.hwf");
-  const auto pairs = features::MatchSequence(frames, a.options);
+  ProgressBar bar("match", "pairs", !a.quiet || a.progress);
+  const auto pairs = features::MatchSequence(frames, a.options, bar.Callback());
+  bar.Finish();
   io::WriteMatches(ws / "matches.hwm", pairs);
   io::RecordStage(ws, "match", FlattenOptions(a.options), {ws / "features.hwf"}, {"matches.hwm"});
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -59,6 +62,7 @@ void AddMatchCommand(CLI::App& root) {
   cmd->add_option("--threads", a->options.threads, "Worker threads (0: all cores)");
   cmd->add_flag("--dump-config", a->dump_config, "Print the options and exit");
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
+  AddProgressFlag(cmd, &a->progress);
   cmd->callback([a]() { Run(*a); });
 }
 

@@ -7,6 +7,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/options_file.hpp"
+#include "commands/progress.hpp"
 #include "commands/workspace.hpp"
 #include "headway/core/frames.hpp"
 #include "headway/io/atomic_file.hpp"
@@ -26,7 +27,7 @@ struct OctreeArgs {
   std::string workspace, poses, config, frames = "all";
   std::vector<double> band;
   octree::OctreeOptions options;
-  bool ply = false, dump_config = false, quiet = false;
+  bool ply = false, dump_config = false, quiet = false, progress = false;
 };
 
 std::string Summary(const octree::OctreeStats& s, const fs::path& poses) {
@@ -74,7 +75,10 @@ void Run(OctreeArgs& a) {
   if (frames.empty()) {
     throw io::DataError(poses, "", "no pose within max_pose_gap of any frame of the sequence");
   }
-  const octree::OctreeResult r = octree::BuildMaps(frames, seq.camera.intrinsics, a.options);
+  ProgressBar bar("octree", "frames", !a.quiet || a.progress);
+  const octree::OctreeResult r =
+      octree::BuildMaps(frames, seq.camera.intrinsics, a.options, bar.Callback());
+  bar.Finish();
   const core::OccupancyGrid grid =
       octree::ProjectOctree(*r.tree, a.options.band_min, a.options.band_max);
 
@@ -132,6 +136,7 @@ void AddOctreeCommand(CLI::App& root) {
       ->capture_default_str();
   cmd->add_flag("--dump-config", a->dump_config, "Print the options and exit");
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
+  AddProgressFlag(cmd, &a->progress);
   cmd->callback([a]() { Run(*a); });
 }
 

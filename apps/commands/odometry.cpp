@@ -5,6 +5,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/options_file.hpp"
+#include "commands/progress.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/feature_io.hpp"
@@ -19,7 +20,7 @@ namespace {
 struct OdometryArgs {
   std::string workspace, config;
   odometry::OdometryOptions options;
-  bool no_icp = false, dump_config = false, quiet = false;
+  bool no_icp = false, dump_config = false, quiet = false, progress = false;
 };
 
 std::string Summary(const odometry::OdometryResult& r, double read_seconds) {
@@ -78,7 +79,10 @@ void Run(OdometryArgs& a) {
   }
   const double read_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const odometry::OdometryResult r = odometry::RunOdometry(seq, frames, matches, a.options);
+  ProgressBar bar("odometry", "frames", !a.quiet || a.progress);
+  const odometry::OdometryResult r =
+      odometry::RunOdometry(seq, frames, matches, a.options, bar.Callback());
+  bar.Finish();
   io::WriteTumTrajectory(ws / "odometry.txt", r.trajectory);
   io::WriteKeyframes(ws / "keyframes.txt", r.keyframes);
   io::WritePoseGraph3(ws / "graph.g2o", r.graph);
@@ -114,6 +118,7 @@ void AddOdometryCommand(CLI::App& root) {
   cmd->add_option("--seed", a->options.seed, "RANSAC seed")->capture_default_str();
   cmd->add_flag("--dump-config", a->dump_config, "Print the options and exit");
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
+  AddProgressFlag(cmd, &a->progress);
   cmd->callback([a]() { Run(*a); });
 }
 

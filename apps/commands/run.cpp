@@ -48,6 +48,14 @@ void AddAllCommands(CLI::App& root) {
 namespace fs = std::filesystem;
 namespace {
 
+// Stages that report progress over their frames, pairs, keyframes or scans.
+bool HasProgress(const std::string& stage) {
+  for (const char* s : {"extract", "match", "odometry", "loopclose", "octree", "grid"}) {
+    if (stage == s) return true;
+  }
+  return false;
+}
+
 const std::vector<std::string> kStages = {"extract",  "match", "odometry", "loopclose",
                                           "optimize", "pose",  "octree",   "grid",
                                           "costmap",  "plan",  "evaluate"};
@@ -219,34 +227,53 @@ void WriteReports(const fs::path& ws, const fs::path& seq, const std::vector<Sta
   html << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>Headway run report</title>"
           "<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:"
           "collapse}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}th{background:#eee}"
-          "img{max-width:100%;border:1px solid #ccc;margin:0.5em 0}h2{margin-top:1.5em}</style>"
+          "img{max-width:100%;border:1px solid #ccc}h2{margin-top:1.5em}figure{margin:0}"
+          ".pics{display:grid;grid-template-columns:1fr 1fr;gap:1em}details{margin:0.5em 0}"
+          "summary{cursor:pointer;font-weight:bold}</style>"
           "</head><body><h1>Headway run report</h1>";
   html << "<p>Sequence <code>" << seq.string() << "</code>, workspace <code>"
        << fs::absolute(ws).string() << "</code>, " << total_s << " s in all.</p>";
-  html << "<h2>Stages</h2><table><tr><th>stage</th><th>status</th><th>seconds</th>"
-          "<th>peak memory (MB)</th><th>note</th></tr>";
-  for (const auto& s : stages) {
-    html << "<tr><td>" << s.name << "</td><td>" << s.status << "</td><td>" << s.seconds
-         << "</td><td>" << s.peak_rss_mb << "</td><td>" << s.message << "</td></tr>";
-  }
-  html << "</table>";
-  for (const auto& [stage, file] : summaries) {
-    if (!fs::exists(ws / file)) continue;
-    html << "<h2>" << stage << "</h2><table>";
+  // Key figures first, then the pictures, then the details.
+  auto summary_value = [&](const std::string& file, const std::string& key) -> std::string {
+    if (!fs::exists(ws / file)) return "";
     for (const auto& [k, v] : ReadSummary(ws / file))
-      html << "<tr><td>" << k << "</td><td>" << v << "</td></tr>";
+      if (k == key) return v;
+    return "";
+  };
+  std::vector<std::pair<std::string, std::string>> figures;
+  auto figure = [&](const std::string& name, const std::string& value) {
+    if (!value.empty()) figures.emplace_back(name, value);
+  };
+  figure("frames", summary_value("odometry_summary.txt", "frames"));
+  figure("keyframes", summary_value("odometry_summary.txt", "keyframes"));
+  figure("frames lost by the odometry", summary_value("odometry_summary.txt", "lost_frames"));
+  if (fs::exists(ws / "loops.txt")) {
+    std::size_t loops = 0;
+    std::ifstream in(ws / "loops.txt");
+    for (std::string line; std::getline(in, line);) loops += !line.empty() && line[0] != '#';
+    figure("loops closed", std::to_string(loops));
+  }
+  if (fs::exists(ws / "evaluation.txt")) {
+    std::ifstream in(ws / "evaluation.txt");
+    for (std::string key, value, unit; in >> key >> value && std::getline(in, unit);) {
+      if (key == "absolute_translational_error.rmse") figure("ATE RMSE", value + unit);
+      if (key == "translational_error.rmse") figure("RPE translation RMSE", value + unit);
+      if (key == "rotational_error.rmse") figure("RPE rotation RMSE", value + unit);
+    }
+  }
+  figure("global path length (m)", summary_value("plan_summary.txt", "path_length_m"));
+  figure("local planner reached the goal", summary_value("plan_summary.txt", "local_reached_goal"));
+  if (!figures.empty()) {
+    html << "<h2>Key figures</h2><table>";
+    for (const auto& [k, v] : figures) html << "<tr><td>" << k << "</td><td>" << v << "</td></tr>";
     html << "</table>";
   }
+  std::ostringstream pictures;
   auto image = [&](const std::string& title, const std::vector<unsigned char>& png) {
     if (png.empty()) return;
-    html << "<h2>" << title << "</h2><img alt=\"" << title << "\" src=\"data:image/png;base64,"
-         << Base64(png) << "\">";
+    pictures << "<figure><img alt=\"" << title << "\" src=\"data:image/png;base64," << Base64(png)
+             << "\"><figcaption>" << title << "</figcaption></figure>";
   };
-  if (fs::exists(ws / "evaluation.txt")) {
-    html << "<h2>Accuracy against the ground truth</h2><pre>";
-    const auto b = ReadBytes(ws / "evaluation.txt");
-    html << std::string(b.begin(), b.end()) << "</pre>";
-  }
   if (fs::exists(ws / "ate.png"))
     image("Trajectory against the ground truth", ReadBytes(ws / "ate.png"));
   if (fs::exists(ws / "grid.yaml"))
@@ -254,6 +281,27 @@ void WriteReports(const fs::path& ws, const fs::path& seq, const std::vector<Sta
   if (fs::exists(ws / "plan.png")) image("Cost map and plan", ReadBytes(ws / "plan.png"));
   if (fs::exists(ws / "octree_top.png"))
     image("Octree slice and cloud from above", ReadBytes(ws / "octree_top.png"));
+  if (!pictures.str().empty())
+    html << "<h2>Pictures</h2><div class=\"pics\">" << pictures.str() << "</div>";
+  html << "<h2>Stages</h2><table><tr><th>stage</th><th>status</th><th>seconds</th>"
+          "<th>peak memory (MB)</th><th>note</th></tr>";
+  for (const auto& s : stages) {
+    html << "<tr><td>" << s.name << "</td><td>" << s.status << "</td><td>" << s.seconds
+         << "</td><td>" << s.peak_rss_mb << "</td><td>" << s.message << "</td></tr>";
+  }
+  html << "</table>";
+  if (fs::exists(ws / "evaluation.txt")) {
+    html << "<details><summary>Accuracy against the ground truth, in full</summary><pre>";
+    const auto b = ReadBytes(ws / "evaluation.txt");
+    html << std::string(b.begin(), b.end()) << "</pre></details>";
+  }
+  for (const auto& [stage, file] : summaries) {
+    if (!fs::exists(ws / file)) continue;
+    html << "<details><summary>" << stage << " summary</summary><table>";
+    for (const auto& [k, v] : ReadSummary(ws / file))
+      html << "<tr><td>" << k << "</td><td>" << v << "</td></tr>";
+    html << "</table></details>";
+  }
   html << "</body></html>\n";
   io::WriteAtomically(ws / "report.html", [&](std::ostream& o) { o << html.str(); });
 }
@@ -322,6 +370,7 @@ void Run(const RunArgs& a) {
       extra += section->second;
     }
     if (!a.verbose && stage != "evaluate") args.push_back("-q");
+    if (!a.quiet && !a.verbose && HasProgress(stage)) args.push_back("--progress");
     const std::string hash = Hash(extra + "|" + [&] {
       std::string s;
       for (const auto& x : args) s += x + " ";

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "commands/commands.hpp"
+#include "commands/progress.hpp"
 #include "headway/io/config.hpp"
 
 namespace headway::apps {
@@ -17,7 +18,7 @@ struct SimulateArgs {
   bool seed_given = false;
   int threads = -1;
   bool dump_config = false;
-  bool quiet = false;
+  bool quiet = false, progress = false;
 };
 
 void Run(const SimulateArgs& args) {
@@ -36,7 +37,9 @@ void Run(const SimulateArgs& args) {
     return;
   }
   if (args.out.empty()) throw CLI::RequiredError("--out");
-  const sim::SimulationSummary s = sim::Simulate(options, args.out);
+  ProgressBar bar("simulate", "frames", !args.quiet || args.progress);
+  const sim::SimulationSummary s = sim::Simulate(options, args.out, bar.Callback());
+  bar.Finish();
   if (!args.quiet) {
     std::printf(
         "simulate: %zu RGB-D frames, %zu laser scans, %.1f s, %.1f m driven, %zu triangles\n"
@@ -66,6 +69,7 @@ void AddSimulateCommand(CLI::App& root) {
   cmd->add_option("--threads", args->threads, "Render threads (0: all cores)");
   cmd->add_flag("--dump-config", args->dump_config, "Print the options (preset + config) and exit");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
+  AddProgressFlag(cmd, &args->progress);
   cmd->callback([args]() { Run(*args); });
 }
 

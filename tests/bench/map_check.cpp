@@ -4,6 +4,7 @@
 // not a test.
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "headway/core/frames.hpp"
@@ -41,12 +42,20 @@ int main(int argc, char** argv) {
     const auto scene = testing::ReadMapScene(seq_dir);
     const auto f = testing::CheckMapsAgainstScene(scene, true_frames, seq.camera.intrinsics,
                                                   options, *maps.tree, maps.cloud);
+    if (const char* dump = std::getenv("HEADWAY_FAR_POINTS")) {
+      // The far points as text, x y z a line (map frame), to look at where they lie.
+      FILE* out = std::fopen(dump, "w");
+      for (const auto& p : f.far_points) std::fprintf(out, "%.3f %.3f %.3f\n", p.x(), p.y(), p.z());
+      if (out) std::fclose(out);
+    }
     std::printf(
         "poses: %s\nframes: %zu\noccupied_voxels: %zu\nnear_surface_pct: %.2f\n"
         "observed_surface_voxels: %zu\nobserved_occupied_pct: %.2f\n"
-        "cloud_points: %zu\ncloud_rms_m: %.4f\nseconds_build: %.2f\n",
+        "cloud_points: %zu\ncloud_rms_m: %.4f\ncloud_far_pct: %.2f\ncloud_rms_near_m: %.4f\n"
+        "seconds_build: %.2f\n",
         poses.string().c_str(), frames.size(), f.occupied_voxels, f.NearSurfacePercent(),
         f.observed_surface, f.ObservedOccupiedPercent(), f.cloud_points, f.cloud_rms,
+        100.0 * f.cloud_far / std::max<std::size_t>(1, f.cloud_points), f.cloud_rms_near,
         maps.stats.seconds_total);
   } catch (const std::exception& e) {
     std::cerr << "headway_map_check: " << e.what() << "\n";

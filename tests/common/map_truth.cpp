@@ -92,7 +92,7 @@ MapTruthFigures CheckMapsAgainstScene(const sim::Scene& scene,
     kd.setInputCloud(samples);
     std::vector<int> index(1);
     std::vector<float> d2(1);
-    double sum = 0.0;
+    double sum = 0.0, sum_near = 0.0;
     for (const auto& p : cloud.points) {
       const pcl::PointXYZ q(p.x, p.y, p.z);
       if (kd.nearestKSearch(q, 1, index, d2) < 1) continue;
@@ -102,8 +102,16 @@ MapTruthFigures CheckMapsAgainstScene(const sim::Scene& scene,
       const double e = delta.norm() < 0.05 ? std::abs(normals[index[0]].dot(delta)) : delta.norm();
       sum += e * e;
       ++out.cloud_points;
+      if (delta.norm() < 0.05) {
+        sum_near += e * e;
+      } else {
+        ++out.cloud_far;
+        out.far_points.push_back(q.getVector3fMap());
+      }
     }
     out.cloud_rms = std::sqrt(sum / std::max<std::size_t>(1, out.cloud_points));
+    out.cloud_rms_near =
+        std::sqrt(sum_near / std::max<std::size_t>(1, out.cloud_points - out.cloud_far));
   }
   return out;
 }

@@ -19,6 +19,9 @@ struct MapTruthFigures {
   std::size_t observed_occupied = 0;      // ... that the octree holds as occupied
   double cloud_rms = 0.0;                 // metres, point-to-true-surface (plane of nearest hit)
   std::size_t cloud_points = 0;
+  std::size_t cloud_far = 0;    // points farther than 5 cm from every true surface sample
+  double cloud_rms_near = 0.0;  // metres, RMS of the other points
+  std::vector<Eigen::Vector3f> far_points;  // the far points themselves
   double NearSurfacePercent() const {
     return 100.0 * occupied_near_surface / std::max<std::size_t>(1, occupied_voxels);
   }

@@ -41,5 +41,28 @@ expect_exit 2 "from" "$HEADWAY" run "$SEQ" --out "$WORK/ws2" --from plan --to ex
 printf '# sequences\n%s %s\n' "$SEQ" "$WORK/ws" >"$WORK/list.txt"
 "$HEADWAY" batch "$WORK/list.txt" --config "$WORK/run.yaml" --jobs 2 >"$WORK/batch.out"
 grep -q "1 runs, 0 failed" "$WORK/batch.out" || { cat "$WORK/batch.out"; fail "batch failed"; }
+# The small simulated roadway through run: laser (grid applies), ground truth, roadway design;
+# octree on keyframes only to keep the test short.
+"$HEADWAY" simulate --preset small --out "$WORK/small" -q
+printf 'octree:\n  keyframes_only: true\n' >"$WORK/small.yaml"
+"$HEADWAY" run "$WORK/small" --out "$WORK/small_ws" --config "$WORK/small.yaml" >"$WORK/small.out" ||
+  { cat "$WORK/small.out"; fail "run on the small simulated roadway failed"; }
+for stage in extract match odometry loopclose optimize pose octree grid costmap plan evaluate; do
+  grep -q "\"name\": \"$stage\", \"status\": \"ran\"" "$WORK/small_ws/report.json" ||
+    fail "small: stage $stage did not run"
+done
+small_ate=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/small_ws/evaluation.txt")
+echo "small simulated roadway through run: ATE $small_ate m"
+metric small_run.ate_rmse_m "$small_ate"
+metric small_run.octree_occupied_leaves \
+  "$(awk '$1 == "occupied_leaves:" { print $2 }' "$WORK/small_ws/octree_summary.txt")"
+
+# The real TUM fr1/desk excerpt (9 frames) through run.
+require_data tum/rgbd_dataset_freiburg1_desk_excerpt9
+"$HEADWAY" run "$DATA/tum/rgbd_dataset_freiburg1_desk_excerpt9" --out "$WORK/tum_ws" \
+  --config "$WORK/run.yaml" >"$WORK/tum.out" || { cat "$WORK/tum.out"; fail "run on TUM failed"; }
+metric tum_run.ate_rmse_m \
+  "$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/tum_ws/evaluation.txt")"
+
 compare_baseline
 finish

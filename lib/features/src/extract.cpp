@@ -196,7 +196,8 @@ bool ExtractOptions::IsValid(std::string* why) const {
   return true;
 }
 
-ExtractResult ExtractFeatures(const io::Sequence& seq, const ExtractOptions& options) {
+ExtractResult ExtractFeatures(const io::Sequence& seq, const ExtractOptions& options,
+                              const core::ProgressFn& progress) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
   const auto start = std::chrono::steady_clock::now();
@@ -209,7 +210,7 @@ ExtractResult ExtractFeatures(const io::Sequence& seq, const ExtractOptions& opt
   // OpenCV's own parallelism would fight the frame workers; results do not depend on it.
   const int cv_threads = cv::getNumThreads();
   cv::setNumThreads(1);
-  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> next{0}, done{0};
   std::exception_ptr error;
   std::mutex error_mutex;
   auto worker = [&]() {
@@ -217,6 +218,7 @@ ExtractResult ExtractFeatures(const io::Sequence& seq, const ExtractOptions& opt
     for (std::size_t i = next++; i < seq.frames.size(); i = next++) {
       try {
         result.frames[i] = extractor.Extract(seq.frames[i], static_cast<std::uint32_t>(i));
+        if (progress) progress(++done, seq.frames.size());
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();

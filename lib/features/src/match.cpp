@@ -115,7 +115,8 @@ core::FrameMatches MatchPair(const core::FrameFeatures& a, const core::FrameFeat
 }
 
 std::vector<core::FrameMatches> MatchSequence(const std::vector<core::FrameFeatures>& frames,
-                                              const MatchOptions& o) {
+                                              const MatchOptions& o,
+                                              const core::ProgressFn& progress) {
   std::string why;
   if (!o.IsValid(&why)) throw std::invalid_argument(why);
   std::vector<std::pair<std::size_t, std::size_t>> pairs;
@@ -127,10 +128,11 @@ std::vector<core::FrameMatches> MatchSequence(const std::vector<core::FrameFeatu
   const int threads = o.threads > 0
                           ? o.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> next{0}, done{0};
   auto worker = [&]() {
     for (std::size_t i = next++; i < pairs.size(); i = next++) {
       out[i] = MatchPair(frames[pairs[i].first], frames[pairs[i].second], o);
+      if (progress) progress(++done, pairs.size());
     }
   };
   std::vector<std::thread> pool;

@@ -25,6 +25,7 @@ void Validate(const OccupancyOptions& o) {
   need(o.max_range > 0.0, "max_range must be > 0");
   need(o.margin >= 0.0, "margin must be >= 0");
   need(o.no_return_range >= 0.0, "no_return_range must be >= 0");
+  need(o.body_radius >= 0.0, "body_radius must be >= 0");
 }
 
 ScanInMap ProjectScan(const core::LaserScan& scan, const core::Pose3& T, double max_range,
@@ -57,7 +58,8 @@ ScanInMap ProjectScan(const core::LaserScan& scan, const core::Pose2& T, double 
 }
 
 core::OccupancyGrid BuildOccupancyGrid(const std::vector<ScanInMap>& scans,
-                                       const OccupancyOptions& o) {
+                                       const OccupancyOptions& o,
+                                       const std::vector<Eigen::Vector2d>& body_path) {
   Validate(o);
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector2d hi = -lo;
@@ -70,7 +72,14 @@ core::OccupancyGrid BuildOccupancyGrid(const std::vector<ScanInMap>& scans,
     for (const auto& p : s.hits) grow(p);
     for (const auto& p : s.clears) grow(p);
   }
-  if (scans.empty()) lo = hi = Eigen::Vector2d::Zero();
+  const double radius = o.body_radius;
+  if (radius > 0) {
+    for (const auto& p : body_path) {
+      grow(p - Eigen::Vector2d::Constant(radius));
+      grow(p + Eigen::Vector2d::Constant(radius));
+    }
+  }
+  if (scans.empty() && (radius <= 0 || body_path.empty())) lo = hi = Eigen::Vector2d::Zero();
   const double res = o.resolution;
   const Eigen::Vector2d origin = ((lo.array() - o.margin) / res).floor().matrix() * res;
   const int w = static_cast<int>(std::ceil((hi.x() + o.margin - origin.x()) / res)) + 1;
@@ -122,6 +131,21 @@ core::OccupancyGrid BuildOccupancyGrid(const std::vector<ScanInMap>& scans,
       if (!known.at(x, y)) continue;
       const double p = 1.0 - 1.0 / (1.0 + std::exp(static_cast<double>(logodds.at(x, y))));
       grid.at(x, y) = static_cast<std::int8_t>(std::lround(100.0 * p));
+    }
+  }
+  if (radius > 0) {
+    const auto free = static_cast<std::int8_t>(std::lround(100.0 * o.clamp_min));
+    const int r = static_cast<int>(std::ceil(radius / res));
+    for (const auto& p : body_path) {
+      const Eigen::Vector2i c = internal::CellIndex(p, origin, res);
+      for (int dy = -r; dy <= r; ++dy) {
+        for (int dx = -r; dx <= r; ++dx) {
+          const int x = c.x() + dx, y = c.y() + dy;
+          if (!grid.Contains(x, y) || grid.at(x, y) != core::kUnknownOccupancy) continue;
+          if ((dx * dx + dy * dy) * res * res > radius * radius) continue;
+          grid.at(x, y) = free;
+        }
+      }
     }
   }
   return grid;

@@ -73,7 +73,8 @@ void Validate(const SlamOptions& o) {
 }
 
 SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
-                        const std::vector<core::Pose2>* odometry, const SlamOptions& o) {
+                        const std::vector<core::Pose2>* odometry, const SlamOptions& o,
+                        const core::ProgressFn& progress) {
   Validate(o);
   if (odometry && odometry->size() != scans.size()) {
     throw std::invalid_argument("laser SLAM: odometry must have one pose per scan");
@@ -166,6 +167,7 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
   };
 
   for (std::size_t k = 0; k < n; ++k) {
+    if (progress) progress(k + 1, n);
     const core::LaserScan& scan = scans[k];
     const std::vector<Eigen::Vector2d> points = MatchPoints(scan, o);
     const auto t_match = Clock::now();

@@ -26,7 +26,8 @@ bool LoopOptions::IsValid(std::string* why) const {
 LoopResult DetectLoops(const io::Sequence& seq, const std::vector<core::FrameFeatures>& frames,
                        const std::vector<io::KeyframeEntry>& keyframes,
                        const core::PoseGraph3& graph, const core::Vocabulary& vocabulary,
-                       const LoopOptions& o, const odometry::OdometryOptions& registration) {
+                       const LoopOptions& o, const odometry::OdometryOptions& registration,
+                       const core::ProgressFn& progress) {
   std::string why;
   if (!o.IsValid(&why)) throw std::invalid_argument(why);
   if (vocabulary.empty()) throw std::invalid_argument("the vocabulary is empty");
@@ -55,6 +56,7 @@ LoopResult DetectLoops(const io::Sequence& seq, const std::vector<core::FrameFea
   std::vector<long> previous_best(n, -1);
   features::MatchOptions match;
   for (std::size_t i = 1; i < n; ++i) {
+    if (progress) progress(i + 1, n);
     const double reference = core::BowScore(bow[i], bow[i - 1]);
     std::vector<std::pair<double, std::size_t>> scored;
     for (std::size_t j = 0; j + 1 < i; ++j) {

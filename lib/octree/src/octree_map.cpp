@@ -225,7 +225,7 @@ std::vector<MapFrame> SelectMapFrames(const io::Sequence& sequence,
 }
 
 OctreeResult BuildMaps(const std::vector<MapFrame>& frames, const core::CameraIntrinsics& camera,
-                       const OctreeOptions& o) {
+                       const OctreeOptions& o, const core::ProgressFn& progress) {
   Validate(o);
   const auto t_start = Clock::now();
   OctreeResult result;
@@ -247,6 +247,7 @@ OctreeResult BuildMaps(const std::vector<MapFrame>& frames, const core::CameraIn
   // Chunks of frames loaded in parallel, then inserted in frame order.
   const std::size_t chunk = static_cast<std::size_t>(4 * threads);
   std::vector<FramePoints> loaded;
+  std::size_t inserted = 0;
   for (std::size_t begin = 0; begin < frames.size(); begin += chunk) {
     const std::size_t end = std::min(frames.size(), begin + chunk);
     loaded.clear();
@@ -276,6 +277,7 @@ OctreeResult BuildMaps(const std::vector<MapFrame>& frames, const core::CameraIn
     const auto t_insert = Clock::now();
     for (const FramePoints& f : loaded) {
       InsertFrame(f, o, tree);
+      if (progress) progress(++inserted, frames.size());
       s.points_inserted += o.discretize ? f.endpoints : f.scan.size();
       s.cloud_points_raw += f.raw;
       *accumulated += f.cloud;

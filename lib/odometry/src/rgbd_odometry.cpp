@@ -103,8 +103,8 @@ bool OdometryOptions::IsValid(std::string* why) const {
 }
 
 OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::FrameFeatures>& frames,
-                           const std::vector<core::FrameMatches>& matches,
-                           const OdometryOptions& o) {
+                           const std::vector<core::FrameMatches>& matches, const OdometryOptions& o,
+                           const core::ProgressFn& progress) {
   std::string why;
   if (!o.IsValid(&why)) throw std::invalid_argument(why);
   const std::size_t n = seq.frames.size();
@@ -244,6 +244,7 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
     T_c0[k] = T_c0[ref] * reg.T_ref_cur;
     cov_since_kf[k] = (ref == kf ? core::Matrix6d::Zero() : cov_since_kf[ref]) + reg.covariance;
     result.status[k] = reg.status;
+    if (progress) progress(k + 1, n);
     velocity = T_c0[k - 1].Inverse() * T_c0[k];
     // Release depth maps no longer needed (neither the keyframe nor the previous frame).
     if (k >= 2 && k - 2 != kf) maps[k - 2] = {};

@@ -150,7 +150,8 @@ Scene BuildMapScene(const SimOptions& options) {
   return Scene(std::move(triangles));
 }
 
-SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in) {
+SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in,
+                           const core::ProgressFn& progress) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
   const fs::path out = fs::absolute(out_in).lexically_normal();
@@ -267,7 +268,7 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in) {
   const int threads = options.threads > 0
                           ? options.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> next{0}, rendered{0};
   std::exception_ptr error;
   std::mutex error_mutex;
   const auto start = std::chrono::steady_clock::now();
@@ -288,6 +289,7 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in) {
             !cv::imwrite((dir / "depth" / name).string(), frame.depth, png_depth)) {
           throw std::runtime_error("cannot write images to " + dir.string());
         }
+        if (progress) progress(++rendered, n_frames);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();

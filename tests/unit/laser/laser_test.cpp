@@ -118,6 +118,31 @@ TEST(Occupancy, NoReturnOnlyClears) {
   for (auto v : g.data()) EXPECT_TRUE(v == core::kUnknownOccupancy || v <= 19);
 }
 
+// The body's path, behind a forward-mounted laser, is inside the map and free; a cell a beam hit
+// stays occupied whatever the body path says.
+TEST(Occupancy, BodyPathIsFreeAndInsideTheMap) {
+  core::LaserScan s;
+  s.angle_min = -0.1;
+  s.angle_increment = 0.1;
+  s.range_min = 0.1;
+  s.range_max = 10.0;
+  s.ranges = {3.0f, 3.0f, 3.0f};  // a wall 3 m ahead of a laser at x = 4
+  const auto in_map = ProjectScan(s, core::Pose2(4, 0, 0), 8.0, 5.0);
+  const std::vector<Eigen::Vector2d> body{{0, 0}, {7, 0}};
+  const core::OccupancyGrid g = BuildOccupancyGrid({in_map}, {}, body);
+  auto at = [&](double x, double y) {
+    const auto c = g.CellOf({x, y});
+    return c ? g.at(c->x(), c->y()) : std::int8_t{-100};
+  };
+  EXPECT_EQ(at(0.0, 0.0), 12);  // free (clamp_min), inside the grid
+  EXPECT_EQ(at(0.3, 0.3), 12);  // within 0.5 m
+  EXPECT_EQ(at(0.0, 0.6), core::kUnknownOccupancy);
+  EXPECT_GE(at(7.0, 0.0), 65);  // the wall cell keeps its hit
+  OccupancyOptions off;
+  off.body_radius = 0;
+  EXPECT_EQ(BuildOccupancyGrid({in_map}, off, body).CellOf({0.0, 0.0}), std::nullopt);
+}
+
 // A submap from a few scans at the true poses; a perturbed scan is found again.
 TEST(ScanMatching, CorrelativeAndCeresRecoverAnOffset) {
   std::mt19937 rng(2);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "headway/core/features.hpp"
+#include "headway/core/progress.hpp"
 #include "headway/io/sequence.hpp"
 
 namespace headway::features {
@@ -37,7 +38,9 @@ struct ExtractResult {
 };
 
 // Throws io::DataError naming the image when one is unreadable or of the wrong type.
-ExtractResult ExtractFeatures(const io::Sequence& sequence, const ExtractOptions& options = {});
+// `progress` hears of each frame done (from the worker threads).
+ExtractResult ExtractFeatures(const io::Sequence& sequence, const ExtractOptions& options = {},
+                              const core::ProgressFn& progress = {});
 
 template <typename Io>
 void Fields(Io& io, ExtractOptions& o) {

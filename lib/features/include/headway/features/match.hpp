@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "headway/core/features.hpp"
+#include "headway/core/progress.hpp"
 
 namespace headway::features {
 
@@ -24,8 +25,10 @@ core::FrameMatches MatchPair(const core::FrameFeatures& a, const core::FrameFeat
                              const MatchOptions& options);
 
 // For every frame k and every j in [k - window, k - 1]: the pair (j, k). In order of k, then j.
+// `progress` hears of each frame pair done (from the worker threads).
 std::vector<core::FrameMatches> MatchSequence(const std::vector<core::FrameFeatures>& frames,
-                                              const MatchOptions& options = {});
+                                              const MatchOptions& options = {},
+                                              const core::ProgressFn& progress = {});
 
 template <typename Io>
 void Fields(Io& io, MatchOptions& o) {

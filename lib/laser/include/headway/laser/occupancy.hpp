@@ -23,6 +23,10 @@ struct OccupancyOptions {
   // an open door, so it says little beyond the first metres (Cartographer's missing-data ray).
   double no_return_range = 5.0;
   double margin = 1.0;  // metres of unknown border around everything observed
+  // Cells within this of the body's path (metres) that no beam reached are free: the machine
+  // stood there. Keeps the start and goal of a plan inside the map when the laser is mounted
+  // ahead of the body origin (0 = off).
+  double body_radius = 0.5;
 };
 
 template <typename Io>
@@ -35,6 +39,7 @@ void Fields(Io& io, OccupancyOptions& o) {
   io.Field("max_range", o.max_range);
   io.Field("no_return_range", o.no_return_range);
   io.Field("margin", o.margin);
+  io.Field("body_radius", o.body_radius);
 }
 
 // Throws std::invalid_argument naming the first bad option.
@@ -55,8 +60,11 @@ ScanInMap ProjectScan(const core::LaserScan& scan, const core::Pose2& T_map_lase
                       double no_return_range);
 
 // Each scan updates a cell at most once (a hit wins over a miss); cells no beam reached stay
-// unknown (-1); the others hold the occupancy probability in percent (0..100).
+// unknown (-1), except those within body_radius of `body_path` (the body origin's positions in
+// the map plane), which are free (clamp_min); the others hold the occupancy probability in
+// percent (0..100).
 core::OccupancyGrid BuildOccupancyGrid(const std::vector<ScanInMap>& scans,
-                                       const OccupancyOptions& options = {});
+                                       const OccupancyOptions& options = {},
+                                       const std::vector<Eigen::Vector2d>& body_path = {});
 
 }  // namespace headway::laser

@@ -12,6 +12,7 @@
 
 #include "headway/core/pose.hpp"
 #include "headway/core/pose_graph.hpp"
+#include "headway/core/progress.hpp"
 #include "headway/core/scan.hpp"
 
 namespace headway::laser {
@@ -142,7 +143,9 @@ struct SlamResult {
 
 // `odometry` (optional, one per scan): the laser's odometry pose at the scan; without it the
 // motion is predicted at constant velocity. Scans must be in time order.
+// `progress` hears of each scan matched.
 SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
-                        const std::vector<core::Pose2>* odometry, const SlamOptions& options = {});
+                        const std::vector<core::Pose2>* odometry, const SlamOptions& options = {},
+                        const core::ProgressFn& progress = {});
 
 }  // namespace headway::laser

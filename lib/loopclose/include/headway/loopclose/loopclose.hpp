@@ -8,6 +8,7 @@
 
 #include "headway/core/features.hpp"
 #include "headway/core/pose_graph.hpp"
+#include "headway/core/progress.hpp"
 #include "headway/core/vocabulary.hpp"
 #include "headway/io/sequence.hpp"
 #include "headway/io/trajectory_io.hpp"
@@ -62,7 +63,8 @@ LoopResult DetectLoops(const io::Sequence& sequence, const std::vector<core::Fra
                        const std::vector<io::KeyframeEntry>& keyframes,
                        const core::PoseGraph3& graph, const core::Vocabulary& vocabulary,
                        const LoopOptions& options = {},
-                       const odometry::OdometryOptions& registration = {});
+                       const odometry::OdometryOptions& registration = {},
+                       const core::ProgressFn& progress = {});
 
 template <typename Io>
 void Fields(Io& io, LoopOptions& o) {

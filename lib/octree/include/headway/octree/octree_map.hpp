@@ -12,6 +12,7 @@
 #include "headway/core/camera.hpp"
 #include "headway/core/grid.hpp"
 #include "headway/core/pose.hpp"
+#include "headway/core/progress.hpp"
 #include "headway/core/trajectory.hpp"
 #include "headway/io/cloud_io.hpp"
 #include "headway/io/sequence.hpp"
@@ -107,8 +108,9 @@ struct OctreeResult {
 
 // Builds the cloud and the octree. Frames are read in parallel and inserted in their order, so the
 // output does not depend on the thread count. Throws io::DataError for unreadable images.
+// `progress` hears of each frame inserted.
 OctreeResult BuildMaps(const std::vector<MapFrame>& frames, const core::CameraIntrinsics& camera,
-                       const OctreeOptions& options);
+                       const OctreeOptions& options, const core::ProgressFn& progress = {});
 
 // The octree within map Z in [band_min, band_max] projected on the map XY plane at the octree's
 // resolution: 100 where any voxel in the band is occupied, 0 where voxels are known and all free,

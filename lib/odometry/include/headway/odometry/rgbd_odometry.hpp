@@ -10,6 +10,7 @@
 
 #include "headway/core/features.hpp"
 #include "headway/core/pose_graph.hpp"
+#include "headway/core/progress.hpp"
 #include "headway/core/trajectory.hpp"
 #include "headway/features/match.hpp"
 #include "headway/io/sequence.hpp"
@@ -89,7 +90,8 @@ struct OdometryResult {
 OdometryResult RunOdometry(const io::Sequence& sequence,
                            const std::vector<core::FrameFeatures>& frames,
                            const std::vector<core::FrameMatches>& matches,
-                           const OdometryOptions& options = {});
+                           const OdometryOptions& options = {},
+                           const core::ProgressFn& progress = {});
 
 // Registration of two arbitrary frames (loop verification): RANSAC + weighted Kabsch on the
 // matches, then the joint feature/ICP refinement; `ok` needs ransac.min_inliers inliers.

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "headway/core/progress.hpp"
 #include "headway/sim/options.hpp"
 #include "headway/sim/scene.hpp"
 
@@ -31,6 +32,8 @@ Scene BuildMapScene(const SimOptions& options);
 // Writes the whole sequence to `out` (through a temporary folder renamed at the end, so `out`
 // is complete or untouched). `out` must not exist or be a folder this function wrote before.
 // Throws std::invalid_argument for invalid options, std::runtime_error for I/O failures.
-SimulationSummary Simulate(const SimOptions& options, const std::filesystem::path& out);
+// `progress` hears of each frame rendered (from the worker threads).
+SimulationSummary Simulate(const SimOptions& options, const std::filesystem::path& out,
+                           const core::ProgressFn& progress = {});
 
 }  // namespace headway::sim
