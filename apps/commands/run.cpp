@@ -227,7 +227,8 @@ void WriteReports(const fs::path& ws, const fs::path& seq, const std::vector<Sta
   html << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>Headway run report</title>"
           "<style>body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:"
           "collapse}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}th{background:#eee}"
-          "img{max-width:100%;border:1px solid #ccc}h2{margin-top:1.5em}figure{margin:0}"
+          "img{width:100%;border:1px solid #ccc;image-rendering:pixelated}h2{margin-top:1.5em}"
+          "figure{margin:0}"
           ".pics{display:grid;grid-template-columns:1fr 1fr;gap:1em}details{margin:0.5em 0}"
           "summary{cursor:pointer;font-weight:bold}</style>"
           "</head><body><h1>Headway run report</h1>";
