@@ -187,6 +187,7 @@ ceres::Solver::Options SolverOptions(const OptimizeOptions& o) {
   s.parameter_tolerance = o.parameter_tolerance;
   s.num_threads = o.threads;
   s.logging_type = ceres::SILENT;
+  s.initial_trust_region_radius = o.initial_trust_region;
   return s;
 }
 
@@ -209,6 +210,7 @@ bool OptimizeOptions::IsValid(std::string* why) const {
   };
   if (max_iterations < 0) return fail("optimize.max_iterations >= 0");
   if (!(loss_scale > 0)) return fail("optimize.loss_scale > 0");
+  if (!(initial_trust_region > 0)) return fail("optimize.initial_trust_region > 0");
   if (!(function_tolerance >= 0 && gradient_tolerance >= 0 && parameter_tolerance >= 0)) {
     return fail("optimize tolerances must not be negative");
   }

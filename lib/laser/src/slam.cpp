@@ -104,6 +104,9 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
   opt.loop_loss = backend::Loss::kHuber;
   opt.loss_scale = o.loop_loss_scale;
   opt.max_iterations = 50;
+  // The graph starts from the front end's poses, not a chordal initialisation: Ceres's default
+  // first trust region (the figures in docs/maps.md were measured with it).
+  opt.initial_trust_region = 1e4;
 
   auto new_submap = [&]() {
     auto s = std::make_unique<Submap>();

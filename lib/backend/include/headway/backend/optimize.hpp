@@ -25,6 +25,10 @@ struct OptimizeOptions {
   double function_tolerance = 1e-6;  // Ceres's defaults: enough for 0.1 % of the optimum
   double gradient_tolerance = 1e-10;
   double parameter_tolerance = 1e-8;
+  // Levenberg-Marquardt's first trust region. From the chordal initialisation a graph is near its
+  // optimum, so the first steps are almost Gauss-Newton's (Ceres's default, 1e4, took 2-4 times
+  // the iterations to the same cost); a failed step shrinks the region as usual.
+  double initial_trust_region = 1e8;
   int threads = 1;  // one thread: the result does not depend on scheduling
 
   bool IsValid(std::string* why) const;
@@ -77,6 +81,7 @@ void Fields(Io& io, OptimizeOptions& o, std::string& weights, std::string& init,
   io.Field("function_tolerance", o.function_tolerance);
   io.Field("gradient_tolerance", o.gradient_tolerance);
   io.Field("parameter_tolerance", o.parameter_tolerance);
+  io.Field("initial_trust_region", o.initial_trust_region);
   io.Field("threads", o.threads);
   io.EndSection();
 }
