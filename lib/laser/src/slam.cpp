@@ -232,6 +232,7 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
       Submap* done = active.front();
       active.erase(active.begin());
       done->finished = true;
+      done->grid->Finish();
       done->reference = done->nodes[done->nodes.size() / 2];
       for (int node : done->nodes)
         done->center += local[static_cast<std::size_t>(node)].translation();
