@@ -182,12 +182,23 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
         delta = local[k - 2].Inverse() * local[k - 1];
       }
       const core::Pose2 predicted = local[k - 1] * delta;
-      const internal::ProbabilityGrid& grid = *active.front()->grid;
-      const internal::Match coarse =
-          internal::CorrelativeSearch(grid, points, predicted, o.search_linear, o.search_angular);
-      local[k] = internal::RefineWithCeres(grid, points, coarse.pose, weights);
-      score_sum += internal::Score(grid, points, local[k], grid.unknown());
-      ++scored;
+      bool match = true;
+      if (odometry && o.match_nodes_only && last_node >= 0) {
+        const core::Pose2 moved = local[static_cast<std::size_t>(last_node)].Inverse() * predicted;
+        match = moved.translation().norm() >= o.node_translation ||
+                std::abs(moved.theta()) >= o.node_rotation ||
+                scan.stamp - scans[static_cast<std::size_t>(last_node)].stamp >= o.node_seconds;
+      }
+      if (match) {
+        const internal::ProbabilityGrid& grid = *active.front()->grid;
+        const internal::Match coarse =
+            internal::CorrelativeSearch(grid, points, predicted, o.search_linear, o.search_angular);
+        local[k] = internal::RefineWithCeres(grid, points, coarse.pose, weights);
+        score_sum += internal::Score(grid, points, local[k], grid.unknown());
+        ++scored;
+      } else {
+        local[k] = predicted;
+      }
     }
     stats.seconds_matching += Seconds(t_match);
     if (k > 0)

@@ -28,6 +28,10 @@ struct SlamOptions {
   double node_translation = 0.1;
   double node_rotation = 0.05;
   double node_seconds = 5.0;
+  // With odometry: match only the scans that will be nodes (the odometry's motion since the last
+  // node reaches a node threshold); the others take the odometry's pose relative to the previous
+  // scan, as Karto's minimum travel distance. Off: every scan is matched.
+  bool match_nodes_only = false;
   // Front end: correlative window around the prediction, then Ceres.
   double search_linear = 0.15;      // metres
   double search_angular = 0.09;     // radians (about 5 degrees)
@@ -88,6 +92,7 @@ void Fields(Io& io, SlamOptions& o) {
   io.Field("node_translation", o.node_translation);
   io.Field("node_rotation", o.node_rotation);
   io.Field("node_seconds", o.node_seconds);
+  io.Field("match_nodes_only", o.match_nodes_only);
   io.Field("search_linear", o.search_linear);
   io.Field("search_angular", o.search_angular);
   io.Field("translation_weight", o.translation_weight);
