@@ -1,6 +1,7 @@
 #include "headway/io/cloud_io.hpp"
 
 #include <fcntl.h>
+#include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <unistd.h>
@@ -39,11 +40,21 @@ void WritePointCloudPly(const std::filesystem::path& file, const ColorCloud& clo
 
 ColorCloud ReadPointCloudPcd(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw DataError(file, "", "missing");
-  ColorCloud cloud;
+  // Through PCL's untyped cloud: its typed conversion indexes element 0 of an empty cloud
+  // (undefined behaviour UBSan reports), so an empty file stops here.
+  pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
-  if (reader.read(file.string(), cloud) != 0) {
+  if (reader.read(file.string(), blob) != 0) {
     throw DataError(file, "", "not a readable PCD point cloud with x y z rgb");
   }
+  for (const char* name : {"x", "y", "z"}) {
+    if (pcl::getFieldIndex(blob, name) < 0) {
+      throw DataError(file, "", std::string("the PCD has no field ") + name);
+    }
+  }
+  ColorCloud cloud;
+  if (static_cast<std::size_t>(blob.width) * blob.height == 0) return cloud;
+  pcl::fromPCLPointCloud2(blob, cloud);
   return cloud;
 }
 
