@@ -7,6 +7,11 @@ if(HEADWAY_SANITIZE)
   target_compile_options(headway_settings INTERFACE -fsanitize=address,undefined
                                                     -fno-omit-frame-pointer)
   target_link_options(headway_settings INTERFACE -fsanitize=address,undefined)
+  # Under ASan, Eigen switches to its own aligned allocator (a header before each block), while
+  # Debian's unsanitized PCL allocates point clouds with the plain one: a cloud grown inside
+  # libpcl and freed here would be freed the wrong way. Keep Eigen's normal allocator (glibc's
+  # and ASan's malloc both return 16-byte aligned blocks on x86-64).
+  target_compile_definitions(headway_settings INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # headway_add_library(NAME SOURCES ... DEPENDS ...): a static stage library headway_NAME with
