@@ -90,6 +90,21 @@ std::optional<GridPath> PlanCells(const core::CostGrid& g, const Eigen::Vector2i
   };
   const std::int32_t offset[8] = {1, -1, w, -w, w + 1, -w + 1, w - 1, -w - 1};
   const double length[8] = {1, 1, 1, 1, M_SQRT2, M_SQRT2, M_SQRT2, M_SQRT2};
+  // Relaxes the 8 neighbours of the settled cell i (distance di); `push(j, d)` queues a
+  // neighbour whose distance improved.
+  auto relax = [&](std::int32_t i, double di, auto&& push) {
+    for (int k = 0; k < 8; ++k) {
+      const std::int32_t j = i + offset[k];
+      const double e = enter[static_cast<std::size_t>(j)];
+      if (e < 0.0 || done[static_cast<std::size_t>(j)]) continue;
+      const double d = di + length[k] * e;
+      if (d < dist[static_cast<std::size_t>(j)]) {
+        dist[static_cast<std::size_t>(j)] = d;
+        parent[static_cast<std::size_t>(j)] = i;
+        push(j, d);
+      }
+    }
+  };
   GridPath path;
   dist[static_cast<std::size_t>(s)] = 0.0;
   if (!o.astar && o.neutral_cost > 0.0 && o.cost_factor >= 0.0) {
@@ -117,18 +132,10 @@ std::optional<GridPath> PlanCells(const core::CostGrid& g, const Eigen::Vector2i
         done[static_cast<std::size_t>(i)] = 1;
         ++path.expanded;
         if (i == target) reached = true;
-        for (int k = 0; k < 8; ++k) {
-          const std::int32_t j = i + offset[k];
-          const double e = enter[static_cast<std::size_t>(j)];
-          if (e < 0.0 || done[static_cast<std::size_t>(j)]) continue;
-          const double d = di + length[k] * e;
-          if (d < dist[static_cast<std::size_t>(j)]) {
-            dist[static_cast<std::size_t>(j)] = d;
-            parent[static_cast<std::size_t>(j)] = i;
-            buckets[static_cast<std::size_t>(d * inv_bw) % ring].push_back(j);
-            ++pending;
-          }
-        }
+        relax(i, di, [&](std::int32_t j, double d) {
+          buckets[static_cast<std::size_t>(d * inv_bw) % ring].push_back(j);
+          ++pending;
+        });
       }
       bucket.clear();
     }
@@ -148,17 +155,7 @@ std::optional<GridPath> PlanCells(const core::CostGrid& g, const Eigen::Vector2i
       ++path.expanded;
       if (i == target) break;
       const double di = dist[static_cast<std::size_t>(i)];
-      for (int k = 0; k < 8; ++k) {
-        const std::int32_t j = i + offset[k];
-        const double e = enter[static_cast<std::size_t>(j)];
-        if (e < 0.0 || done[static_cast<std::size_t>(j)]) continue;
-        const double d = di + length[k] * e;
-        if (d < dist[static_cast<std::size_t>(j)]) {
-          dist[static_cast<std::size_t>(j)] = d;
-          parent[static_cast<std::size_t>(j)] = i;
-          open.push({d + heuristic(j), j});
-        }
-      }
+      relax(i, di, [&](std::int32_t j, double dj) { open.push({dj + heuristic(j), j}); });
     }
   }
   if (dist[static_cast<std::size_t>(target)] == kInf) return std::nullopt;
