@@ -3,6 +3,11 @@
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
+# The libraries and the headway binary use these; imgcodecs (which loads GDAL and some 140 shared
+# libraries, 0.13 s at every start) only in tests and benchmarks. Images: libpng and libjpeg.
+set(HEADWAY_OPENCV_LIBS opencv_core opencv_imgproc opencv_features2d opencv_calib3d)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)

@@ -9,7 +9,7 @@ BUILD_DIR=${1:-build}
 PACKAGES=(
   build-essential cmake pkg-config git clang-format time
   libeigen3-dev libopencv-dev libpcl-dev libceres-dev libsuitesparse-dev
-  mpi-default-dev liboctomap-dev octomap-tools libcli11-dev libyaml-cpp-dev libgtest-dev zlib1g-dev
+  mpi-default-dev libpng-dev libjpeg-dev liboctomap-dev octomap-tools libcli11-dev libyaml-cpp-dev libgtest-dev zlib1g-dev
 )
 
 missing=()

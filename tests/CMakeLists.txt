@@ -30,7 +30,7 @@ headway_add_test(core_test
 headway_add_test(io_test
   SOURCES unit/io/trajectory_io_test.cpp unit/io/sequence_test.cpp unit/io/g2o_test.cpp
           unit/io/laser_io_test.cpp unit/io/map_server_test.cpp unit/io/feature_io_test.cpp
-          unit/io/manifest_test.cpp
+          unit/io/manifest_test.cpp unit/io/image_io_test.cpp
   DEPENDS headway::io ${OpenCV_LIBS} ZLIB::ZLIB)
 
 headway_add_test(eval_test
@@ -52,7 +52,10 @@ headway_add_test(odometry_test
 
 headway_add_test(backend_test
   SOURCES unit/backend/optimize_test.cpp
-  DEPENDS headway::backend headway::io)
+  DEPENDS headway::backend headway::io Ceres::ceres)
+# The analytic SE(3) edge error is an internal of the backend, checked against Ceres's numeric
+# differentiation.
+target_include_directories(backend_test PRIVATE ${PROJECT_SOURCE_DIR}/lib/backend/src)
 
 headway_add_test(loopclose_test
   SOURCES unit/loopclose/loopclose_test.cpp

@@ -1,4 +1,4 @@
 headway_add_library(navigation
   SOURCES src/costmap.cpp src/global_planner.cpp src/local_planner.cpp
   DEPENDS headway::core
-  PRIVATE_DEPENDS Ceres::ceres ${OpenCV_LIBS})
+  PRIVATE_DEPENDS Ceres::ceres ${HEADWAY_OPENCV_LIBS})

@@ -1,4 +1,4 @@
 headway_add_library(odometry
   SOURCES src/rgbd_odometry.cpp src/depth_maps.cpp src/ransac.cpp src/icp.cpp
   DEPENDS headway::core headway::io headway::features
-  PRIVATE_DEPENDS ${OpenCV_LIBS} Threads::Threads)
+  PRIVATE_DEPENDS ${HEADWAY_OPENCV_LIBS} Threads::Threads)

@@ -12,6 +12,10 @@
 
 namespace headway::testing {
 
+namespace {
+constexpr double kSampleRangeFactor = 1.25;  // surface samples out to 1.25 x max_range
+}  // namespace
+
 sim::Scene ReadMapScene(const std::filesystem::path& sequence) {
   sim::SimOptions options;
   io::ConfigReader reader(sequence / "sim.yaml");
@@ -40,15 +44,21 @@ MapTruthFigures CheckMapsAgainstScene(const sim::Scene& scene,
   auto samples = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   std::vector<Eigen::Vector3f> normals;
   std::unordered_map<std::int64_t, int> sample_cells;
+  // Surface samples reach past max_range: a noisy reading just inside max_range comes from a
+  // surface just beyond it (depth noise is 5 cm at 6 m), which must be there to measure it
+  // against. The observed voxels stay within max_range, what the map could have seen.
+  const float sample_range = static_cast<float>(kSampleRangeFactor * options.max_range);
   for (const auto& f : frames) {
     const Eigen::Matrix3f R = f.T_map_camera.RotationMatrix().cast<float>();
     const Eigen::Vector3f c = f.T_map_camera.translation().cast<float>();
     for (const auto& r : rays) {
       const Eigen::Vector3f d = (R * Eigen::Vector3f(r.x, r.y, 1.0f)).normalized();
-      const auto hit = scene.Cast(c, d, static_cast<float>(options.max_range));
+      const auto hit = scene.Cast(c, d, sample_range);
       if (!hit) continue;
       const Eigen::Vector3f p = c + hit->distance * d;
-      truth.insert(tree.coordToKey(octomap::point3d(p.x(), p.y(), p.z())));
+      if (hit->distance <= options.max_range) {
+        truth.insert(tree.coordToKey(octomap::point3d(p.x(), p.y(), p.z())));
+      }
       const Eigen::Vector3i cell = (p / 0.01f).array().floor().cast<int>();
       const std::int64_t id = (static_cast<std::int64_t>(cell.x() & 0x1fffff) << 42) |
                               (static_cast<std::int64_t>(cell.y() & 0x1fffff) << 21) |

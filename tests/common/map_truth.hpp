@@ -34,7 +34,9 @@ struct MapTruthFigures {
 sim::Scene ReadMapScene(const std::filesystem::path& sequence);
 
 // `true_frames` carry the true camera poses; rays are cast at the pixels the maps sampled
-// (options.pixel_step) out to options.max_range: what a perfect sensor would have observed.
+// (options.pixel_step) out to options.max_range: what a perfect sensor would have observed. The
+// true surface samples the cloud is measured against reach a little farther (1.25 x max_range),
+// since noisy readings inside max_range come from surfaces just beyond it.
 MapTruthFigures CheckMapsAgainstScene(const sim::Scene& map_scene,
                                       const std::vector<octree::MapFrame>& true_frames,
                                       const core::CameraIntrinsics& camera,

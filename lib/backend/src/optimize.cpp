@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "se3_error.hpp"
 #include "weights.hpp"
 
 namespace headway::backend {
@@ -22,51 +23,6 @@ Eigen::Matrix<double, N, N> SqrtInformation(const Eigen::Matrix<double, N, N>& i
   if (llt.info() == Eigen::Success) return llt.matrixU();
   return info.diagonal().cwiseMax(0.0).cwiseSqrt().asDiagonal();
 }
-
-// e = log(T_ij^-1 T_i^-1 T_j)^v = (rho, phi), rho = J_l(phi)^-1 t.
-struct FullError3 {
-  FullError3(const core::Pose3& T_ij, const core::Matrix6d& sqrt_info)
-      : q_ij_inv(T_ij.rotation().conjugate()), t_ij(T_ij.translation()), sqrt_info(sqrt_info) {}
-
-  // Each pose is one block: quaternion (x, y, z, w), then translation.
-  template <typename T>
-  bool operator()(const T* pi, const T* pj, T* residual) const {
-    const Eigen::Map<const Eigen::Quaternion<T>> qi(pi), qj(pj);
-    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> ti(pi + 4), tj(pj + 4);
-    const Eigen::Quaternion<T> qi_inv = qi.conjugate();
-    // T_i^-1 T_j
-    const Eigen::Quaternion<T> q_rel = qi_inv * qj;
-    const Eigen::Matrix<T, 3, 1> t_rel = qi_inv * (tj - ti);
-    // T_ij^-1 (T_i^-1 T_j)
-    const Eigen::Quaternion<T> qe = q_ij_inv.template cast<T>() * q_rel;
-    const Eigen::Matrix<T, 3, 1> te =
-        q_ij_inv.template cast<T>() * (t_rel - t_ij.template cast<T>());
-    const T q_wxyz[4] = {qe.w(), qe.x(), qe.y(), qe.z()};
-    T phi_[3];
-    ceres::QuaternionToAngleAxis(q_wxyz, phi_);
-    const Eigen::Matrix<T, 3, 1> phi(phi_[0], phi_[1], phi_[2]);
-    const T theta2 = phi.squaredNorm();
-    Eigen::Matrix<T, 3, 3> W;
-    W << T(0), -phi(2), phi(1), phi(2), T(0), -phi(0), -phi(1), phi(0), T(0);
-    T c;
-    if (theta2 < T(1e-10)) {
-      c = T(1.0 / 12.0);
-    } else {
-      const T theta = ceres::sqrt(theta2);
-      c = (T(1) - theta * ceres::sin(theta) / (T(2) * (T(1) - ceres::cos(theta)))) / theta2;
-    }
-    const Eigen::Matrix<T, 3, 1> rho = te - T(0.5) * (W * te) + c * (W * (W * te));
-    Eigen::Matrix<T, 6, 1> e;
-    e << rho, phi;
-    Eigen::Map<Eigen::Matrix<T, 6, 1>> r(residual);
-    r = sqrt_info.template cast<T>() * e;
-    return true;
-  }
-
-  Eigen::Quaterniond q_ij_inv;
-  Eigen::Vector3d t_ij;
-  core::Matrix6d sqrt_info;
-};
 
 // SE-Sync's terms: sqrt(kappa) vec(R_j - R_i R_ij), sqrt(tau) (t_j - t_i - R_i t_ij).
 struct IsotropicError3 {
@@ -274,8 +230,7 @@ OptimizeResult<core::PoseGraph3> OptimizePoseGraph(const core::PoseGraph3& input
       cost = new ceres::AutoDiffCostFunction<IsotropicError3, 12, 7, 7>(
           new IsotropicError3(e.T_from_to, w.kappa, w.tau));
     } else {
-      cost = new ceres::AutoDiffCostFunction<FullError3, 6, 7, 7>(
-          new FullError3(e.T_from_to, SqrtInformation<6>(e.information)));
+      cost = new internal::Se3EdgeCost(e.T_from_to, SqrtInformation<6>(e.information));
     }
     ceres::LossFunction* loss = IsLoop(input, e.from, e.to) ? MakeLoss(o) : nullptr;
     problem.AddResidualBlock(cost, loss, qi, qj);

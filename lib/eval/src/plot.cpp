@@ -2,8 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include "headway/io/image_io.hpp"
 
 namespace headway::eval {
 namespace {
@@ -111,9 +112,7 @@ std::vector<unsigned char> RenderAtePlot(const core::Trajectory& gt, const core:
     cv::putText(image, entries[k].first, a + cv::Point(40, 5), font, 0.5, kBlack, 1, cv::LINE_AA);
   }
 
-  std::vector<unsigned char> png;
-  cv::imencode(".png", image, png);
-  return png;
+  return io::EncodePng(image, 6);
 }
 
 }  // namespace headway::eval

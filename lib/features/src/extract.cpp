@@ -8,10 +8,10 @@
 #include <mutex>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <thread>
 
 #include "headway/io/error.hpp"
+#include "headway/io/image_io.hpp"
 
 namespace headway::features {
 namespace {
@@ -68,9 +68,9 @@ class FrameExtractor {
                                   cv::ORB::HARRIS_SCORE, 31, o.min_fast_threshold)) {}
 
   core::FrameFeatures Extract(const io::RgbdFrame& frame, std::uint32_t index) const {
-    const cv::Mat gray = cv::imread(frame.rgb.string(), cv::IMREAD_GRAYSCALE);
+    const cv::Mat gray = io::ReadImage(frame.rgb, io::ImageMode::kGray);
     if (gray.empty()) throw io::DataError(frame.rgb, "", "cannot read the colour image");
-    const cv::Mat depth = cv::imread(frame.depth.string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat depth = io::ReadImage(frame.depth, io::ImageMode::kUnchanged);
     if (depth.empty()) throw io::DataError(frame.depth, "", "cannot read the depth image");
     if (depth.type() != CV_16UC1) {
       throw io::DataError(frame.depth, "", "depth must be a 16-bit single-channel image");

@@ -1,5 +1,6 @@
 #include "headway/io/g2o.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -127,13 +128,22 @@ G2oFile<core::PoseGraph2> ReadPoseGraph2(const std::filesystem::path& file) {
   return result;
 }
 
+namespace {
+
+// " %.12g" of v, through std::to_chars: the same text, several times faster than snprintf (a
+// large graph writes a few hundred thousand numbers).
+void PutNumber(std::ostream& out, double v) {
+  char buf[64];
+  buf[0] = ' ';
+  const auto end = std::to_chars(buf + 1, buf + sizeof(buf), v, std::chars_format::general, 12);
+  out.write(buf, end.ptr - buf);
+}
+
+}  // namespace
+
 void WritePoseGraph3(const std::filesystem::path& file, const core::PoseGraph3& graph) {
   WriteAtomically(file, [&](std::ostream& out) {
-    char buf[128];
-    auto put = [&](double v) {
-      std::snprintf(buf, sizeof(buf), " %.12g", v);
-      out << buf;
-    };
+    auto put = [&](double v) { PutNumber(out, v); };
     for (const auto& [id, T] : graph.vertices) {
       out << "VERTEX_SE3:QUAT " << id;
       const auto& t = T.translation();
@@ -157,11 +167,7 @@ void WritePoseGraph3(const std::filesystem::path& file, const core::PoseGraph3& 
 
 void WritePoseGraph2(const std::filesystem::path& file, const core::PoseGraph2& graph) {
   WriteAtomically(file, [&](std::ostream& out) {
-    char buf[128];
-    auto put = [&](double v) {
-      std::snprintf(buf, sizeof(buf), " %.12g", v);
-      out << buf;
-    };
+    auto put = [&](double v) { PutNumber(out, v); };
     for (const auto& [id, T] : graph.vertices) {
       out << "VERTEX_SE2 " << id;
       for (double v : {T.x(), T.y(), T.theta()}) put(v);

@@ -1,11 +1,11 @@
 #include "headway/io/map_server.hpp"
 
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
+#include "headway/io/image_io.hpp"
 #include "yaml_util.hpp"
 
 namespace headway::io {
@@ -37,7 +37,7 @@ cv::Mat LoadMapImage(const fs::path& yaml, const MapMetadata& meta) {
   const fs::path image = fs::absolute(yaml).parent_path() / meta.image;
   std::error_code ec;
   if (!fs::is_regular_file(image, ec)) throw DataError(image, "", "map image does not exist");
-  cv::Mat raw = cv::imread(image.string(), cv::IMREAD_UNCHANGED);
+  cv::Mat raw = ReadImage(image, ImageMode::kUnchanged);
   if (raw.empty()) throw DataError(image, "", "not a readable image (truncated or corrupt)");
   if (raw.depth() != CV_8U) throw DataError(image, "", "map image must have 8-bit pixels");
   cv::Mat gray;
@@ -67,10 +67,7 @@ core::Grid2D<T> EmptyGridFor(const MapMetadata& meta, const cv::Mat& image, T fi
 void WritePair(const fs::path& yaml, const cv::Mat& image_top_first, double resolution,
                const Eigen::Vector2d& origin, MapMode mode) {
   const fs::path pgm = fs::path(yaml).replace_extension(".pgm");
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(".pgm", image_top_first, bytes, {cv::IMWRITE_PXM_BINARY, 1})) {
-    throw std::runtime_error("cannot encode " + pgm.string());
-  }
+  const std::vector<std::uint8_t> bytes = EncodePgm(image_top_first);
   YAML::Emitter out;
   out.SetDoublePrecision(10);
   out << YAML::BeginMap;

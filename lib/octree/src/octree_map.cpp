@@ -11,11 +11,11 @@
 #include <exception>
 #include <limits>
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 #include <thread>
 
 #include "headway/io/error.hpp"
+#include "headway/io/image_io.hpp"
 
 namespace headway::octree {
 namespace {
@@ -110,7 +110,7 @@ void ComputeUpdate(const octomap::OcTree& tree, const OctreeOptions& o, FramePoi
 
 FramePoints LoadFrame(const MapFrame& f, const core::CameraIntrinsics& k, const RayTable& rays,
                       const octomap::OcTree& tree, const OctreeOptions& o) {
-  const cv::Mat depth = cv::imread(f.depth.string(), cv::IMREAD_UNCHANGED);
+  const cv::Mat depth = io::ReadImage(f.depth, io::ImageMode::kUnchanged);
   if (depth.empty()) throw io::DataError(f.depth, "", "missing or not an image");
   if (depth.type() != CV_16UC1) throw io::DataError(f.depth, "", "depth must be 16-bit, 1 channel");
   if (depth.cols != k.width || depth.rows != k.height) {
@@ -119,7 +119,7 @@ FramePoints LoadFrame(const MapFrame& f, const core::CameraIntrinsics& k, const 
                             ", the camera " + std::to_string(k.width) + "x" +
                             std::to_string(k.height));
   }
-  const cv::Mat rgb = cv::imread(f.rgb.string(), cv::IMREAD_COLOR);
+  const cv::Mat rgb = io::ReadImage(f.rgb, io::ImageMode::kColor);
   if (rgb.empty()) throw io::DataError(f.rgb, "", "missing or not an image");
   if (rgb.size() != depth.size()) throw io::DataError(f.rgb, "", "size differs from its depth");
 

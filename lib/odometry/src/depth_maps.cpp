@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <unordered_set>
 
 #include "headway/io/error.hpp"
+#include "headway/io/image_io.hpp"
 
 namespace headway::odometry::internal {
 
@@ -23,7 +23,7 @@ DepthLoader::DepthLoader(const core::CameraIntrinsics& k, double voxel, double m
 }
 
 DepthMaps DepthLoader::Load(const std::filesystem::path& file) const {
-  cv::Mat raw = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  cv::Mat raw = io::ReadImage(file, io::ImageMode::kUnchanged);
   if (raw.empty()) throw io::DataError(file, "", "cannot read the depth image");
   if (raw.type() != CV_16UC1) {
     throw io::DataError(file, "", "depth must be a 16-bit single-channel image");

@@ -3,18 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+
+#include "headway/io/image_io.hpp"
 
 namespace headway::render {
 namespace {
 
-Png Encode(const cv::Mat& image) {
-  Png png;
-  if (!cv::imencode(".png", image, png)) throw std::runtime_error("cannot encode a PNG image");
-  return png;
-}
+Png Encode(const cv::Mat& image) { return io::EncodePng(image, 6); }
 
 // Map point to pixel for an image of `rows` rows whose lower-left corner is `origin`.
 struct Frame {

@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <exception>
 #include <mutex>
-#include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -16,6 +15,7 @@
 #include "headway/core/frames.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/config.hpp"
+#include "headway/io/image_io.hpp"
 #include "headway/io/laser_io.hpp"
 #include "headway/io/roadway_io.hpp"
 #include "headway/io/sequence.hpp"
@@ -274,10 +274,6 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in,
   const auto start = std::chrono::steady_clock::now();
   auto worker = [&]() {
     // Huffman-only for colour and run-length for depth: as small as deflate level 1, faster.
-    const std::vector<int> png_colour{cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
-                                      cv::IMWRITE_PNG_STRATEGY_HUFFMAN_ONLY};
-    const std::vector<int> png_depth{cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
-                                     cv::IMWRITE_PNG_STRATEGY_RLE};
     internal::VisibilityBuffer visibility(rays, camera.intrinsics.width, camera.intrinsics.height);
     for (std::size_t k = next++; k < n_frames; k = next++) {
       try {
@@ -285,10 +281,10 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in,
         const auto frame =
             internal::RenderFrame(ctx, visibility, T_W_camera, FrameSeed(options.seed, k, 1));
         const std::string name = StampName(stamps[k]);
-        if (!cv::imwrite((dir / "rgb" / name).string(), frame.colour, png_colour) ||
-            !cv::imwrite((dir / "depth" / name).string(), frame.depth, png_depth)) {
-          throw std::runtime_error("cannot write images to " + dir.string());
-        }
+        io::WriteBytesAtomically(dir / "rgb" / name,
+                                 io::EncodePng(frame.colour, 1, io::PngStrategy::kHuffmanOnly));
+        io::WriteBytesAtomically(dir / "depth" / name,
+                                 io::EncodePng(frame.depth, 1, io::PngStrategy::kRle));
         if (progress) progress(++rendered, n_frames);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);

@@ -1,5 +1,8 @@
 #include "headway/backend/optimize.hpp"
 
+#include <ceres/gradient_checker.h>
+#include <ceres/manifold.h>
+#include <ceres/product_manifold.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -7,6 +10,7 @@
 #include <sstream>
 
 #include "headway/io/g2o.hpp"
+#include "se3_error.hpp"
 #include "test_helpers.hpp"
 
 namespace headway::backend {
@@ -50,6 +54,53 @@ TEST(Optimize, ExactEdgesRecoverTheTruth3D) {
         testing::ExpectPoseNear(r.graph.vertices.at(i), truth[static_cast<std::size_t>(i)].pose,
                                 1e-5, 1e-5);
       }
+    }
+  }
+}
+
+// The analytic edge error: its residual is ln(T_ij^-1 T_i^-1 T_j)^v and its Jacobians agree with
+// numeric differentiation on Ceres's manifold, for small, large and near-pi rotations.
+TEST(Optimize, AnalyticSe3EdgeJacobiansMatchNumericDifferentiation) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  auto random_xi = [&](double rot, double trans) {
+    core::Vector6d xi;
+    for (int k = 0; k < 3; ++k) xi[k] = trans * n(rng);
+    for (int k = 3; k < 6; ++k) xi[k] = rot * n(rng);
+    return xi;
+  };
+  const ceres::ProductManifold<ceres::EigenQuaternionManifold, ceres::EuclideanManifold<3>> pose;
+  const std::vector<const ceres::Manifold*> manifolds{&pose, &pose};
+  for (const double error_angle : {0.0, 1e-6, 1e-3, 0.05, 0.5, 2.0, 3.1}) {
+    for (int trial = 0; trial < 5; ++trial) {
+      const core::Pose3 Ti = core::Pose3::Exp(random_xi(1.5, 3.0));
+      const core::Pose3 T_ij = core::Pose3::Exp(random_xi(1.0, 2.0));
+      core::Vector6d xi = random_xi(1.0, 0.5);
+      xi.tail<3>() = xi.tail<3>().normalized() * error_angle;
+      const core::Pose3 Tj = Ti * T_ij * core::Pose3::Exp(xi);
+      core::Matrix6d sqrt_info = core::Matrix6d::Identity();
+      backend::internal::Se3EdgeCost unit(T_ij, sqrt_info);
+      std::array<double, 7> pi{Ti.rotation().x(),   Ti.rotation().y(),    Ti.rotation().z(),
+                               Ti.rotation().w(),   Ti.translation().x(), Ti.translation().y(),
+                               Ti.translation().z()};
+      std::array<double, 7> pj{Tj.rotation().x(),   Tj.rotation().y(),    Tj.rotation().z(),
+                               Tj.rotation().w(),   Tj.translation().x(), Tj.translation().y(),
+                               Tj.translation().z()};
+      const double* params[2] = {pi.data(), pj.data()};
+      core::Vector6d r;
+      ASSERT_TRUE(unit.Evaluate(params, r.data(), nullptr));
+      EXPECT_LT((r - xi).norm(), 1e-9) << "angle " << error_angle;
+
+      for (int k = 0; k < 6; ++k) {
+        for (int l = k; l < 6; ++l) sqrt_info(k, l) = (k == l ? 3.0 : 0.0) + 0.3 * n(rng);
+      }
+      backend::internal::Se3EdgeCost cost(T_ij, sqrt_info);
+      ceres::NumericDiffOptions numeric;
+      numeric.ridders_relative_initial_step_size = 1e-3;
+      ceres::GradientChecker checker(&cost, &manifolds, numeric);
+      ceres::GradientChecker::ProbeResults results;
+      EXPECT_TRUE(checker.Probe(params, 1e-6, &results))
+          << "angle " << error_angle << ": " << results.error_log;
     }
   }
 }

@@ -1,0 +1,38 @@
+#pragma once
+// Image files: PNG (libpng), JPEG (libjpeg-turbo) and binary PGM/PPM, read into cv::Mat the way
+// cv::imread reads them, and PNG/PGM encoding. Headway does not link OpenCV's imgcodecs: it pulls
+// in GDAL and some 140 shared libraries whose loading cost 0.13 s at the start of every command.
+
+#include <cstdint>
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <vector>
+
+namespace headway::io {
+
+// As cv::IMREAD_GRAYSCALE, cv::IMREAD_COLOR and cv::IMREAD_UNCHANGED.
+enum class ImageMode {
+  kGray,       // 8-bit, 1 channel (colour PNG: 0.299 R + 0.587 G + 0.114 B; JPEG: its luma)
+  kColor,      // 8-bit, 3 channels, BGR
+  kUnchanged,  // as stored: 1, 3 (BGR) or 4 (BGRA) channels, 8 or 16 bits (depth images)
+};
+
+// Reads a PNG, JPEG or binary PGM/PPM (P5/P6) file, recognised by its first bytes. Returns an empty
+// Mat when the file is missing, of another format, truncated or corrupt: the caller names the
+// file in its error, as with cv::imread. A JPEG's EXIF orientation is not applied.
+cv::Mat ReadImage(const std::filesystem::path& file, ImageMode mode);
+
+// zlib strategies for PNG: kDefault suits pictures, kHuffmanOnly noisy camera images (as small as
+// deflate level 1, faster), kRle depth images.
+enum class PngStrategy { kDefault, kHuffmanOnly, kRle };
+
+// PNG bytes of an 8-bit image with 1, 3 (BGR) or 4 (BGRA) channels, or a 16-bit 1-channel image.
+// compression is zlib's level, 0-9. Throws std::invalid_argument for any other image type.
+std::vector<std::uint8_t> EncodePng(const cv::Mat& image, int compression = 1,
+                                    PngStrategy strategy = PngStrategy::kDefault);
+
+// Binary PGM (P5, maxval 255) bytes of an 8-bit 1-channel image, top row first. Throws
+// std::invalid_argument for any other image type.
+std::vector<std::uint8_t> EncodePgm(const cv::Mat& image);
+
+}  // namespace headway::io
