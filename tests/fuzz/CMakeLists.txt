@@ -1,7 +1,7 @@
 # libFuzzer harnesses, one executable per reader (clang only: configure with
 # CC=clang-14 CXX=clang++-14 -DHEADWAY_FUZZ=ON; scripts/fuzz.sh does).
-set(HEADWAY_FUZZ_READERS tum imagelist g2o carmen lasertxt features matches mapyaml pgm camera
-    obstacles config)
+set(HEADWAY_FUZZ_READERS tum imagelist g2o carmen lasertxt features matches mapyaml pgm image
+    camera obstacles config)
 foreach(reader ${HEADWAY_FUZZ_READERS})
   add_executable(fuzz_${reader} readers.cpp)
   target_compile_definitions(fuzz_${reader} PRIVATE HEADWAY_FUZZ_READER="${reader}")

@@ -14,6 +14,7 @@
 #include "headway/io/config.hpp"
 #include "headway/io/feature_io.hpp"
 #include "headway/io/g2o.hpp"
+#include "headway/io/image_io.hpp"
 #include "headway/io/laser_io.hpp"
 #include "headway/io/map_server.hpp"
 #include "headway/io/roadway_io.hpp"
@@ -109,6 +110,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)yaml;
       Write(Scratch() / "p.pgm", data, size);
       io::ReadOccupancyMap(Scratch() / "p.yaml");
+    } else if (reader == "image") {
+      Write(Scratch() / "image", data, size);
+      for (const auto mode :
+           {io::ImageMode::kGray, io::ImageMode::kColor, io::ImageMode::kUnchanged}) {
+        io::ReadImage(Scratch() / "image", mode);
+      }
     } else if (reader == "camera") {
       Write(Scratch() / "camera.yaml", data, size);
       io::ReadCameraYaml(Scratch() / "camera.yaml");
