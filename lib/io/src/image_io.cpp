@@ -4,7 +4,10 @@
 #include <png.h>
 #include <zlib.h>
 
+#include <algorithm>
+#include <cctype>
 #include <csetjmp>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <memory>
@@ -22,9 +25,14 @@ constexpr std::size_t kMaxPixels = std::size_t{1} << 26;
 constexpr std::size_t kMaxDeflateRatio = 1040;
 
 std::vector<std::uint8_t> ReadFileBytes(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) return {};
-  return std::vector<std::uint8_t>(std::istreambuf_iterator<char>(in), {});
+  const std::streamoff size = in.tellg();
+  if (size <= 0) return {};
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  in.seekg(0);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) return {};
+  return bytes;
 }
 
 bool StartsWith(const std::vector<std::uint8_t>& bytes, std::initializer_list<std::uint8_t> magic) {
