@@ -1,4 +1,5 @@
 add_subdirectory(core)
+add_subdirectory(pointcloud)
 add_subdirectory(io)
 add_subdirectory(eval)
 add_subdirectory(sim)

@@ -3,7 +3,7 @@ headway_add_library(io
           src/camera_yaml.cpp src/trajectory_io.cpp src/sequence.cpp src/g2o.cpp src/laser_io.cpp
           src/map_server.cpp src/binary_io.cpp src/manifest.cpp src/roadway_io.cpp src/config.cpp
           src/cloud_io.cpp src/image_io.cpp
-  DEPENDS headway::core opencv_core ${PCL_COMMON_LIBRARIES} ${OCTOMAP_LIBRARIES}
-  PRIVATE_DEPENDS yaml-cpp ZLIB::ZLIB PNG::PNG JPEG::JPEG ${HEADWAY_OPENCV_LIBS} ${PCL_IO_LIBRARIES})
-# PCL and OctoMap ship include directories, not imported targets with usage requirements.
-target_include_directories(headway_io SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
+  DEPENDS headway::core headway::pointcloud opencv_core ${OCTOMAP_LIBRARIES}
+  PRIVATE_DEPENDS yaml-cpp ZLIB::ZLIB PNG::PNG JPEG::JPEG ${HEADWAY_OPENCV_LIBS})
+# OctoMap ships include directories, not imported targets with usage requirements.
+target_include_directories(headway_io SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})

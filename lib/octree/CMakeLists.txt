@@ -1,4 +1,4 @@
 headway_add_library(octree
   SOURCES src/octree_map.cpp
   DEPENDS headway::core headway::io
-  PRIVATE_DEPENDS ${HEADWAY_OPENCV_LIBS} ${PCL_FILTERS_LIBRARIES} Threads::Threads)
+  PRIVATE_DEPENDS ${HEADWAY_OPENCV_LIBS} Threads::Threads)

@@ -1,9 +1,6 @@
 #include "headway/io/cloud_io.hpp"
 
 #include <fcntl.h>
-#include <pcl/conversions.h>
-#include <pcl/io/pcd_io.h>
-#include <pcl/io/ply_io.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -23,7 +20,7 @@ void WritePointCloudPcd(const std::filesystem::path& file, const ColorCloud& clo
          "SIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 0\nHEIGHT 1\n"
          "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n";
     if (!o) throw std::runtime_error(file.string() + ": cannot write");
-  } else if (pcl::io::savePCDFileBinaryCompressed(out.temp_path().string(), cloud) != 0) {
+  } else if (!pointcloud::SavePcdBinaryCompressed(out.temp_path().string(), cloud)) {
     throw std::runtime_error(file.string() + ": cannot write the point cloud");
   }
   out.Commit();
@@ -31,8 +28,7 @@ void WritePointCloudPcd(const std::filesystem::path& file, const ColorCloud& clo
 
 void WritePointCloudPly(const std::filesystem::path& file, const ColorCloud& cloud) {
   AtomicFile out(file);
-  pcl::PLYWriter writer;
-  if (writer.write(out.temp_path().string(), cloud, /*binary=*/true, /*use_camera=*/false) != 0) {
+  if (!pointcloud::SavePlyBinary(out.temp_path().string(), cloud)) {
     throw std::runtime_error(file.string() + ": cannot write the point cloud");
   }
   out.Commit();
@@ -40,22 +36,16 @@ void WritePointCloudPly(const std::filesystem::path& file, const ColorCloud& clo
 
 ColorCloud ReadPointCloudPcd(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw DataError(file, "", "missing");
-  // Through PCL's untyped cloud: its typed conversion indexes element 0 of an empty cloud
-  // (undefined behaviour UBSan reports), so an empty file stops here.
-  pcl::PCLPointCloud2 blob;
-  pcl::PCDReader reader;
-  if (reader.read(file.string(), blob) != 0) {
-    throw DataError(file, "", "not a readable PCD point cloud with x y z rgb");
+  auto read = pointcloud::ReadPcd(file.string());
+  switch (read.status) {
+    case pointcloud::PcdStatus::kOk:
+      return std::move(read.cloud);
+    case pointcloud::PcdStatus::kMissingField:
+      throw DataError(file, "", "the PCD has no field " + read.missing_field);
+    case pointcloud::PcdStatus::kUnreadable:
+      break;
   }
-  for (const char* name : {"x", "y", "z"}) {
-    if (pcl::getFieldIndex(blob, name) < 0) {
-      throw DataError(file, "", std::string("the PCD has no field ") + name);
-    }
-  }
-  ColorCloud cloud;
-  if (static_cast<std::size_t>(blob.width) * blob.height == 0) return cloud;
-  pcl::fromPCLPointCloud2(blob, cloud);
-  return cloud;
+  throw DataError(file, "", "not a readable PCD point cloud with x y z rgb");
 }
 
 namespace {

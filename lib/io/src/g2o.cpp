@@ -44,9 +44,9 @@ void CheckEdgeEnds(const internal::LineParser& p, int from, int to) {
 
 G2oDimension DetectG2oDimension(const std::filesystem::path& file) {
   bool has2 = false, has3 = false;
-  for (const auto& line : internal::ReadTokenizedLines(file)) {
-    has2 |= Is2dTag(line.tokens[0]);
-    has3 |= Is3dTag(line.tokens[0]);
+  for (const auto& tag : internal::ReadFirstTokens(file)) {
+    has2 |= Is2dTag(tag);
+    has3 |= Is3dTag(tag);
   }
   if (has2 && has3) throw DataError(file, "", "mixes SE2 and SE3 elements");
   if (!has2 && !has3) throw DataError(file, "", "holds no SE2 or SE3 vertex or edge");

@@ -2,10 +2,12 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <string_view>
 
 namespace headway::io::internal {
 namespace {
@@ -39,37 +41,76 @@ std::string ReadWholeFile(const std::filesystem::path& file) {
 
 }  // namespace
 
+namespace {
+
+bool IsSeparator(char c) { return c == ' ' || c == '\t' || c == ',' || c == '\r'; }
+
+// Calls visit(number, first, end) for every line of `data`, after checking it holds no NUL.
+template <typename Visit>
+void ForEachLine(const std::filesystem::path& file, const std::string& data, Visit&& visit) {
+  if (const auto nul = data.find('\0'); nul != std::string::npos) {
+    const auto number = 1 + std::count(data.begin(), data.begin() + static_cast<long>(nul), '\n');
+    throw DataError(file, static_cast<std::size_t>(number),
+                    "binary data (NUL byte) in a text file");
+  }
+  const char* p = data.data();
+  const char* const stop = p + data.size();
+  std::size_t number = 0;
+  while (p < stop) {
+    const char* eol =
+        static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(stop - p)));
+    if (eol == nullptr) eol = stop;
+    visit(++number, p, eol);
+    p = eol + 1;
+  }
+}
+
+// The first token of [p, end), or an empty view for a blank or comment line.
+std::string_view FirstToken(const char* p, const char* end) {
+  while (p < end && IsSeparator(*p)) ++p;
+  if (p == end || *p == '#') return {};
+  const char* q = p;
+  while (q < end && !IsSeparator(*q)) ++q;
+  return {p, static_cast<std::size_t>(q - p)};
+}
+
+}  // namespace
+
 std::vector<TextLine> ReadTokenizedLines(const std::filesystem::path& file) {
   const std::string data = ReadWholeFile(file);
   std::vector<TextLine> lines;
-  std::size_t number = 0;
-  std::size_t start = 0;
-  while (start <= data.size()) {
-    std::size_t end = data.find('\n', start);
-    if (end == std::string::npos) end = data.size();
-    ++number;
-    TextLine line{number, {}};
-    std::string token;
-    bool comment = false;
-    for (std::size_t i = start; i < end; ++i) {
-      const char c = data[i];
-      if (c == '\0') throw DataError(file, number, "binary data (NUL byte) in a text file");
-      if (c == ' ' || c == '\t' || c == ',' || c == '\r') {
-        if (!token.empty()) line.tokens.push_back(std::move(token)), token.clear();
-        continue;
-      }
-      if (c == '#' && line.tokens.empty() && token.empty()) {
-        comment = true;
-        break;
-      }
-      token.push_back(c);
+  lines.reserve(static_cast<std::size_t>(std::count(data.begin(), data.end(), '\n')) + 1);
+  ForEachLine(file, data, [&](std::size_t number, const char* p, const char* end) {
+    if (FirstToken(p, end).empty()) return;
+    // Count first, so each line's tokens are allocated once.
+    std::size_t count = 0;
+    for (const char* q = p; q < end;) {
+      while (q < end && IsSeparator(*q)) ++q;
+      if (q == end) break;
+      ++count;
+      while (q < end && !IsSeparator(*q)) ++q;
     }
-    if (!token.empty()) line.tokens.push_back(std::move(token));
-    if (!comment && !line.tokens.empty()) lines.push_back(std::move(line));
-    if (end == data.size()) break;
-    start = end + 1;
-  }
+    TextLine line{number, {}};
+    line.tokens.reserve(count);
+    for (const char* q = p; q < end;) {
+      while (q < end && IsSeparator(*q)) ++q;
+      if (q == end) break;
+      const char* t = q;
+      while (q < end && !IsSeparator(*q)) ++q;
+      line.tokens.emplace_back(t, q);
+    }
+    lines.push_back(std::move(line));
+  });
   return lines;
+}
+
+std::vector<std::string> ReadFirstTokens(const std::filesystem::path& file) {
+  const std::string data = ReadWholeFile(file);
+  std::vector<std::string> tokens;
+  ForEachLine(file, data, [&](std::size_t, const char* p, const char* end) {
+    if (const auto t = FirstToken(p, end); !t.empty()) tokens.emplace_back(t);
+  });
+  return tokens;
 }
 
 bool ParseDouble(const std::string& token, double& value) {

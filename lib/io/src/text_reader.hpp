@@ -19,6 +19,8 @@ struct TextLine {
 // on spaces, tabs and commas. Blank lines and lines whose first non-blank character is '#' are
 // dropped. Throws DataError when the file cannot be read or holds NUL bytes (binary garbage).
 std::vector<TextLine> ReadTokenizedLines(const std::filesystem::path& file);
+// The first token of every line ReadTokenizedLines keeps, in order, without splitting the rest.
+std::vector<std::string> ReadFirstTokens(const std::filesystem::path& file);
 
 class LineParser {
  public:

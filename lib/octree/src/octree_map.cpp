@@ -1,8 +1,6 @@
 #include "headway/octree/octree_map.hpp"
 
 #include <pcl/common/common.h>
-#include <pcl/filters/statistical_outlier_removal.h>
-#include <pcl/filters/voxel_grid.h>
 
 #include <algorithm>
 #include <atomic>
@@ -16,6 +14,7 @@
 
 #include "headway/io/error.hpp"
 #include "headway/io/image_io.hpp"
+#include "headway/pointcloud/pcl_ops.hpp"
 
 namespace headway::octree {
 namespace {
@@ -68,10 +67,7 @@ void VoxelFilter(const io::ColorCloud::ConstPtr& in, double leaf, io::ColorCloud
   pcl::getMinMax3D(*in, lo, hi);
   const Eigen::Array3d cells = ((hi - lo).head<3>().cast<double>().array() / leaf).floor() + 1.0;
   if (cells.prod() < 1.0e9) {
-    pcl::VoxelGrid<pcl::PointXYZRGB> grid;
-    grid.setLeafSize(leaf, leaf, leaf);
-    grid.setInputCloud(in);
-    grid.filter(out);
+    out = pointcloud::VoxelGrid(in, static_cast<float>(leaf));
     return;
   }
   int axis = 0;
@@ -302,11 +298,8 @@ OctreeResult BuildMaps(const std::vector<MapFrame>& frames, const core::CameraIn
   accumulated.reset();
   if (o.outlier_neighbours > 0 &&
       filtered->size() > static_cast<std::size_t>(o.outlier_neighbours)) {
-    pcl::StatisticalOutlierRemoval<pcl::PointXYZRGB> sor;
-    sor.setInputCloud(filtered);
-    sor.setMeanK(o.outlier_neighbours);
-    sor.setStddevMulThresh(o.outlier_stddev);
-    sor.filter(result.cloud);
+    result.cloud =
+        pointcloud::RemoveStatisticalOutliers(filtered, o.outlier_neighbours, o.outlier_stddev);
   } else {
     result.cloud = *filtered;
   }

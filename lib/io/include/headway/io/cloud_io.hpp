@@ -4,15 +4,15 @@
 // naming the file.
 
 #include <octomap/OcTree.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
 
 #include <filesystem>
 #include <memory>
 
+#include "headway/pointcloud/pcl_ops.hpp"
+
 namespace headway::io {
 
-using ColorCloud = pcl::PointCloud<pcl::PointXYZRGB>;
+using ColorCloud = pointcloud::ColorCloud;
 
 // PCD, binary compressed (DESIGN.md: `PointXYZRGB` in the map frame).
 void WritePointCloudPcd(const std::filesystem::path& file, const ColorCloud& cloud);
