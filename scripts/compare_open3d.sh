@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Side by side on one RGB-D sequence: Headway's extract + match + odometry against Open3D's
 # frame-to-frame RGB-D odometry (hybrid term), both timed here, both scored by `headway evaluate`
-# (ATE RMSE, RPE per frame). Open3D runs on one core (OMP_NUM_THREADS=1) as the issue quotes it;
+# (ATE RMSE, RPE per frame), and against each other. Open3D runs on one core (OMP_NUM_THREADS=1) as the issue quotes it;
 # Headway on all cores and, for the same footing, pinned to one (taskset). Measures only; never fails on a figure.
 #   scripts/compare_open3d.sh [SEQ] [WORKDIR]
 # SEQ defaults to $HEADWAY_DATA/rgbd/7scenes_0000_0599. Needs python3-open3d (apt-get install).
@@ -45,3 +45,8 @@ echo "$SEQ: $frames frames"
 score "headway (all cores)" "$WORK/headway/odometry.txt" "$t2"
 score "headway (one core)" "$WORK/headway_1core/odometry.txt" "$t1"
 score "open3d hybrid (one core)" "$WORK/open3d.txt" "$o3d"
+# The two estimates against each other (Open3D's trajectory as the reference): how far apart two
+# independent frame-to-frame methods are, beside how far each is from the ground truth.
+between=$("$H" evaluate --gt "$WORK/open3d.txt" --est "$WORK/headway/odometry.txt" |
+  awk '/^absolute_translational_error.rmse/ { print $2 * 100 }')
+echo "headway against open3d      ATE $(printf "%6.2f" "$between") cm"
