@@ -29,8 +29,10 @@ void ProbabilityGrid::Fit(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) 
       hi.y() < top.y()) {
     return;
   }
-  // Grow with a margin so that a moving sensor does not reallocate every scan.
-  const double margin = 5.0;
+  // Grow with a margin so that a moving sensor does not reallocate every scan: 5 m, or a quarter
+  // of the current extent, whichever is larger (a growing submap then reallocates O(log n)
+  // times, not once every few scans; Finish crops the slack).
+  const double margin = std::max(5.0, 0.25 * res_ * std::max(w_, h_));
   Eigen::Vector2d new_lo = lo.array() - margin, new_hi = hi.array() + margin;
   if (w_ > 0) {
     new_lo = new_lo.cwiseMin(origin_);
@@ -59,6 +61,30 @@ void ProbabilityGrid::Fit(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) 
   h_ = nh;
   p_.swap(p);
   stamp_.swap(stamp);
+}
+
+void ProbabilityGrid::Finish() {
+  std::vector<std::uint32_t>().swap(stamp_);
+  // Crop to the cells ever updated: outside them every query reads `unknown` either way.
+  int x0 = w_, y0 = h_, x1 = -1, y1 = -1;
+  for (int y = 0; y < h_; ++y) {
+    const float* row = p_.data() + static_cast<std::size_t>(y) * w_;
+    for (int x = 0; x < w_; ++x) {
+      if (row[x] > 0.0f) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = y;
+    }
+  }
+  if (x1 < 0) return;  // nothing inserted
+  const int nw = x1 - x0 + 1, nh = y1 - y0 + 1;
+  if (nw == w_ && nh == h_) return;
+  std::vector<float> p(static_cast<std::size_t>(nw) * nh);
+  for (int y = 0; y < nh; ++y) {
+    std::copy_n(p_.begin() + static_cast<std::ptrdiff_t>(y + y0) * w_ + x0, nw,
+                p.begin() + static_cast<std::ptrdiff_t>(y) * nw);
+  }
+  origin_ += res_ * Eigen::Vector2d(x0, y0);
+  w_ = nw;
+  h_ = nh;
+  p_.swap(p);
 }
 
 void ProbabilityGrid::Insert(const Eigen::Vector2d& origin,

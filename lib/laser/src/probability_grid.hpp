@@ -18,9 +18,10 @@ class ProbabilityGrid {
   void Insert(const Eigen::Vector2d& origin, const std::vector<Eigen::Vector2d>& hits,
               const std::vector<Eigen::Vector2d>& clears);
 
-  // Ends insertion: frees the per-cell scan stamps (a third of the grid's memory). Insert must
-  // not be called afterwards.
-  void Finish() { std::vector<std::uint32_t>().swap(stamp_); }
+  // Ends insertion: frees the per-cell scan stamps and crops the grid to the cells ever updated
+  // (origin() moves by whole cells; every query by position answers as before). Insert must not
+  // be called afterwards.
+  void Finish();
 
   double resolution() const { return res_; }
   // Cell (0, 0)'s lower-left corner, metres; cells are [origin + i * res, + res).
