@@ -6,8 +6,10 @@
 
 #include "commands/commands.hpp"
 #include "headway/io/error.hpp"
+#include "heap.hpp"
 
 int main(int argc, char** argv) {
+  headway::apps::SetUpHeap();
   CLI::App app{
       "Headway: visual positioning of a roadheader and roadway mapping from logged RGB-D and "
       "2D laser data.",
