@@ -11,8 +11,8 @@
 namespace headway::io {
 namespace {
 
-bool Is3dTag(const std::string& t) { return t == "VERTEX_SE3:QUAT" || t == "EDGE_SE3:QUAT"; }
-bool Is2dTag(const std::string& t) { return t == "VERTEX_SE2" || t == "EDGE_SE2"; }
+bool Is3dTag(std::string_view t) { return t == "VERTEX_SE3:QUAT" || t == "EDGE_SE3:QUAT"; }
+bool Is2dTag(std::string_view t) { return t == "VERTEX_SE2" || t == "EDGE_SE2"; }
 
 int VertexId(const internal::LineParser& p, std::size_t i) {
   const long long id = p.Int(i);
@@ -58,7 +58,7 @@ G2oFile<core::PoseGraph3> ReadPoseGraph3(const std::filesystem::path& file) {
   auto& graph = result.graph;
   for (const auto& line : internal::ReadTokenizedLines(file)) {
     internal::LineParser p(file, line);
-    const std::string& tag = line.tokens[0];
+    const std::string_view tag = line.tokens[0];
     if (tag == "VERTEX_SE3:QUAT") {
       p.ExpectCount(9, "VERTEX_SE3:QUAT id tx ty tz qx qy qz qw");
       const int id = VertexId(p, 1);
@@ -83,9 +83,9 @@ G2oFile<core::PoseGraph3> ReadPoseGraph3(const std::filesystem::path& file) {
       p.ExpectAtLeast(2, "FIX id ...");
       for (std::size_t i = 1; i < p.size(); ++i) graph.fixed.insert(VertexId(p, i));
     } else if (Is2dTag(tag)) {
-      p.Fail("2D element " + tag + " in a 3D pose graph");
+      p.Fail("2D element " + std::string(tag) + " in a 3D pose graph");
     } else {
-      p.Fail("unsupported g2o element '" + tag + "'");
+      p.Fail("unsupported g2o element '" + std::string(tag) + "'");
     }
   }
   result.composed_vertices = core::ComposeMissingVertices(graph);
@@ -98,7 +98,7 @@ G2oFile<core::PoseGraph2> ReadPoseGraph2(const std::filesystem::path& file) {
   auto& graph = result.graph;
   for (const auto& line : internal::ReadTokenizedLines(file)) {
     internal::LineParser p(file, line);
-    const std::string& tag = line.tokens[0];
+    const std::string_view tag = line.tokens[0];
     if (tag == "VERTEX_SE2") {
       p.ExpectCount(5, "VERTEX_SE2 id x y theta");
       const int id = VertexId(p, 1);
@@ -118,9 +118,9 @@ G2oFile<core::PoseGraph2> ReadPoseGraph2(const std::filesystem::path& file) {
       p.ExpectAtLeast(2, "FIX id ...");
       for (std::size_t i = 1; i < p.size(); ++i) graph.fixed.insert(VertexId(p, i));
     } else if (Is3dTag(tag)) {
-      p.Fail("3D element " + tag + " in a 2D pose graph");
+      p.Fail("3D element " + std::string(tag) + " in a 2D pose graph");
     } else {
-      p.Fail("unsupported g2o element '" + tag + "'");
+      p.Fail("unsupported g2o element '" + std::string(tag) + "'");
     }
   }
   result.composed_vertices = core::ComposeMissingVertices(graph);

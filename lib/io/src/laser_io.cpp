@@ -28,7 +28,7 @@ LaserLog ReadCarmenLog(const std::filesystem::path& file, const CarmenOptions& o
   LaserLog log;
   for (const auto& line : internal::ReadTokenizedLines(file)) {
     internal::LineParser p(file, line);
-    const std::string& tag = line.tokens[0];
+    const std::string_view tag = line.tokens[0];
     if (tag == "FLASER") {
       p.ExpectAtLeast(2,
                       "FLASER n r_1..r_n x y theta odom_x odom_y odom_theta ipc_t host logger_t");

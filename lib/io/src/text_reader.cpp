@@ -1,21 +1,50 @@
 #include "text_reader.hpp"
 
+#include <sys/stat.h>
 #include <zlib.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <optional>
 #include <string_view>
 
 namespace headway::io::internal {
 namespace {
 
+// A plain file in one read of its size; nullopt when it is gzip-compressed (starts 1f 8b).
+std::optional<std::string> ReadPlainFile(const std::filesystem::path& file) {
+  std::FILE* f = std::fopen(file.c_str(), "rb");
+  if (f == nullptr) {
+    throw DataError(file, "", std::string("cannot open: ") + std::strerror(errno));
+  }
+  std::string data;
+  struct stat st {};
+  if (::fstat(::fileno(f), &st) == 0 && S_ISREG(st.st_mode)) {
+    data.resize(static_cast<std::size_t>(st.st_size));
+  }
+  const std::size_t got = std::fread(data.data(), 1, data.size(), f);
+  const bool failed = std::ferror(f) != 0;
+  std::fclose(f);
+  if (failed) throw DataError(file, "", "read error");
+  data.resize(got);
+  if (data.size() >= 2 && static_cast<unsigned char>(data[0]) == 0x1f &&
+      static_cast<unsigned char>(data[1]) == 0x8b) {
+    return std::nullopt;
+  }
+  // A special file (a pipe) or one that changed size while read: again through the gzip reader.
+  if (!S_ISREG(st.st_mode) || got < static_cast<std::size_t>(st.st_size)) return std::nullopt;
+  return data;
+}
+
 std::string ReadWholeFile(const std::filesystem::path& file) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec)) throw DataError(file, "", "is a folder, not a file");
-  // gzopen reads plain files unchanged, so one path serves both.
+  if (auto plain = ReadPlainFile(file)) return std::move(*plain);
+  // gzopen reads plain files unchanged too, so it serves whatever the fast path left.
   gzFile gz = gzopen(file.c_str(), "rb");
   if (gz == nullptr) {
     throw DataError(file, "", std::string("cannot open: ") + std::strerror(errno));
@@ -76,8 +105,9 @@ std::string_view FirstToken(const char* p, const char* end) {
 
 }  // namespace
 
-std::vector<TextLine> ReadTokenizedLines(const std::filesystem::path& file) {
-  const std::string data = ReadWholeFile(file);
+TextFile ReadTokenizedLines(const std::filesystem::path& file) {
+  auto text = std::make_unique<const std::string>(ReadWholeFile(file));
+  const std::string& data = *text;
   std::vector<TextLine> lines;
   lines.reserve(static_cast<std::size_t>(std::count(data.begin(), data.end(), '\n')) + 1);
   ForEachLine(file, data, [&](std::size_t number, const char* p, const char* end) {
@@ -97,11 +127,11 @@ std::vector<TextLine> ReadTokenizedLines(const std::filesystem::path& file) {
       if (q == end) break;
       const char* t = q;
       while (q < end && !IsSeparator(*q)) ++q;
-      line.tokens.emplace_back(t, q);
+      line.tokens.emplace_back(t, static_cast<std::size_t>(q - t));
     }
     lines.push_back(std::move(line));
   });
-  return lines;
+  return TextFile(std::move(text), std::move(lines));
 }
 
 std::vector<std::string> ReadFirstTokens(const std::filesystem::path& file) {
@@ -113,7 +143,7 @@ std::vector<std::string> ReadFirstTokens(const std::filesystem::path& file) {
   return tokens;
 }
 
-bool ParseDouble(const std::string& token, double& value) {
+bool ParseDouble(std::string_view token, double& value) {
   const char* first = token.data();
   const char* last = token.data() + token.size();
   if (first != last && *first == '+') ++first;
@@ -121,7 +151,7 @@ bool ParseDouble(const std::string& token, double& value) {
   return ec == std::errc() && ptr == last;
 }
 
-bool ParseInt(const std::string& token, long long& value) {
+bool ParseInt(std::string_view token, long long& value) {
   const char* first = token.data();
   const char* last = token.data() + token.size();
   if (first != last && *first == '+') ++first;
@@ -145,7 +175,7 @@ void LineParser::ExpectAtLeast(std::size_t n, const std::string& what) const {
 
 double LineParser::Double(std::size_t i, bool require_finite) const {
   double v = 0.0;
-  if (!ParseDouble(Token(i), v)) {
+  if (!ParseDouble(View(i), v)) {
     Fail("field " + std::to_string(i + 1) + " is not a number: '" + Token(i) + "'");
   }
   if (require_finite && !std::isfinite(v)) {
@@ -156,16 +186,18 @@ double LineParser::Double(std::size_t i, bool require_finite) const {
 
 long long LineParser::Int(std::size_t i) const {
   long long v = 0;
-  if (!ParseInt(Token(i), v)) {
+  if (!ParseInt(View(i), v)) {
     Fail("field " + std::to_string(i + 1) + " is not an integer: '" + Token(i) + "'");
   }
   return v;
 }
 
-const std::string& LineParser::Token(std::size_t i) const {
+std::string_view LineParser::View(std::size_t i) const {
   if (i >= line_.tokens.size()) Fail("missing field " + std::to_string(i + 1));
   return line_.tokens[i];
 }
+
+std::string LineParser::Token(std::size_t i) const { return std::string(View(i)); }
 
 void LineParser::Fail(const std::string& what) const { throw DataError(file_, line_.number, what); }
 
