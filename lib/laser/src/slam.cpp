@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <unordered_map>
 
 #include "headway/backend/optimize.hpp"
 #include "headway/laser/occupancy.hpp"
@@ -29,6 +30,9 @@ struct Submap {
   std::unique_ptr<internal::BranchAndBoundMatcher> matcher;  // once finished
   int reference = -1;                                        // middle node, the loop edges' origin
   Eigen::Vector2d center{0.0, 0.0};                          // mean node position, local frame
+  // Path length (m) up to the newest node tied to this submap by a loop that survived an
+  // optimisation; -1 before any. The search window grows with the path driven since then.
+  double anchored_driven = -1.0;
 };
 
 // Returns within range, laser frame, for matching.
@@ -160,6 +164,19 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
           graph.edges.end());
       if (graph.edges.size() == before) break;
     }
+    // Each submap's newest kept loop: from there on the graph places nodes relative to the
+    // submap as well as the loop did, and only the path driven since adds uncertainty.
+    std::unordered_map<int, Submap*> by_reference;
+    for (const auto& s : submaps) {
+      if (s->finished) by_reference[s->reference] = s.get();
+    }
+    for (const auto& e : graph.edges) {
+      if (!loop_edges.count({e.from, e.to})) continue;
+      const auto it = by_reference.find(e.from);
+      if (it == by_reference.end()) continue;
+      it->second->anchored_driven =
+          std::max(it->second->anchored_driven, driven[static_cast<std::size_t>(e.to)]);
+    }
     stats.seconds_optimizing += Seconds(t);
     nodes_since_opt = loops_since_opt = 0;
     pending.clear();  // corrections were relative to the estimate before this optimisation
@@ -268,7 +285,8 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
         if ((in_submap.translation() - s->center).norm() > o.loop_search_radius) continue;
         candidates.push_back(s.get());
         centers.push_back(in_submap);
-        const double d = driven[k] - driven[static_cast<std::size_t>(s->reference)];
+        const double d = driven[k] - std::max(driven[static_cast<std::size_t>(s->reference)],
+                                              s->anchored_driven);
         windows.emplace_back(
             std::clamp(o.loop_linear_per_metre * d, o.loop_linear_min, o.loop_linear),
             std::clamp(o.loop_angular_per_metre * d, o.loop_angular_min, o.loop_angular));
