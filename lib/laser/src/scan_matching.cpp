@@ -256,13 +256,24 @@ BranchAndBoundMatcher::BranchAndBoundMatcher(const ProbabilityGrid& grid, int le
     next.offset = (1 << d) - 1;
     next.width = grid.width() + next.offset;
     next.height = grid.height() + next.offset;
-    next.value.resize(static_cast<std::size_t>(next.width) * next.height);
-    for (int y = 0; y < next.height; ++y) {
+    // Cell (x, y) holds the maximum of prev at (g, g), (g + h, g), (g, g + h), (g + h, g + h)
+    // with g = (x, y) - offset: first along x for every prev row needed, then along y.
+    const auto nw = static_cast<std::size_t>(next.width);
+    std::vector<std::uint8_t> along_x(nw * static_cast<std::size_t>(next.height + h));
+    for (int r = 0; r < next.height + h; ++r) {
+      const int gy = r - next.offset;
+      std::uint8_t* row = along_x.data() + static_cast<std::size_t>(r) * nw;
       for (int x = 0; x < next.width; ++x) {
-        const int gx = x - next.offset, gy = y - next.offset;
-        next.value[static_cast<std::size_t>(y) * next.width + x] = std::max(
-            {prev.At(gx, gy), prev.At(gx + h, gy), prev.At(gx, gy + h), prev.At(gx + h, gy + h)});
+        const int gx = x - next.offset;
+        row[x] = static_cast<std::uint8_t>(std::max(prev.At(gx, gy), prev.At(gx + h, gy)));
       }
+    }
+    next.value.resize(nw * static_cast<std::size_t>(next.height));
+    for (int y = 0; y < next.height; ++y) {
+      const std::uint8_t* a = along_x.data() + static_cast<std::size_t>(y) * nw;
+      const std::uint8_t* b = along_x.data() + static_cast<std::size_t>(y + h) * nw;
+      std::uint8_t* out = next.value.data() + static_cast<std::size_t>(y) * nw;
+      for (std::size_t x = 0; x < nw; ++x) out[x] = std::max(a[x], b[x]);
     }
     levels_.push_back(std::move(next));
   }
@@ -286,10 +297,31 @@ Match BranchAndBoundMatcher::Search(const std::vector<Eigen::Vector2d>& points,
     int angle, dx, dy;
     double score;
   };
+  // Each rotation's cell bounding box: a candidate whose shifted box lies inside a level reads
+  // it without bounds checks (the same values either way).
+  std::vector<Eigen::Vector2i> box_lo(rotated.size()), box_hi(rotated.size());
+  for (std::size_t a = 0; a < rotated.size(); ++a) {
+    Eigen::Vector2i lo = rotated[a].front(), hi = rotated[a].front();
+    for (const auto& p : rotated[a]) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    box_lo[a] = lo;
+    box_hi[a] = hi;
+  }
   const double inv_n = 1.0 / (255.0 * points.size());
   auto score = [&](int level, Candidate& c) {
+    const Level& l = levels_[static_cast<std::size_t>(level)];
+    const auto a = static_cast<std::size_t>(c.angle);
+    const int dx = c.dx + l.offset, dy = c.dy + l.offset;
     int sum = 0;
-    for (const auto& p : rotated[c.angle]) sum += levels_[level].At(p.x() + c.dx, p.y() + c.dy);
+    if (box_lo[a].x() + dx >= 0 && box_lo[a].y() + dy >= 0 && box_hi[a].x() + dx < l.width &&
+        box_hi[a].y() + dy < l.height) {
+      const std::uint8_t* v = l.value.data();
+      for (const auto& p : rotated[a]) {
+        sum += v[static_cast<std::size_t>(p.y() + dy) * static_cast<std::size_t>(l.width) +
+                 static_cast<std::size_t>(p.x() + dx)];
+      }
+    } else {
+      for (const auto& p : rotated[a]) sum += l.At(p.x() + c.dx, p.y() + c.dy);
+    }
     c.score = sum * inv_n;
   };
   auto by_score = [](const Candidate& a, const Candidate& b) {
