@@ -291,6 +291,29 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
             std::clamp(o.loop_linear_per_metre * d, o.loop_linear_min, o.loop_linear),
             std::clamp(o.loop_angular_per_metre * d, o.loop_angular_min, o.loop_angular));
       }
+      if (o.loop_max_submaps > 0 && static_cast<int>(candidates.size()) > o.loop_max_submaps) {
+        // The nearest submaps (by centre), ties by age: the same choice on every run.
+        std::vector<std::size_t> order(candidates.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+        auto dist = [&](std::size_t i) {
+          return (centers[i].translation() - candidates[i]->center).squaredNorm();
+        };
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::size_t a, std::size_t b) { return dist(a) < dist(b); });
+        order.resize(static_cast<std::size_t>(o.loop_max_submaps));
+        std::sort(order.begin(), order.end());
+        std::vector<Submap*> c2;
+        std::vector<core::Pose2> p2;
+        std::vector<Eigen::Vector2d> w2;
+        for (std::size_t i : order) {
+          c2.push_back(candidates[i]);
+          p2.push_back(centers[i]);
+          w2.push_back(windows[i]);
+        }
+        candidates.swap(c2);
+        centers.swap(p2);
+        windows.swap(w2);
+      }
       // Branch and bound on at most loop_points points (every n-th), refinement on all.
       std::vector<Eigen::Vector2d> sparse;
       const std::size_t every = std::max<std::size_t>(

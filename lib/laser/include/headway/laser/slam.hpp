@@ -49,6 +49,7 @@ struct SlamOptions {
   bool loop_closure = true;
   int loop_every = 3;                // try every n-th node
   double loop_search_radius = 15.0;  // metres between the node and a submap's centre
+  int loop_max_submaps = 20;         // searched per node, the nearest first; 0: all in radius
   // Branch-and-bound window: grows with the path driven between the submap and the node (the
   // front end's drift), from the minimum to the maximum; a corridor driven straight through is
   // not searched metres along itself.
@@ -104,6 +105,7 @@ void Fields(Io& io, SlamOptions& o) {
   io.Field("loop_closure", o.loop_closure);
   io.Field("loop_every", o.loop_every);
   io.Field("loop_search_radius", o.loop_search_radius);
+  io.Field("loop_max_submaps", o.loop_max_submaps);
   io.Field("loop_linear", o.loop_linear);
   io.Field("loop_angular", o.loop_angular);
   io.Field("loop_linear_per_metre", o.loop_linear_per_metre);
