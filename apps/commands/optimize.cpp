@@ -105,11 +105,11 @@ void Run(OptimizeArgs& a) {
   if (!fs::exists(graph_file)) {
     throw io::DataError(graph_file, "", "missing: run `headway odometry WS` first");
   }
-  fs::create_directories(out);
-  std::string report;
+  std::string report;  // the output folder is made only once the graph read and solved
   if (io::DetectG2oDimension(graph_file) == io::G2oDimension::k3D) {
     const auto file = io::ReadPoseGraph3(graph_file);
     const auto r = backend::OptimizePoseGraph(file.graph, a.options);
+    fs::create_directories(out);
     io::WritePoseGraph3(out / "optimized.g2o", r.graph);
     report =
         Report(r.summary, r.graph.vertices.size(), r.graph.edges.size(), file.composed_vertices);
@@ -120,6 +120,7 @@ void Run(OptimizeArgs& a) {
   } else {
     const auto file = io::ReadPoseGraph2(graph_file);
     const auto r = backend::OptimizePoseGraph(file.graph, a.options);
+    fs::create_directories(out);
     io::WritePoseGraph2(out / "optimized.g2o", r.graph);
     report =
         Report(r.summary, r.graph.vertices.size(), r.graph.edges.size(), file.composed_vertices);
