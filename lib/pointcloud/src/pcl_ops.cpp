@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
@@ -25,7 +26,8 @@ std::vector<std::filesystem::path> Candidates() {
     paths.push_back(exe.parent_path() / kPluginFile);
     paths.push_back(exe.parent_path() / ".." / "lib" / "headway" / kPluginFile);
   }
-  paths.emplace_back(HEADWAY_PCL_PLUGIN_BUILD_PATH);
+  const std::filesystem::path built(HEADWAY_PCL_PLUGIN_BUILD_PATH);
+  if (std::find(paths.begin(), paths.end(), built) == paths.end()) paths.push_back(built);
   return paths;
 }
 
@@ -41,20 +43,22 @@ const PluginApi& Plugin() {
     std::string tried;
     for (const auto& path : Candidates()) {
       if (!std::filesystem::exists(path)) {
-        tried += "\n  " + path.string() + ": missing";
+        tried += (tried.empty() ? " " : "; ") + path.string() + " missing";
         continue;
       }
       void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
       if (handle == nullptr) {
         const char* why = ::dlerror();
-        tried += "\n  " + path.string() + ": " + (why != nullptr ? why : "cannot load");
+        tried += (tried.empty() ? " " : "; ") + path.string() + ": " +
+                 (why != nullptr ? why : "cannot load");
         continue;
       }
       using Entry = const PluginApi* (*)();
       auto entry = reinterpret_cast<Entry>(::dlsym(handle, kPluginEntryPoint));
       const PluginApi* api = entry != nullptr ? entry() : nullptr;
       if (api == nullptr || api->abi != kPluginAbi) {
-        tried += "\n  " + path.string() + ": not this build's Headway PCL plugin";
+        tried += (tried.empty() ? " " : "; ") + path.string() +
+                 " is not this build's Headway PCL plugin";
         ::dlclose(handle);
         continue;
       }
@@ -63,7 +67,8 @@ const PluginApi& Plugin() {
     }
     l.error =
         std::string("cannot load the PCL plugin ") + kPluginFile +
-        " (point-cloud files and filters need it; set HEADWAY_PCL_PLUGIN to its path):" + tried;
+        " (point-cloud files and filters need it; set HEADWAY_PCL_PLUGIN to its path); tried" +
+        tried;
     return l;
   }();
   if (loaded.api == nullptr) throw std::runtime_error(loaded.error);
