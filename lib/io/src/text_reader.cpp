@@ -15,28 +15,27 @@
 namespace headway::io::internal {
 namespace {
 
-// A plain file in one read of its size; nullopt when it is gzip-compressed (starts 1f 8b).
+// A plain file in one read of its size; nullopt when it is gzip-compressed (starts 1f 8b) or not
+// a regular file (a pipe), which the gzip reader then reads.
 std::optional<std::string> ReadPlainFile(const std::filesystem::path& file) {
   std::FILE* f = std::fopen(file.c_str(), "rb");
   if (f == nullptr) {
     throw DataError(file, "", std::string("cannot open: ") + std::strerror(errno));
   }
-  std::string data;
   struct stat st {};
-  if (::fstat(::fileno(f), &st) == 0 && S_ISREG(st.st_mode)) {
-    data.resize(static_cast<std::size_t>(st.st_size));
+  unsigned char magic[2] = {0, 0};
+  const bool regular = ::fstat(::fileno(f), &st) == 0 && S_ISREG(st.st_mode);
+  if (!regular || (std::fread(magic, 1, 2, f) == 2 && magic[0] == 0x1f && magic[1] == 0x8b)) {
+    std::fclose(f);
+    return std::nullopt;
   }
+  std::string data(static_cast<std::size_t>(st.st_size), '\0');
+  std::rewind(f);
   const std::size_t got = std::fread(data.data(), 1, data.size(), f);
   const bool failed = std::ferror(f) != 0;
   std::fclose(f);
   if (failed) throw DataError(file, "", "read error");
-  data.resize(got);
-  if (data.size() >= 2 && static_cast<unsigned char>(data[0]) == 0x1f &&
-      static_cast<unsigned char>(data[1]) == 0x8b) {
-    return std::nullopt;
-  }
-  // A special file (a pipe) or one that changed size while read: again through the gzip reader.
-  if (!S_ISREG(st.st_mode) || got < static_cast<std::size_t>(st.st_size)) return std::nullopt;
+  data.resize(got);  // shorter if the file shrank while read
   return data;
 }
 
@@ -103,6 +102,18 @@ std::string_view FirstToken(const char* p, const char* end) {
   return {p, static_cast<std::size_t>(q - p)};
 }
 
+// Calls visit(token) for every token of [p, end).
+template <typename Visit>
+void ForEachToken(const char* p, const char* end, Visit&& visit) {
+  while (p < end) {
+    while (p < end && IsSeparator(*p)) ++p;
+    if (p == end) break;
+    const char* t = p;
+    while (p < end && !IsSeparator(*p)) ++p;
+    visit(std::string_view(t, static_cast<std::size_t>(p - t)));
+  }
+}
+
 }  // namespace
 
 TextFile ReadTokenizedLines(const std::filesystem::path& file) {
@@ -112,23 +123,11 @@ TextFile ReadTokenizedLines(const std::filesystem::path& file) {
   lines.reserve(static_cast<std::size_t>(std::count(data.begin(), data.end(), '\n')) + 1);
   ForEachLine(file, data, [&](std::size_t number, const char* p, const char* end) {
     if (FirstToken(p, end).empty()) return;
-    // Count first, so each line's tokens are allocated once.
-    std::size_t count = 0;
-    for (const char* q = p; q < end;) {
-      while (q < end && IsSeparator(*q)) ++q;
-      if (q == end) break;
-      ++count;
-      while (q < end && !IsSeparator(*q)) ++q;
-    }
     TextLine line{number, {}};
+    std::size_t count = 0;  // counted first, so each line's tokens are allocated once
+    ForEachToken(p, end, [&](std::string_view) { ++count; });
     line.tokens.reserve(count);
-    for (const char* q = p; q < end;) {
-      while (q < end && IsSeparator(*q)) ++q;
-      if (q == end) break;
-      const char* t = q;
-      while (q < end && !IsSeparator(*q)) ++q;
-      line.tokens.emplace_back(t, static_cast<std::size_t>(q - t));
-    }
+    ForEachToken(p, end, [&](std::string_view t) { line.tokens.push_back(t); });
     lines.push_back(std::move(line));
   });
   return TextFile(std::move(text), std::move(lines));
