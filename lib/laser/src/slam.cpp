@@ -274,45 +274,41 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
     // Loop closure against finished submaps near the node.
     if (o.loop_closure && stats.nodes % static_cast<std::size_t>(o.loop_every) == 0) {
       const auto t_loop = Clock::now();
-      std::vector<Submap*> candidates;
-      std::vector<core::Pose2> centers;
-      std::vector<Eigen::Vector2d> windows;  // linear, angular
+      // Finished submaps within the radius, at most loop_max_submaps of them, the nearest by
+      // centre (ties by age); searched in the order they were built.
+      struct Near {
+        Submap* submap;
+        core::Pose2 in_submap;  // the node's pose in the submap's local frame
+        double distance;        // from the submap's centre, metres
+      };
+      std::vector<Near> near;
       for (const auto& s : submaps) {
         if (!s->finished || !s->matcher) continue;
         // Not against the submaps the node's own recent trajectory just built.
         if (id - s->nodes.back() < o.scans_per_submap) continue;
         const core::Pose2 in_submap = submap_to_map(*s).Inverse() * graph.vertices.at(id);
-        if ((in_submap.translation() - s->center).norm() > o.loop_search_radius) continue;
-        candidates.push_back(s.get());
-        centers.push_back(in_submap);
-        const double d = driven[k] - std::max(driven[static_cast<std::size_t>(s->reference)],
-                                              s->anchored_driven);
+        const double distance = (in_submap.translation() - s->center).norm();
+        if (distance <= o.loop_search_radius) near.push_back({s.get(), in_submap, distance});
+      }
+      if (o.loop_max_submaps > 0 && static_cast<int>(near.size()) > o.loop_max_submaps) {
+        std::stable_sort(near.begin(), near.end(),
+                         [](const Near& a, const Near& b) { return a.distance < b.distance; });
+        near.resize(static_cast<std::size_t>(o.loop_max_submaps));
+        std::sort(near.begin(), near.end(), [](const Near& a, const Near& b) {
+          return a.submap->reference < b.submap->reference;
+        });
+      }
+      std::vector<Submap*> candidates;
+      std::vector<core::Pose2> centers;
+      std::vector<Eigen::Vector2d> windows;  // linear, angular
+      for (const Near& n : near) {
+        candidates.push_back(n.submap);
+        centers.push_back(n.in_submap);
+        const double d = driven[k] - std::max(driven[static_cast<std::size_t>(n.submap->reference)],
+                                              n.submap->anchored_driven);
         windows.emplace_back(
             std::clamp(o.loop_linear_per_metre * d, o.loop_linear_min, o.loop_linear),
             std::clamp(o.loop_angular_per_metre * d, o.loop_angular_min, o.loop_angular));
-      }
-      if (o.loop_max_submaps > 0 && static_cast<int>(candidates.size()) > o.loop_max_submaps) {
-        // The nearest submaps (by centre), ties by age: the same choice on every run.
-        std::vector<std::size_t> order(candidates.size());
-        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-        auto dist = [&](std::size_t i) {
-          return (centers[i].translation() - candidates[i]->center).squaredNorm();
-        };
-        std::stable_sort(order.begin(), order.end(),
-                         [&](std::size_t a, std::size_t b) { return dist(a) < dist(b); });
-        order.resize(static_cast<std::size_t>(o.loop_max_submaps));
-        std::sort(order.begin(), order.end());
-        std::vector<Submap*> c2;
-        std::vector<core::Pose2> p2;
-        std::vector<Eigen::Vector2d> w2;
-        for (std::size_t i : order) {
-          c2.push_back(candidates[i]);
-          p2.push_back(centers[i]);
-          w2.push_back(windows[i]);
-        }
-        candidates.swap(c2);
-        centers.swap(p2);
-        windows.swap(w2);
       }
       // Branch and bound on at most loop_points points (every n-th), refinement on all.
       std::vector<Eigen::Vector2d> sparse;
