@@ -32,7 +32,11 @@ def read_scans(path):
 
 
 def points(ranges):
-    a = np.deg2rad(np.linspace(-90.0, 90.0, len(ranges)))
+    # Beam angles as Headway reads a FLASER line (lib/io/src/laser_io.cpp): from -90 deg in steps
+    # of 180/(n-1) deg for an odd count (both ends), 180/n for an even one. At the logs' reference
+    # poses this gives sharper maps than spreading the beams over [-90, 90] deg.
+    n = len(ranges)
+    a = -np.pi / 2 + np.arange(n) * (np.pi / (n - 1) if n % 2 == 1 else np.pi / n)
     m = (ranges > 0.05) & (ranges < 20.0)
     return np.stack([ranges[m] * np.cos(a[m]), ranges[m] * np.sin(a[m])], 1)
 

@@ -88,10 +88,10 @@ std::string Summary(const std::string& mode, std::size_t scans, std::size_t mapp
                   "nodes: %zu\nsubmaps: %zu\nloop_searches: %zu\nloop_candidates: %zu\nloops: %zu\n"
                   "loops_rejected: %zu\noptimizations: %zu\n"
                   "mean_match_score: %.3f\nseconds_matching: %.3f\nseconds_loops: %.3f\n"
-                  "seconds_optimizing: %.3f\n",
+                  "seconds_optimizing: %.3f\nrefine_pairs: %zu\nseconds_refining: %.3f\n",
                   s->nodes, s->submaps, s->loop_searches, s->loop_candidates, s->loops,
                   s->loops_rejected, s->optimizations, s->mean_match_score, s->seconds_matching,
-                  s->seconds_loops, s->seconds_optimizing);
+                  s->seconds_loops, s->seconds_optimizing, s->refine_pairs, s->seconds_refining);
     text += buf;
   }
   return text;

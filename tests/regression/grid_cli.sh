@@ -23,9 +23,9 @@ slam() {
   awk -v t="$t" -v r="$r" -v mt="$3" -v mr="$4" 'BEGIN { exit !(t < mt && r < mr) }' ||
     fail "$2: relations error $t m / $r deg above $3 m / $4 deg"
 }
-# Measured 0.066 m / 0.72 deg and 0.053 m / 0.37 deg; odometry alone is metres off.
-slam intel-corrected.log.gz intel 0.10 1.0
-slam aces-corrected.log.gz aces 0.09 0.6
+# Measured 0.054 m / 0.57 deg and 0.052 m / 0.36 deg; odometry alone is metres off.
+slam intel-corrected.log.gz intel 0.075 0.8
+slam aces-corrected.log.gz aces 0.075 0.5
 
 # The log's own poses: a map, no SLAM outputs.
 "$HEADWAY" grid "$L/intel-corrected.log.gz" --out "$WORK/own" --log-poses -q

@@ -12,6 +12,7 @@
 
 #include "headway/backend/optimize.hpp"
 #include "headway/laser/occupancy.hpp"
+#include "pair_refinement.hpp"
 #include "probability_grid.hpp"
 #include "scan_matching.hpp"
 
@@ -74,6 +75,16 @@ void Validate(const SlamOptions& o) {
            o.loop_sigma_theta > 0 && o.loop_loss_scale > 0,
        "sigmas and loop_loss_scale must be > 0");
   need(o.threads >= 0, "threads must be >= 0");
+  const PairRefineOptions& r = o.refine;
+  need(r.rounds >= 0 && r.max_pairs >= 0, "refine.rounds and refine.max_pairs must be >= 0");
+  need(r.max_range > 0.0 && r.radius > 0.0 && r.match_distance > 0.0,
+       "refine.max_range, refine.radius and refine.match_distance must be > 0");
+  need(r.min_overlap >= 0.0 && r.min_overlap <= 1.0, "refine.min_overlap must be in [0, 1]");
+  need(r.normal_radius > 0.0, "refine.normal_radius must be > 0");
+  need(r.max_rms > 0.0 && r.max_correction_xy > 0.0 && r.max_correction_theta > 0.0,
+       "refine.max_rms and refine.max_correction_* must be > 0");
+  need(r.sigma > 0.0 && r.effective_points > 0.0 && r.loss_scale > 0.0,
+       "refine.sigma, refine.effective_points and refine.loss_scale must be > 0");
 }
 
 SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
@@ -377,6 +388,21 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
   }
   if (loops_since_opt > 0) optimize();
   result.loops.assign(loop_edges.begin(), loop_edges.end());
+  if (o.refine.enabled && o.refine.rounds > 0 && graph.vertices.size() > 1) {
+    const auto t = Clock::now();
+    std::vector<std::vector<Eigen::Vector2d>> node_points(n);
+    for (const auto& [id, pose] : graph.vertices) {
+      SlamOptions near = o;
+      near.max_range = std::min(o.max_range, o.refine.max_range);
+      node_points[static_cast<std::size_t>(id)] =
+          MatchPoints(scans[static_cast<std::size_t>(id)], near);
+    }
+    internal::PairRefineResult refined =
+        internal::RefineByScanPairs(graph, node_points, o.refine, threads);
+    graph = std::move(refined.graph);
+    stats.refine_pairs = refined.pairs;
+    stats.seconds_refining = Seconds(t);
+  }
 
   result.poses.resize(n);
   for (std::size_t k = 0; k < n; ++k) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "../../../lib/laser/src/pair_refinement.hpp"
 #include "../../../lib/laser/src/probability_grid.hpp"
 #include "../../../lib/laser/src/scan_matching.hpp"
 #include "headway/laser/occupancy.hpp"
@@ -175,7 +176,54 @@ TEST(ScanMatching, CorrelativeAndCeresRecoverAnOffset) {
   EXPECT_LT(std::abs(found.pose.theta() - truth.theta()), 0.01);
 }
 
-// Two laps with drifting odometry: the front end and the loops keep the relative error small.
+// Scans at the true poses of one lap, a graph whose vertices are off by centimetres and whose
+// consecutive edges are noisy: the pairs bring the poses back to the truth.
+TEST(PairRefinement, RecoversPerturbedPoses) {
+  std::mt19937 rng(5);
+  const auto world = World();
+  const auto path = Path(1);
+  std::normal_distribution<double> xy(0.0, 0.03), th(0.0, 0.01);
+  core::PoseGraph2 graph;
+  std::vector<std::vector<Eigen::Vector2d>> points;
+  for (std::size_t k = 0; k < path.size(); k += 2) {
+    const int id = static_cast<int>(k);
+    const core::LaserScan s = CastScan(world, path[k], 0.01, rng, 0.1 * k);
+    points.resize(k + 1);
+    for (const auto& p : s.Points()) points[k].push_back(p);
+    graph.vertices[id] = path[k] * core::Pose2(xy(rng), xy(rng), th(rng));
+    if (k > 0) {
+      const core::Pose2 truth = path[k - 2].Inverse() * path[k];
+      graph.edges.push_back({id - 2, id, truth * core::Pose2(xy(rng), xy(rng), th(rng)),
+                             Eigen::Vector3d(2500, 2500, 40000).asDiagonal()});
+    }
+  }
+  graph.vertices[0] = path[0];
+  graph.fixed = {0};
+  PairRefineOptions options;
+  options.rounds = 2;
+  const internal::PairRefineResult r = internal::RefineByScanPairs(graph, points, options, 2);
+  EXPECT_GT(r.pairs, graph.vertices.size() * 5);
+  double before = 0, after = 0;
+  for (const auto& [id, pose] : graph.vertices) {
+    const auto& truth = path[static_cast<std::size_t>(id)];
+    before += (pose.translation() - truth.translation()).norm();
+    after += (r.graph.vertices.at(id).translation() - truth.translation()).norm();
+  }
+  before /= graph.vertices.size();
+  after /= graph.vertices.size();
+  // Measured: 3.6 cm mean before, 0.41 cm after.
+  EXPECT_GT(before, 0.03);
+  EXPECT_LT(after, 0.01) << "before: " << before;
+  // The same result whatever the thread count.
+  const auto one = internal::RefineByScanPairs(graph, points, options, 1);
+  for (const auto& [id, pose] : one.graph.vertices) {
+    EXPECT_EQ(pose.x(), r.graph.vertices.at(id).x());
+    EXPECT_EQ(pose.theta(), r.graph.vertices.at(id).theta());
+  }
+}
+
+// Two laps with drifting odometry: the front end and the loops keep the relative error small,
+// and the pairwise refinement lowers it further.
 TEST(LaserSlam, ClosesLoopsOnASyntheticHall) {
   std::mt19937 rng(3);
   const auto world = World();
@@ -187,20 +235,39 @@ TEST(LaserSlam, ClosesLoopsOnASyntheticHall) {
   OdometryNoise noise;
   noise.seed = 4;
   const auto odom = NoisyOdometry(path, noise);
+  SlamOptions unrefined;
+  unrefined.refine.enabled = false;
+  struct Error {
+    double worst = 0, mean = 0;
+  };
+  // Position error in the map frame of the first scan.
+  auto error = [&](const std::vector<core::Pose2>& poses, const core::Pose2& first) {
+    Error e;
+    int count = 0;
+    for (std::size_t k = 50; k < path.size(); k += 7) {
+      const core::Pose2 t = path[0].Inverse() * path[k];
+      const double d = (t.translation() - (first.Inverse() * poses[k]).translation()).norm();
+      e.worst = std::max(e.worst, d);
+      e.mean += d;
+      ++count;
+    }
+    e.mean /= count;
+    return e;
+  };
   const SlamResult r = RunLaserSlam(scans, &odom);
+  const SlamResult u = RunLaserSlam(scans, &odom, unrefined);
   ASSERT_EQ(r.poses.size(), path.size());
+  ASSERT_EQ(u.poses.size(), path.size());
   EXPECT_GT(r.stats.loops, 5u);
-  // Position error in the map frame of the first scan, against odometry alone.
-  double worst_odom = 0, worst_slam = 0;
-  for (std::size_t k = 50; k < path.size(); k += 7) {
-    const core::Pose2 t = path[0].Inverse() * path[k];
-    const core::Pose2 e = r.poses[k];
-    const core::Pose2 o = odom[0].Inverse() * odom[k];
-    worst_slam = std::max(worst_slam, (t.translation() - e.translation()).norm());
-    worst_odom = std::max(worst_odom, (t.translation() - o.translation()).norm());
-  }
-  EXPECT_LT(worst_slam, 0.15) << "odometry alone: " << worst_odom;
-  EXPECT_GT(worst_odom, 1.0);
+  EXPECT_GT(r.stats.refine_pairs, path.size());
+  EXPECT_EQ(u.stats.refine_pairs, 0u);
+  const Error slam = error(r.poses, core::Pose2()), loops_only = error(u.poses, core::Pose2());
+  const Error odometry = error(odom, odom[0]);
+  // Measured: refined 0.041 m worst / 0.009 m mean, loops only 0.097 / 0.049, odometry metres.
+  EXPECT_LT(loops_only.worst, 0.15) << "odometry alone: " << odometry.worst;
+  EXPECT_LT(slam.worst, 0.08);
+  EXPECT_LT(slam.mean, 0.6 * loops_only.mean);
+  EXPECT_GT(odometry.worst, 1.0);
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 // Graph-based laser SLAM in the Karto/Cartographer family: each scan matched against the active
 // submap (correlative search, then Ceres), submaps of a fixed number of scans, loop closure by
 // branch-and-bound search against finished submaps with a score threshold, and the SE(2) pose
-// graph of `optimize` (Levenberg-Marquardt, Huber loss on loop edges).
+// graph of `optimize` (Levenberg-Marquardt, Huber loss on loop edges); last, a refinement of that
+// graph by pairwise scan matching (PairRefineOptions).
 //
 // Frames: poses are T_map_laser in the plane; the map frame is the first scan's laser frame unless
 // an initial pose is given.
@@ -16,6 +17,30 @@
 #include "headway/core/scan.hpp"
 
 namespace headway::laser {
+
+// Global refinement after the last optimisation, by pairwise scan matching (Lu & Milios 1997):
+// each node is matched by point-to-line ICP against its successor and its nearest nodes, and the
+// graph of those relative poses, beside the front end's edges, is optimised. A submap is a
+// blurred sum of 40 scans; the pairs make the map consistent at the scale of single scans.
+struct PairRefineOptions {
+  bool enabled = true;
+  int rounds = 1;  // pair search, ICP and optimisation, each from the latest poses
+  // The front end's edges between consecutive nodes stay beside the successor's ICP edge: they
+  // hold the directions a scan pair cannot see (along a featureless corridor).
+  bool keep_odometry = true;
+  double max_range = 20.0;         // metres; farther returns are not matched
+  double radius = 4.0;             // metres between two nodes' origins for a pair
+  int max_pairs = 30;              // per node besides its successor, the nearest first
+  double match_distance = 0.3;     // metres, ICP correspondence gate
+  double normal_radius = 1.0;      // metres: a normal is fitted to the 5 nearest points this near
+  double min_overlap = 0.5;        // fraction of a scan's points with a correspondence
+  double max_rms = 0.05;           // metres, point-to-line residual of an accepted pair
+  double max_correction_xy = 0.5;  // metres an accepted pair may move from the estimate
+  double max_correction_theta = 0.1;  // radians
+  double sigma = 0.02;  // metres, per point-to-line residual (ICP's Huber weight at 1.5 sigma)
+  double effective_points = 30.0;  // a full scan pair counts as this many independent points
+  double loss_scale = 3.0;         // Huber on non-consecutive pairs, in sigmas
+};
 
 struct SlamOptions {
   double resolution = 0.05;      // submap cells, metres
@@ -80,8 +105,28 @@ struct SlamOptions {
   // After each optimisation, loops whose whitened residual exceeds this many sigmas disagree
   // with the rest of the graph: they are removed and the graph optimised again.
   double loop_reject_sigmas = 5.0;
-  int threads = 0;  // loop searches against several submaps; 0 = all cores
+  PairRefineOptions refine;
+  int threads = 0;  // loop searches and refinement pairs in parallel; 0 = all cores
 };
+
+template <typename Io>
+void Fields(Io& io, PairRefineOptions& o) {
+  io.Field("enabled", o.enabled);
+  io.Field("rounds", o.rounds);
+  io.Field("keep_odometry", o.keep_odometry);
+  io.Field("max_range", o.max_range);
+  io.Field("radius", o.radius);
+  io.Field("max_pairs", o.max_pairs);
+  io.Field("match_distance", o.match_distance);
+  io.Field("normal_radius", o.normal_radius);
+  io.Field("min_overlap", o.min_overlap);
+  io.Field("max_rms", o.max_rms);
+  io.Field("max_correction_xy", o.max_correction_xy);
+  io.Field("max_correction_theta", o.max_correction_theta);
+  io.Field("sigma", o.sigma);
+  io.Field("effective_points", o.effective_points);
+  io.Field("loss_scale", o.loss_scale);
+}
 
 template <typename Io>
 void Fields(Io& io, SlamOptions& o) {
@@ -127,6 +172,9 @@ void Fields(Io& io, SlamOptions& o) {
   io.Field("loop_sigma_theta", o.loop_sigma_theta);
   io.Field("loop_loss_scale", o.loop_loss_scale);
   io.Field("loop_reject_sigmas", o.loop_reject_sigmas);
+  io.Section("refine");
+  Fields(io, o.refine);
+  io.EndSection();
   io.Field("threads", o.threads);
 }
 
@@ -136,14 +184,18 @@ struct SlamStats {
   std::size_t scans = 0, nodes = 0, submaps = 0;
   std::size_t loop_searches = 0, loop_candidates = 0, loops = 0, loops_rejected = 0;
   std::size_t optimizations = 0;
+  std::size_t refine_pairs = 0;  // ICP edges of the refinement's last round
   double mean_match_score = 0.0;
-  double seconds_matching = 0.0, seconds_loops = 0.0, seconds_optimizing = 0.0;
+  double seconds_matching = 0.0, seconds_loops = 0.0, seconds_optimizing = 0.0,
+         seconds_refining = 0.0;
   double seconds_total = 0.0;
 };
 
 struct SlamResult {
   std::vector<core::Pose2> poses;  // T_map_laser of every scan, in input order
-  core::PoseGraph2 graph;          // nodes (vertex id = scan index), odometry and loop edges
+  // Nodes (vertex id = scan index) and edges: the front end's odometry edges, and the
+  // refinement's pair edges, or the loop edges when the refinement is off.
+  core::PoseGraph2 graph;
   std::vector<std::pair<int, int>> loops;  // (submap reference node, node), kept ones
   SlamStats stats;
 };

@@ -1,0 +1,277 @@
+#include "pair_refinement.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <thread>
+
+#include "headway/backend/optimize.hpp"
+
+namespace headway::laser::internal {
+namespace {
+
+// A scan's points bucketed in square cells of `cell` metres over their bounding box (compressed
+// rows), for neighbour queries within one cell's distance. Built for one node at a time: a 40 m
+// scan at 0.3 m cells takes some 70 kB.
+class PointIndex {
+ public:
+  PointIndex(const std::vector<Eigen::Vector2d>& points, double cell)
+      : points_(points), inverse_(1.0 / cell) {
+    if (points.empty()) return;
+    Eigen::Vector2d lo = points.front(), hi = points.front();
+    for (const auto& p : points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    origin_ = lo;
+    width_ = static_cast<int>((hi.x() - lo.x()) * inverse_) + 1;
+    height_ = static_cast<int>((hi.y() - lo.y()) * inverse_) + 1;
+    start_.assign(static_cast<std::size_t>(width_) * height_ + 1, 0);
+    std::vector<int> cell_of(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector2i c = CellOf(points[i]);
+      cell_of[i] = c.y() * width_ + c.x();
+      ++start_[static_cast<std::size_t>(cell_of[i]) + 1];
+    }
+    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    order_.resize(points.size());
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      order_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++)] =
+          static_cast<int>(i);
+    }
+  }
+
+  // Calls f(index) for every point in the 3 x 3 cells around q.
+  template <typename F>
+  void ForNear(const Eigen::Vector2d& q, F&& f) const {
+    const Eigen::Vector2i c = CellOf(q);
+    for (int y = std::max(0, c.y() - 1); y <= std::min(height_ - 1, c.y() + 1); ++y) {
+      for (int x = std::max(0, c.x() - 1); x <= std::min(width_ - 1, c.x() + 1); ++x) {
+        const std::size_t cell = static_cast<std::size_t>(y) * width_ + x;
+        for (int k = start_[cell]; k < start_[cell + 1]; ++k) {
+          f(order_[static_cast<std::size_t>(k)]);
+        }
+      }
+    }
+  }
+
+  // The nearest point within `max_distance` (<= the cell size), or -1.
+  int Nearest(const Eigen::Vector2d& q, double max_distance) const {
+    int best = -1;
+    double best_d2 = max_distance * max_distance;
+    ForNear(q, [&](int i) {
+      const double d2 = (points_[static_cast<std::size_t>(i)] - q).squaredNorm();
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        best = i;
+      }
+    });
+    return best;
+  }
+
+ private:
+  // Cells outside the box come out beyond [0, width) x [0, height) and match nothing.
+  Eigen::Vector2i CellOf(const Eigen::Vector2d& p) const {
+    const Eigen::Vector2d d = (p - origin_) * inverse_;
+    auto clamp = [](double v) { return static_cast<int>(std::floor(std::clamp(v, -4.0, 1e8))); };
+    return {clamp(d.x()), clamp(d.y())};
+  }
+  const std::vector<Eigen::Vector2d>& points_;
+  double inverse_;
+  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
+  int width_ = 0, height_ = 0;
+  std::vector<int> start_{0};
+  std::vector<int> order_;
+};
+
+// A node's points, their index and their unit normals: across the line fitted to the point and
+// its nearest neighbours within `normal_radius` (zero where there are fewer than three).
+struct Target {
+  static constexpr std::size_t kNeighbours = 5;  // with the point itself
+  Target(const std::vector<Eigen::Vector2d>& p, double normal_radius) : points(p) {
+    normals.assign(p.size(), Eigen::Vector2d::Zero());
+    const double r2 = normal_radius * normal_radius;
+    const PointIndex wide(p, normal_radius);
+    std::vector<std::pair<double, int>> near;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      near.clear();
+      wide.ForNear(p[i], [&](int j) {
+        const double d2 = (p[static_cast<std::size_t>(j)] - p[i]).squaredNorm();
+        if (d2 <= r2) near.push_back({d2, j});
+      });
+      if (near.size() < 3) continue;
+      const std::size_t k = std::min(kNeighbours, near.size());
+      std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
+      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+      for (std::size_t m = 0; m < k; ++m) mean += p[static_cast<std::size_t>(near[m].second)];
+      mean /= static_cast<double>(k);
+      Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+      for (std::size_t m = 0; m < k; ++m) {
+        const Eigen::Vector2d d = p[static_cast<std::size_t>(near[m].second)] - mean;
+        cov += d * d.transpose();
+      }
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+      normals[i] = eig.eigenvectors().col(0);  // smallest eigenvalue: across the line
+    }
+  }
+  const std::vector<Eigen::Vector2d>& points;
+  std::vector<Eigen::Vector2d> normals;
+};
+
+struct Icp {
+  bool ok = false;
+  core::Pose2 pose;                                   // of the source in the target's frame
+  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();  // weighted J^T J, (x, y, theta)
+  int used = 0;
+  double overlap = 0.0, rms = 0.0;
+};
+
+// Point-to-line ICP (Gauss-Newton, residuals beyond 1.5 sigma down-weighted as Huber does).
+Icp PointToLine(const Target& target, const PointIndex& index,
+                const std::vector<Eigen::Vector2d>& source, const core::Pose2& initial,
+                const PairRefineOptions& o) {
+  constexpr int kIterations = 15;
+  constexpr int kMinPoints = 30;
+  Icp out;
+  double x = initial.x(), y = initial.y(), th = initial.theta();
+  const double huber = 1.5 * o.sigma;
+  for (int it = 0; it < kIterations; ++it) {
+    const double c = std::cos(th), s = std::sin(th);
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    int used = 0;
+    double sq = 0.0;
+    for (const Eigen::Vector2d& p : source) {
+      const Eigen::Vector2d q(c * p.x() - s * p.y() + x, s * p.x() + c * p.y() + y);
+      const int k = index.Nearest(q, o.match_distance);
+      if (k < 0) continue;
+      const Eigen::Vector2d& n = target.normals[static_cast<std::size_t>(k)];
+      if (n.x() == 0.0 && n.y() == 0.0) continue;
+      const double r = n.dot(q - target.points[static_cast<std::size_t>(k)]);
+      const Eigen::Vector3d J(
+          n.x(), n.y(), n.dot(Eigen::Vector2d(-s * p.x() - c * p.y(), c * p.x() - s * p.y())));
+      const double w = 1.0 / std::max(1.0, std::abs(r) / huber);
+      H += w * J * J.transpose();
+      g += w * r * J;
+      sq += r * r;
+      ++used;
+    }
+    if (used < kMinPoints) return out;
+    out.hessian = H;
+    out.used = used;
+    out.overlap = static_cast<double>(used) / static_cast<double>(source.size());
+    out.rms = std::sqrt(sq / used);
+    const Eigen::Vector3d dx = -(H + 1e-9 * Eigen::Matrix3d::Identity()).ldlt().solve(g);
+    x += dx.x();
+    y += dx.y();
+    th += dx.z();
+    if (dx.cwiseAbs().maxCoeff() < 1e-5) break;
+  }
+  out.pose = core::Pose2(x, y, th);
+  out.ok = true;
+  return out;
+}
+
+}  // namespace
+
+PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
+                                   const std::vector<std::vector<Eigen::Vector2d>>& points,
+                                   const PairRefineOptions& o, int threads) {
+  PairRefineResult result;
+  std::vector<int> ids;
+  for (const auto& [id, pose] : graph.vertices) ids.push_back(id);
+  const std::size_t n = ids.size();
+  // The input's edges between consecutive vertices, kept where the successor's ICP fails.
+  std::map<int, int> successor_of;
+  for (std::size_t a = 0; a + 1 < n; ++a) successor_of[ids[a]] = ids[a + 1];
+  std::map<int, core::Edge2> chain;
+  for (const core::Edge2& e : graph.edges) {
+    const auto it = successor_of.find(e.from);
+    if (it != successor_of.end() && it->second == e.to) chain.emplace(e.from, e);
+  }
+  std::vector<Target> targets;
+  targets.reserve(n);
+  for (int id : ids) targets.emplace_back(points.at(static_cast<std::size_t>(id)), o.normal_radius);
+
+  core::PoseGraph2 current = graph;
+  backend::OptimizeOptions opt;
+  opt.init = backend::Init::kFile;
+  opt.loop_loss = backend::Loss::kHuber;
+  opt.loss_scale = o.loss_scale;
+  opt.max_iterations = 50;
+  opt.initial_trust_region = 1e4;
+  for (int round = 0; round < o.rounds; ++round) {
+    std::vector<core::Pose2> pose(n);
+    for (std::size_t a = 0; a < n; ++a) pose[a] = current.vertices.at(ids[a]);
+    // Nodes by x, to find those within the radius without comparing all pairs.
+    std::vector<std::size_t> by_x(n);
+    for (std::size_t a = 0; a < n; ++a) by_x[a] = a;
+    std::sort(by_x.begin(), by_x.end(), [&](std::size_t l, std::size_t r) {
+      return pose[l].x() < pose[r].x() || (pose[l].x() == pose[r].x() && l < r);
+    });
+    std::vector<double> xs(n);
+    for (std::size_t k = 0; k < n; ++k) xs[k] = pose[by_x[k]].x();
+
+    std::vector<std::vector<core::Edge2>> found(n);
+    std::atomic<std::size_t> next{0};
+    auto work = [&]() {
+      std::vector<std::pair<double, std::size_t>> near;
+      for (std::size_t a; (a = next++) < n;) {
+        near.clear();
+        const PointIndex index(targets[a].points, o.match_distance);
+        const auto lo = std::lower_bound(xs.begin(), xs.end(), pose[a].x() - o.radius);
+        for (auto it = lo; it != xs.end() && *it <= pose[a].x() + o.radius; ++it) {
+          const std::size_t b = by_x[static_cast<std::size_t>(it - xs.begin())];
+          if (b <= a + 1) continue;
+          const double d = (pose[b].translation() - pose[a].translation()).norm();
+          if (d <= o.radius) near.push_back({d, b});
+        }
+        std::sort(near.begin(), near.end());
+        if (near.size() > static_cast<std::size_t>(o.max_pairs)) near.resize(o.max_pairs);
+        if (a + 1 < n) near.insert(near.begin(), {0.0, a + 1});
+        for (const auto& [d, b] : near) {
+          const core::Pose2 guess = pose[a].Inverse() * pose[b];
+          const Icp icp = PointToLine(targets[a], index, targets[b].points, guess, o);
+          if (!icp.ok || icp.overlap < o.min_overlap || icp.rms > o.max_rms) continue;
+          const core::Pose2 moved = guess.Inverse() * icp.pose;
+          if (moved.translation().norm() > o.max_correction_xy ||
+              std::abs(moved.theta()) > o.max_correction_theta) {
+            continue;
+          }
+          Eigen::Matrix3d info =
+              icp.hessian / (o.sigma * o.sigma) *
+              std::min(1.0, o.effective_points / static_cast<double>(targets[b].points.size()));
+          info = 0.5 * (info + info.transpose()).eval();
+          found[a].push_back({ids[a], ids[b], icp.pose, info});
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+
+    core::PoseGraph2 next_graph;
+    next_graph.vertices = current.vertices;
+    next_graph.fixed = graph.fixed;
+    result.pairs = 0;
+    for (std::size_t a = 0; a < n; ++a) {
+      const bool successor = !found[a].empty() && a + 1 < n && found[a].front().to == ids[a + 1];
+      const auto it = chain.find(ids[a]);
+      if (it != chain.end() && (!successor || o.keep_odometry)) {
+        next_graph.edges.push_back(it->second);
+      }
+      result.pairs += found[a].size();
+      next_graph.edges.insert(next_graph.edges.end(), found[a].begin(), found[a].end());
+    }
+    current = backend::OptimizePoseGraph(next_graph, opt).graph;
+  }
+  result.graph = std::move(current);
+  return result;
+}
+
+}  // namespace headway::laser::internal
