@@ -4,11 +4,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstdint>
 #include <map>
 #include <thread>
 
-#include "headway/backend/optimize.hpp"
+#include "graph_options.hpp"
 
 namespace headway::laser::internal {
 namespace {
@@ -88,8 +87,8 @@ class PointIndex {
   std::vector<int> order_;
 };
 
-// A node's points, their index and their unit normals: across the line fitted to the point and
-// its nearest neighbours within `normal_radius` (zero where there are fewer than three).
+// A node's points (referenced, not copied) and their unit normals: across the line fitted to the
+// point and its nearest neighbours within `normal_radius` (zero where there are fewer than three).
 struct Target {
   static constexpr std::size_t kNeighbours = 5;  // with the point itself
   Target(const std::vector<Eigen::Vector2d>& p, double normal_radius) : points(p) {
@@ -185,7 +184,8 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
   std::vector<int> ids;
   for (const auto& [id, pose] : graph.vertices) ids.push_back(id);
   const std::size_t n = ids.size();
-  // The input's edges between consecutive vertices, kept where the successor's ICP fails.
+  // The input's edges between consecutive vertices: kept beside the successor's ICP edge
+  // (keep_odometry), and always where that ICP fails, so that the graph stays connected.
   std::map<int, int> successor_of;
   for (std::size_t a = 0; a + 1 < n; ++a) successor_of[ids[a]] = ids[a + 1];
   std::map<int, core::Edge2> chain;
@@ -198,12 +198,7 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
   for (int id : ids) targets.emplace_back(points.at(static_cast<std::size_t>(id)), o.normal_radius);
 
   core::PoseGraph2 current = graph;
-  backend::OptimizeOptions opt;
-  opt.init = backend::Init::kFile;
-  opt.loop_loss = backend::Loss::kHuber;
-  opt.loss_scale = o.loss_scale;
-  opt.max_iterations = 50;
-  opt.initial_trust_region = 1e4;
+  const backend::OptimizeOptions opt = GraphOptions(o.loss_scale);
   for (int round = 0; round < o.rounds; ++round) {
     std::vector<core::Pose2> pose(n);
     for (std::size_t a = 0; a < n; ++a) pose[a] = current.vertices.at(ids[a]);

@@ -10,6 +10,7 @@
 #include <thread>
 #include <unordered_map>
 
+#include "graph_options.hpp"
 #include "headway/backend/optimize.hpp"
 #include "headway/laser/occupancy.hpp"
 #include "pair_refinement.hpp"
@@ -114,14 +115,7 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
   std::size_t scored = 0;
   const internal::RefineWeights weights{1.0, o.translation_weight, o.rotation_weight,
                                         o.refine_distance_cap};
-  backend::OptimizeOptions opt;
-  opt.init = backend::Init::kFile;
-  opt.loop_loss = backend::Loss::kHuber;
-  opt.loss_scale = o.loop_loss_scale;
-  opt.max_iterations = 50;
-  // The graph starts from the front end's poses, not a chordal initialisation: Ceres's default
-  // first trust region (the figures in docs/maps.md were measured with it).
-  opt.initial_trust_region = 1e4;
+  const backend::OptimizeOptions opt = internal::GraphOptions(o.loop_loss_scale);
 
   auto new_submap = [&]() {
     auto s = std::make_unique<Submap>();
