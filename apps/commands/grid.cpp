@@ -127,7 +127,6 @@ void Run(GridArgs& a) {
   std::optional<laser::SlamResult> slam;
   std::vector<std::string> outputs{"grid.yaml", "grid.pgm", "grid_summary.txt"};
   std::vector<fs::path> inputs{in.laser};
-  fs::create_directories(in.out);
 
   if (!camera_poses.empty()) {
     if (!in.camera) {
@@ -227,6 +226,8 @@ void Run(GridArgs& a) {
   }
   const core::OccupancyGrid grid =
       laser::BuildOccupancyGrid(projected, a.options.occupancy, body_path);
+  // The output folder only once there is something to write: a failed run leaves nothing.
+  fs::create_directories(in.out);
   io::WriteOccupancyMap(in.out / "grid.yaml", grid);
   if (slam) {
     io::WriteTumTrajectory(in.out / "laser_trajectory.txt", ToTum(scans, poses, valid));

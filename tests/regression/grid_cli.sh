@@ -42,5 +42,10 @@ printf 'FLASER 3 1.0 2.0\n' >"$WORK/short.log"
 expect_exit 1 "short.log:1" "$HEADWAY" grid "$WORK/short.log" --out "$WORK/bad"
 [ ! -e "$WORK/bad/grid.pgm" ] || fail "grid left a map after an error"
 expect_exit 2 "--out" "$HEADWAY" grid "$L/aces-corrected.log.gz"
+# Submaps beyond the memory budget (a front end that lost track): an error, and no output folder.
+printf 'grid:\n  slam:\n    max_memory_gb: 0.001\n' >"$WORK/tiny.yaml"
+expect_exit 1 "submaps need more than" "$HEADWAY" grid "$L/aces-corrected.log.gz" --out "$WORK/lost" \
+  --no-odometry --config "$WORK/tiny.yaml"
+[ ! -e "$WORK/lost" ] || fail "grid left an output folder after running out of its memory budget"
 compare_baseline
 finish

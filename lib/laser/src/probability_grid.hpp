@@ -38,6 +38,10 @@ class ProbabilityGrid {
   }
   Eigen::Vector2i CellOf(const Eigen::Vector2d& p) const;
   float unknown() const { return unknown_; }
+  // Memory held by the cells, bytes.
+  std::size_t Bytes() const {
+    return p_.capacity() * sizeof(float) + stamp_.capacity() * sizeof(std::uint32_t);
+  }
 
  private:
   void Fit(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi);

@@ -52,6 +52,12 @@ class BranchAndBoundMatcher {
   // Best pose with score >= min_score within ±linear, ±angular of `center`, or score 0.
   Match Search(const std::vector<Eigen::Vector2d>& points, const core::Pose2& center, double linear,
                double angular, double min_score) const;
+  // Memory held by the max-filtered levels, bytes.
+  std::size_t Bytes() const {
+    std::size_t b = 0;
+    for (const Level& l : levels_) b += l.value.capacity();
+    return b;
+  }
 
  private:
   struct Level {

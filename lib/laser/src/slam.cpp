@@ -1,8 +1,11 @@
 #include "headway/laser/slam.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -76,6 +79,7 @@ void Validate(const SlamOptions& o) {
            o.loop_sigma_theta > 0 && o.loop_loss_scale > 0,
        "sigmas and loop_loss_scale must be > 0");
   need(o.threads >= 0, "threads must be >= 0");
+  need(o.max_memory_gb >= 0.0, "max_memory_gb must be >= 0");
   const PairRefineOptions& r = o.refine;
   need(r.rounds >= 0 && r.max_pairs >= 0, "refine.rounds and refine.max_pairs must be >= 0");
   need(r.max_range > 0.0 && r.radius > 0.0 && r.match_distance > 0.0,
@@ -113,6 +117,10 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
   std::size_t nodes_since_opt = 0, loops_since_opt = 0;
   double score_sum = 0.0;
   std::size_t scored = 0;
+  std::size_t finished_bytes = 0;  // held by finished submaps and their matchers
+  const double budget = o.max_memory_gb > 0.0 ? o.max_memory_gb * 1e9
+                                              : 0.5 * static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
+                                                    static_cast<double>(sysconf(_SC_PAGESIZE));
   const internal::RefineWeights weights{1.0, o.translation_weight, o.rotation_weight,
                                         o.refine_distance_cap};
   const backend::OptimizeOptions opt = internal::GraphOptions(o.loop_loss_scale);
@@ -274,6 +282,25 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
         done->matcher = std::make_unique<internal::BranchAndBoundMatcher>(
             *done->grid, o.loop_levels, static_cast<float>(o.loop_unknown));
       }
+      finished_bytes += done->grid->Bytes() + (done->matcher ? done->matcher->Bytes() : 0);
+    }
+    // Submaps that outgrow the budget mean the front end lost track (a runaway trajectory
+    // spreads each submap over hundreds of metres): stop with an error, not the machine's memory.
+    std::size_t bytes = finished_bytes;
+    for (const Submap* s : active) bytes += s->grid->Bytes();
+    if (static_cast<double>(bytes) > budget) {
+      Eigen::Vector2d lo = local[0].translation(), hi = lo;
+      for (std::size_t j = 0; j <= k; ++j) {
+        lo = lo.cwiseMin(local[j].translation());
+        hi = hi.cwiseMax(local[j].translation());
+      }
+      char what[400];
+      std::snprintf(what, sizeof(what),
+                    "laser SLAM: the submaps need more than %.1f GB at scan %zu of %zu, whose path "
+                    "so far spans %.0f x %.0f m; the scan matcher has probably lost track (give an "
+                    "odometry prior, --odom) or raise grid.slam.max_memory_gb",
+                    budget / 1e9, k + 1, n, hi.x() - lo.x(), hi.y() - lo.y());
+      throw std::runtime_error(what);
     }
 
     // Loop closure against finished submaps near the node.

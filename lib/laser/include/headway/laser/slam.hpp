@@ -106,6 +106,10 @@ struct SlamOptions {
   // with the rest of the graph: they are removed and the graph optimised again.
   double loop_reject_sigmas = 5.0;
   PairRefineOptions refine;
+  // Memory the submaps may hold (GB; 0: half the machine's physical memory); beyond it the
+  // run stops with an error instead of exhausting the machine. The shared logs need under 2 GB;
+  // a front end that lost track spreads its submaps over hundreds of metres.
+  double max_memory_gb = 0.0;
   int threads = 0;  // loop searches and refinement pairs in parallel; 0 = all cores
 };
 
@@ -172,6 +176,7 @@ void Fields(Io& io, SlamOptions& o) {
   io.Field("loop_sigma_theta", o.loop_sigma_theta);
   io.Field("loop_loss_scale", o.loop_loss_scale);
   io.Field("loop_reject_sigmas", o.loop_reject_sigmas);
+  io.Field("max_memory_gb", o.max_memory_gb);
   io.Section("refine");
   Fields(io, o.refine);
   io.EndSection();
