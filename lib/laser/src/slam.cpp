@@ -411,10 +411,10 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
   result.loops.assign(loop_edges.begin(), loop_edges.end());
   if (o.refine.enabled && o.refine.rounds > 0 && graph.vertices.size() > 1) {
     const auto t = Clock::now();
+    SlamOptions near = o;  // the refinement matches only the nearer returns
+    near.max_range = std::min(o.max_range, o.refine.max_range);
     std::vector<std::vector<Eigen::Vector2d>> node_points(n);
     for (const auto& [id, pose] : graph.vertices) {
-      SlamOptions near = o;
-      near.max_range = std::min(o.max_range, o.refine.max_range);
       node_points[static_cast<std::size_t>(id)] =
           MatchPoints(scans[static_cast<std::size_t>(id)], near);
     }
