@@ -40,6 +40,24 @@ if [ -d "$SEVEN" ]; then
   echo "7-Scenes 0-599: ATE $ate m, RPE per frame $rpe m"
   below "$ate" 0.065 || fail "7-Scenes ATE $ate m above the regression bound 0.065"
   below "$rpe" 0.006 || fail "7-Scenes RPE $rpe m above the regression bound 0.006"
+
+  # The same frames with the colour camera's own pinhole (7-Scenes colour is not registered to
+  # depth; Kinect v1 colour focal 525 px): a copy of the sequence whose camera.yaml says so.
+  # Measured 0.0326 m ATE against 0.0455 m.
+  mkdir -p "$WORK/seven_color"
+  for f in rgb depth rgb.txt depth.txt groundtruth.txt; do
+    ln -s "$SEVEN/$f" "$WORK/seven_color/$f"
+  done
+  { cat "$SEVEN/camera.yaml"; printf 'color_fx: 525\ncolor_fy: 525\ncolor_cx: 320\ncolor_cy: 240\n'; } \
+    >"$WORK/seven_color/camera.yaml"
+  run_frontend "$WORK/seven_color" "$WORK/seven_color_ws" >/dev/null
+  "$HEADWAY" evaluate --gt "$SEVEN/groundtruth.txt" --est "$WORK/seven_color_ws/odometry.txt" \
+    >"$WORK/seven_color.txt"
+  ate_color=$(value absolute_translational_error.rmse "$WORK/seven_color.txt")
+  echo "7-Scenes 0-599 with the colour pinhole: ATE $ate_color m"
+  below "$ate_color" 0.045 || fail "7-Scenes ATE with the colour pinhole $ate_color m above 0.045"
+  grep -q "color_fx" "$WORK/seven_color_ws/manifest.yaml" ||
+    fail "the workspace manifest lost the colour pinhole"
 fi
 
 # Bad input: a missing depth image, a features file of another version, no workspace.

@@ -19,6 +19,11 @@ bool CameraIntrinsics::IsValid(std::string* why) const {
   for (double d : distortion) {
     if (!std::isfinite(d)) return fail("distortion coefficients must be finite");
   }
+  if (color &&
+      !(color->fx > 0 && color->fy > 0 && std::isfinite(color->fx) && std::isfinite(color->fy) &&
+        std::isfinite(color->cx) && std::isfinite(color->cy))) {
+    return fail("color_fx and color_fy must be positive, color_cx and color_cy finite");
+  }
   return true;
 }
 

@@ -53,12 +53,18 @@ std::vector<cv::KeyPoint> Bucket(std::vector<cv::KeyPoint> kps, const cv::Size& 
   return kept;
 }
 
+// The colour image's camera matrix (the distortion is the colour image's).
+cv::Matx33d ColorMatrix(const core::CameraIntrinsics& k) {
+  const core::Pinhole c = k.color ? *k.color : core::Pinhole{k.fx, k.fy, k.cx, k.cy};
+  return {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1};
+}
+
 class FrameExtractor {
  public:
   FrameExtractor(const core::CameraIntrinsics& k, const ExtractOptions& o)
       : k_(k),
         o_(o),
-        K_(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1),
+        K_(ColorMatrix(k)),
         dist_(k.distortion.begin(), k.distortion.end()),
         orb_(cv::ORB::create(static_cast<int>(o.features * o.oversample),
                              static_cast<float>(o.scale), o.levels, o.edge_threshold, 0, 2,
@@ -116,12 +122,21 @@ class FrameExtractor {
       kp.angle = kps[i].angle;
       kp.response = kps[i].response;
       std::copy_n(descriptors.ptr<std::uint8_t>(static_cast<int>(i)), 32, kp.descriptor.begin());
-      // Depth is registered to the (distorted) colour image: look it up at the raw position.
-      const double z = NearestDepth(depth, kps[i].pt);
+      // Registered depth is looked up at the keypoint's raw (distorted) position. Unregistered
+      // depth: where the colour pixel's ray meets the depth image, and the ray through the
+      // colour camera's own pinhole.
+      cv::Point2f at = kps[i].pt;
+      core::Pinhole ray{k_.fx, k_.fy, k_.cx, k_.cy};
+      if (k_.color) {
+        ray = *k_.color;
+        at.x = static_cast<float>(k_.cx + (kp.u - ray.cx) * k_.fx / ray.fx);
+        at.y = static_cast<float>(k_.cy + (kp.v - ray.cy) * k_.fy / ray.fy);
+      }
+      const double z = NearestDepth(depth, at);
       if (z > 0) {
-        kp.point =
-            Eigen::Vector3f(static_cast<float>((kp.u - k_.cx) / k_.fx * z),
-                            static_cast<float>((kp.v - k_.cy) / k_.fy * z), static_cast<float>(z));
+        kp.point = Eigen::Vector3f(static_cast<float>((kp.u - ray.cx) / ray.fx * z),
+                                   static_cast<float>((kp.v - ray.cy) / ray.fy * z),
+                                   static_cast<float>(z));
       } else {
         kp.point = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
       }

@@ -19,6 +19,10 @@ CameraConfig CameraFromYaml(const YamlMap& map) {
     }
     for (std::size_t i = 0; i < d.size(); ++i) k.distortion[i] = d[i];
   }
+  if (map.Has("color_fx") || map.Has("color_fy") || map.Has("color_cx") || map.Has("color_cy")) {
+    k.color = core::Pinhole{map.Double("color_fx"), map.Double("color_fy"), map.Double("color_cx"),
+                            map.Double("color_cy")};
+  }
   if (map.Has("T_body_camera")) camera.mounting.T_body_camera = map.Pose("T_body_camera");
   if (map.Has("T_body_laser")) camera.mounting.T_body_laser = map.Pose("T_body_laser");
   std::string why;
@@ -36,6 +40,12 @@ void EmitCamera(YAML::Emitter& out, const CameraConfig& camera) {
   out << YAML::Key << "depth_scale" << YAML::Value << k.depth_scale;
   out << YAML::Key << "width" << YAML::Value << k.width;
   out << YAML::Key << "height" << YAML::Value << k.height;
+  if (k.color) {
+    out << YAML::Key << "color_fx" << YAML::Value << k.color->fx;
+    out << YAML::Key << "color_fy" << YAML::Value << k.color->fy;
+    out << YAML::Key << "color_cx" << YAML::Value << k.color->cx;
+    out << YAML::Key << "color_cy" << YAML::Value << k.color->cy;
+  }
   out << YAML::Key << "distortion" << YAML::Value;
   EmitDoubles(out, {k.distortion.begin(), k.distortion.end()});
   out << YAML::Key << "T_body_camera" << YAML::Value;

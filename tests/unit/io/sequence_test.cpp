@@ -90,6 +90,16 @@ TEST(CameraYaml, RoundTripAndUnknownKey) {
   EXPECT_DOUBLE_EQ(back.intrinsics.fx, 517.3);
   EXPECT_DOUBLE_EQ(back.intrinsics.distortion[4], 1.1633);
   testing::ExpectPoseNear(back.mounting.T_body_camera, camera.mounting.T_body_camera, 1e-10, 1e-10);
+  EXPECT_FALSE(back.intrinsics.color.has_value());
+  // The colour camera's own pinhole (depth not registered to colour) survives a round trip.
+  camera.intrinsics.color = core::Pinhole{525, 526, 319.5, 239.5};
+  WriteCameraYaml(dir / "color.yaml", camera);
+  const CameraConfig colored = ReadCameraYaml(dir / "color.yaml");
+  ASSERT_TRUE(colored.intrinsics.color.has_value());
+  EXPECT_DOUBLE_EQ(colored.intrinsics.color->fy, 526);
+  EXPECT_DOUBLE_EQ(colored.intrinsics.color->cx, 319.5);
+  WriteText(dir / "half.yaml", "fx: 1\nfy: 1\ncx: 1\ncy: 1\ncolor_fx: 525\n");
+  testing::ExpectErrorContaining<DataError>([&] { ReadCameraYaml(dir / "half.yaml"); }, "color_fy");
   WriteText(dir / "bad.yaml", "fx: 1\nfy: 1\ncx: 1\ncy: 1\nfocal: 3\n");
   testing::ExpectErrorContaining<DataError>([&] { ReadCameraYaml(dir / "bad.yaml"); },
                                             "bad.yaml:5: unknown key 'focal'");

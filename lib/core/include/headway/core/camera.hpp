@@ -7,12 +7,22 @@
 
 namespace headway::core {
 
+// A pinhole's focal lengths and principal point, pixels.
+struct Pinhole {
+  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
+};
+
 struct CameraIntrinsics {
   double fx = 0.0, fy = 0.0;  // pixels
   double cx = 0.0, cy = 0.0;  // pixels
   int width = 640, height = 480;
   std::array<double, 5> distortion{0, 0, 0, 0, 0};  // k1, k2, p1, p2, k3 (OpenCV order)
   double depth_scale = 5000.0;                      // depth image value per metre
+  // The colour camera's own pinhole when depth is not registered to colour (raw Kinect frames,
+  // 7-Scenes): fx..cy above then describe the depth image, and a colour pixel's ray is looked up
+  // in the depth image through this pinhole (the cameras' few-centimetre baseline is ignored).
+  // Unset: depth registered to colour, one pinhole for both.
+  std::optional<Pinhole> color;
 
   bool IsValid(std::string* why) const;
   bool HasDistortion() const;
