@@ -146,9 +146,17 @@ FramePoints LoadFrame(const MapFrame& f, const core::CameraIntrinsics& k, const 
       q.x = static_cast<float>(p.x());
       q.y = static_cast<float>(p.y());
       q.z = static_cast<float>(p.z());
-      q.b = crow[u][0];
-      q.g = crow[u][1];
-      q.r = crow[u][2];
+      // Registered colour sits at the depth pixel; else where the colour pinhole sees the point.
+      cv::Vec3b colour = crow[u];
+      if (k.color) {
+        const long uc = std::lround(k.color->cx + k.color->fx * p_cam.x() / z);
+        const long vc = std::lround(k.color->cy + k.color->fy * p_cam.y() / z);
+        if (uc < 0 || vc < 0 || uc >= rgb.cols || vc >= rgb.rows) continue;
+        colour = rgb.at<cv::Vec3b>(static_cast<int>(vc), static_cast<int>(uc));
+      }
+      q.b = colour[0];
+      q.g = colour[1];
+      q.r = colour[2];
       cloud->push_back(q);
     }
   }

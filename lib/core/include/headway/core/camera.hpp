@@ -19,8 +19,9 @@ struct CameraIntrinsics {
   std::array<double, 5> distortion{0, 0, 0, 0, 0};  // k1, k2, p1, p2, k3 (OpenCV order)
   double depth_scale = 5000.0;                      // depth image value per metre
   // The colour camera's own pinhole when depth is not registered to colour (raw Kinect frames,
-  // 7-Scenes): fx..cy above then describe the depth image, and a colour pixel's ray is looked up
-  // in the depth image through this pinhole (the cameras' few-centimetre baseline is ignored).
+  // 7-Scenes): fx..cy above then describe the depth image, a colour pixel's ray is looked up in
+  // the depth image through this pinhole, and a depth point's colour is read where this pinhole
+  // sees it (the cameras' few-centimetre baseline is ignored).
   // Unset: depth registered to colour, one pinhole for both.
   std::optional<Pinhole> color;
 
