@@ -43,7 +43,7 @@ if [ -d "$SEVEN" ]; then
 
   # The same frames with the colour camera's own pinhole (7-Scenes colour is not registered to
   # depth; Kinect v1 colour focal 525 px): a copy of the sequence whose camera.yaml says so.
-  # Measured 0.0326 m ATE against 0.0455 m.
+  # Measured 0.0331 m ATE against 0.0455 m.
   mkdir -p "$WORK/seven_color"
   for f in rgb depth rgb.txt depth.txt groundtruth.txt; do
     ln -s "$SEVEN/$f" "$WORK/seven_color/$f"

@@ -53,7 +53,7 @@ std::vector<cv::KeyPoint> Bucket(std::vector<cv::KeyPoint> kps, const cv::Size& 
   return kept;
 }
 
-// The colour image's camera matrix (the distortion is the colour image's).
+// The colour image's camera matrix (one distortion model serves both images).
 cv::Matx33d ColorMatrix(const core::CameraIntrinsics& k) {
   const core::Pinhole c = k.color ? *k.color : core::Pinhole{k.fx, k.fy, k.cx, k.cy};
   return {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1};

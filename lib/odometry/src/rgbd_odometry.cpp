@@ -13,6 +13,11 @@
 namespace headway::odometry {
 namespace {
 
+// Focal length (pixels) of the colour image the keypoints come from: their pixel noise.
+double ColorFocal(const core::CameraIntrinsics& k) {
+  return k.color ? 0.5 * (k.color->fx + k.color->fy) : 0.5 * (k.fx + k.fy);
+}
+
 using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t) {
@@ -131,7 +136,7 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
   }
 
   const auto start = Clock::now();
-  const double focal = 0.5 * (seq.camera.intrinsics.fx + seq.camera.intrinsics.fy);
+  const double focal = ColorFocal(seq.camera.intrinsics);
   OdometryResult result;
   result.status.resize(n);
   const internal::DepthLoader loader(seq.camera.intrinsics, o.icp.voxel, o.icp.max_depth,
@@ -281,7 +286,7 @@ PairRegistration RegisterFramePair(const io::Sequence& seq, const core::FrameFea
                                    const core::FrameFeatures& b, const core::FrameMatches& m,
                                    const OdometryOptions& o) {
   PairRegistration out;
-  const double focal = 0.5 * (seq.camera.intrinsics.fx + seq.camera.intrinsics.fy);
+  const double focal = ColorFocal(seq.camera.intrinsics);
   const internal::FeaturePairs all = LiftMatches(a, b, m, o.icp.feature_pixel_sigma, focal);
   const auto ransac = internal::EstimateRigidRansac(all.ref, all.cur, o.ransac, focal,
                                                     o.seed * 7919ULL + a.frame * 31ULL + b.frame);
