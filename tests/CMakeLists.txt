@@ -49,7 +49,7 @@ headway_add_test(features_test
   DEPENDS headway::features headway::io ${OpenCV_LIBS})
 
 headway_add_test(odometry_test
-  SOURCES unit/odometry/odometry_test.cpp
+  SOURCES unit/odometry/odometry_test.cpp unit/odometry/color_calibration_test.cpp
   DEPENDS headway::odometry headway::features headway::eval headway::sim headway::io)
 
 headway_add_test(backend_test

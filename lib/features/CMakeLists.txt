@@ -1,4 +1,4 @@
 headway_add_library(features
-  SOURCES src/extract.cpp src/match.cpp
+  SOURCES src/extract.cpp src/lift.cpp src/match.cpp
   DEPENDS headway::core headway::io
   PRIVATE_DEPENDS ${HEADWAY_OPENCV_LIBS} Threads::Threads)

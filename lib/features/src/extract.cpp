@@ -10,6 +10,8 @@
 #include <opencv2/features2d.hpp>
 #include <thread>
 
+#include "frame_pool.hpp"
+#include "headway/features/lift.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/image_io.hpp"
 
@@ -71,7 +73,8 @@ class FrameExtractor {
                              cv::ORB::HARRIS_SCORE, 31, o.fast_threshold)),
         weak_orb_(cv::ORB::create(static_cast<int>(o.features * o.oversample),
                                   static_cast<float>(o.scale), o.levels, o.edge_threshold, 0, 2,
-                                  cv::ORB::HARRIS_SCORE, 31, o.min_fast_threshold)) {}
+                                  cv::ORB::HARRIS_SCORE, 31, o.min_fast_threshold)),
+        lifter_(k, o) {}
 
   core::FrameFeatures Extract(const io::RgbdFrame& frame, std::uint32_t index) const {
     const cv::Mat gray = io::ReadImage(frame.rgb, io::ImageMode::kGray);
@@ -122,71 +125,19 @@ class FrameExtractor {
       kp.angle = kps[i].angle;
       kp.response = kps[i].response;
       std::copy_n(descriptors.ptr<std::uint8_t>(static_cast<int>(i)), 32, kp.descriptor.begin());
-      // Registered depth is looked up at the keypoint's raw (distorted) position. Unregistered
-      // depth: where the colour pixel's ray meets the depth image, and the ray through the
-      // colour camera's own pinhole.
-      cv::Point2f at = kps[i].pt;
-      core::Pinhole ray{k_.fx, k_.fy, k_.cx, k_.cy};
-      if (k_.color) {
-        ray = *k_.color;
-        at.x = static_cast<float>(k_.cx + (kp.u - ray.cx) * k_.fx / ray.fx);
-        at.y = static_cast<float>(k_.cy + (kp.v - ray.cy) * k_.fy / ray.fy);
-      }
-      const double z = NearestDepth(depth, at);
-      if (z > 0) {
-        kp.point = Eigen::Vector3f(static_cast<float>((kp.u - ray.cx) / ray.fx * z),
-                                   static_cast<float>((kp.v - ray.cy) / ray.fy * z),
-                                   static_cast<float>(z));
-      } else {
-        kp.point = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
-      }
+      kp.point = lifter_.Lift(depth, kp.u, kp.v, kps[i].pt);
     }
     return out;
   }
 
  private:
-  // Depth (metres) at `pt`: bilinear between the four surrounding readings when they are valid
-  // and on one surface (a sloping floor changes by centimetres per pixel), else the valid
-  // reading nearest to `pt` within the window; 0 when none.
-  double NearestDepth(const cv::Mat& depth, const cv::Point2f& pt) const {
-    const int ub = static_cast<int>(std::floor(pt.x)), vb = static_cast<int>(std::floor(pt.y));
-    if (ub >= 0 && vb >= 0 && ub + 1 < depth.cols && vb + 1 < depth.rows) {
-      const double s = 1.0 / k_.depth_scale;
-      const double z00 = depth.at<std::uint16_t>(vb, ub) * s,
-                   z10 = depth.at<std::uint16_t>(vb, ub + 1) * s;
-      const double z01 = depth.at<std::uint16_t>(vb + 1, ub) * s,
-                   z11 = depth.at<std::uint16_t>(vb + 1, ub + 1) * s;
-      const double lo = std::min({z00, z10, z01, z11}), hi = std::max({z00, z10, z01, z11});
-      if (lo >= o_.min_depth && hi <= o_.max_depth && hi - lo < 0.03 * lo) {
-        const double fx = pt.x - ub, fy = pt.y - vb;
-        return (1 - fy) * ((1 - fx) * z00 + fx * z10) + fy * ((1 - fx) * z01 + fx * z11);
-      }
-    }
-    const int u0 = static_cast<int>(std::lround(pt.x)), v0 = static_cast<int>(std::lround(pt.y));
-    const int r = o_.depth_window;
-    double best_d2 = 1e9, z = 0.0;
-    for (int dv = -r; dv <= r; ++dv) {
-      for (int du = -r; du <= r; ++du) {
-        const int u = u0 + du, v = v0 + dv;
-        if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) continue;
-        const double value = depth.at<std::uint16_t>(v, u) / k_.depth_scale;
-        if (value < o_.min_depth || value > o_.max_depth) continue;
-        const double d2 = du * du + dv * dv;
-        if (d2 < best_d2) {
-          best_d2 = d2;
-          z = value;
-        }
-      }
-    }
-    return z;
-  }
-
   core::CameraIntrinsics k_;
   ExtractOptions o_;
   cv::Matx33d K_;
   std::vector<double> dist_;
   cv::Ptr<cv::ORB> orb_;
   cv::Ptr<cv::ORB> weak_orb_;
+  KeypointLifter lifter_;
 };
 
 }  // namespace
@@ -208,6 +159,16 @@ bool ExtractOptions::IsValid(std::string* why) const {
   if (!(min_depth >= 0 && max_depth > min_depth))
     return fail("extract: 0 <= min_depth < max_depth");
   if (threads < 0) return fail("extract.threads >= 0");
+  const ColorCalibrationOptions& c = color_calibration;
+  if (c.pairs < 1 || c.gap < 1 || c.min_pairs < 1) {
+    return fail("extract.color_calibration: pairs, gap, min_pairs >= 1");
+  }
+  if (!(c.min_ratio > 0 && c.max_ratio > c.min_ratio && c.truncation > 0 && c.min_change >= 0 &&
+        c.significance >= 0 && c.max_sigma > 0 && c.max_translation_sigma > 0)) {
+    return fail(
+        "extract.color_calibration: 0 < min_ratio < max_ratio, truncation > 0, "
+        "min_change >= 0, significance >= 0, max_sigma > 0, max_translation_sigma > 0");
+  }
   return true;
 }
 
@@ -218,34 +179,25 @@ ExtractResult ExtractFeatures(const io::Sequence& seq, const ExtractOptions& opt
   const auto start = std::chrono::steady_clock::now();
   ExtractResult result;
   result.frames.resize(seq.frames.size());
-  const int threads = options.threads > 0
-                          ? options.threads
-                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = internal::WorkerThreads(options.threads);
   result.threads = threads;
   // OpenCV's own parallelism would fight the frame workers; results do not depend on it.
   const int cv_threads = cv::getNumThreads();
   cv::setNumThreads(1);
-  std::atomic<std::size_t> next{0}, done{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&]() {
-    const FrameExtractor extractor(seq.camera.intrinsics, options);  // one ORB per thread
-    for (std::size_t i = next++; i < seq.frames.size(); i = next++) {
-      try {
+  std::atomic<std::size_t> done{0};
+  try {
+    internal::ForEachFrame(seq.frames.size(), threads, [&]() {
+      // One ORB per thread.
+      return [&, extractor = FrameExtractor(seq.camera.intrinsics, options)](std::size_t i) {
         result.frames[i] = extractor.Extract(seq.frames[i], static_cast<std::uint32_t>(i));
         if (progress) progress(++done, seq.frames.size());
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next = seq.frames.size();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+      };
+    });
+  } catch (...) {
+    cv::setNumThreads(cv_threads);
+    throw;
+  }
   cv::setNumThreads(cv_threads);
-  if (error) std::rethrow_exception(error);
   for (const auto& f : result.frames) {
     result.keypoints += f.keypoints.size();
     for (const auto& k : f.keypoints) result.with_depth += std::isfinite(k.point.z());

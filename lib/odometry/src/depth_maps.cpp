@@ -22,12 +22,20 @@ DepthLoader::DepthLoader(const core::CameraIntrinsics& k, double voxel, double m
   }
 }
 
-DepthMaps DepthLoader::Load(const std::filesystem::path& file) const {
+cv::Mat ReadDepthImage(const std::filesystem::path& file) {
   cv::Mat raw = io::ReadImage(file, io::ImageMode::kUnchanged);
   if (raw.empty()) throw io::DataError(file, "", "cannot read the depth image");
   if (raw.type() != CV_16UC1) {
     throw io::DataError(file, "", "depth must be a 16-bit single-channel image");
   }
+  return raw;
+}
+
+DepthMaps DepthLoader::Load(const std::filesystem::path& file) const {
+  return Build(ReadDepthImage(file));
+}
+
+DepthMaps DepthLoader::Build(const cv::Mat& raw) const {
   cv::Mat depth = raw;
   if (!map_x_.empty() && raw.size() == map_x_.size()) {
     cv::remap(raw, depth, map_x_, map_y_, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "depth_maps.hpp"
+#include "feature_pairs.hpp"
 #include "icp.hpp"
 #include "ransac.hpp"
 
@@ -37,37 +38,6 @@ core::Matrix6d WeakCovariance() {
   core::Matrix6d c = core::Matrix6d::Zero();
   c.diagonal() << 1.0, 1.0, 1.0, 0.1, 0.1, 0.1;
   return c;
-}
-
-// The 3D-3D pairs of matched keypoints that both have depth (ref = a's points, cur = b's), with
-// each pair's keypoint noise in pixels: a keypoint found at pyramid level l is located to about
-// 1.2^l pixels. Matches naming keypoints the frames lack are skipped.
-internal::FeaturePairs LiftMatches(const core::FrameFeatures& a, const core::FrameFeatures& b,
-                                   const core::FrameMatches& m, double pixel_sigma, double focal) {
-  internal::FeaturePairs out;
-  out.focal = focal;
-  for (const auto& x : m.matches) {
-    if (x.query >= a.keypoints.size() || x.train >= b.keypoints.size()) continue;
-    const auto& ka = a.keypoints[x.query];
-    const auto& kb = b.keypoints[x.train];
-    if (!ka.point.allFinite() || !kb.point.allFinite()) continue;
-    out.ref.push_back(ka.point.cast<double>());
-    out.cur.push_back(kb.point.cast<double>());
-    out.pixel_sigma.push_back(pixel_sigma * std::pow(1.2, std::max(ka.octave, kb.octave)));
-  }
-  return out;
-}
-
-internal::FeaturePairs Subset(const internal::FeaturePairs& all, const std::vector<int>& keep) {
-  internal::FeaturePairs out;
-  out.focal = all.focal;
-  for (int i : keep) {
-    const auto k = static_cast<std::size_t>(i);
-    out.ref.push_back(all.ref[k]);
-    out.cur.push_back(all.cur[k]);
-    out.pixel_sigma.push_back(all.pixel_sigma[k]);
-  }
-  return out;
 }
 
 struct Registration {
@@ -166,12 +136,13 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
     const auto it = by_pair.find({ref, cur});
     internal::FeaturePairs all;
     if (it != by_pair.end()) {
-      all = LiftMatches(frames[ref], frames[cur], *it->second, o.icp.feature_pixel_sigma, focal);
+      all = internal::LiftMatches(frames[ref], frames[cur], *it->second, o.icp.feature_pixel_sigma,
+                                  focal);
     } else if (ref + 1 < cur) {  // a keyframe beyond the match window
       const auto t0 = Clock::now();
       const core::FrameMatches m = features::MatchPair(frames[ref], frames[cur], o.keyframe_match);
       result.times.match += Since(t0);
-      all = LiftMatches(frames[ref], frames[cur], m, o.icp.feature_pixel_sigma, focal);
+      all = internal::LiftMatches(frames[ref], frames[cur], m, o.icp.feature_pixel_sigma, focal);
     }
     r.status.matches = static_cast<int>(all.ref.size());
     auto t0 = Clock::now();
@@ -187,7 +158,7 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
       r.covariance = FeatureCovariance(r.status.inliers);
     }
     // Refinement: the inlier features (whitened by their noise) and, with ICP, the depth.
-    const internal::FeaturePairs pairs = Subset(all, ransac.inliers);
+    const internal::FeaturePairs pairs = internal::Subset(all, ransac.inliers);
     if ((o.icp.enabled && ref + 1 == cur) || ransac.ok) {
       t0 = Clock::now();
       // Without features, the constant-velocity guess holds what the depth leaves free.
@@ -287,11 +258,12 @@ PairRegistration RegisterFramePair(const io::Sequence& seq, const core::FrameFea
                                    const OdometryOptions& o) {
   PairRegistration out;
   const double focal = ColorFocal(seq.camera.intrinsics);
-  const internal::FeaturePairs all = LiftMatches(a, b, m, o.icp.feature_pixel_sigma, focal);
+  const internal::FeaturePairs all =
+      internal::LiftMatches(a, b, m, o.icp.feature_pixel_sigma, focal);
   const auto ransac = internal::EstimateRigidRansac(all.ref, all.cur, o.ransac, focal,
                                                     o.seed * 7919ULL + a.frame * 31ULL + b.frame);
   if (!ransac.ok) return out;
-  const internal::FeaturePairs pairs = Subset(all, ransac.inliers);
+  const internal::FeaturePairs pairs = internal::Subset(all, ransac.inliers);
   internal::IcpResult refined;
   if (o.icp.enabled && a.frame < seq.frames.size() && b.frame < seq.frames.size()) {
     const internal::DepthLoader loader(seq.camera.intrinsics, o.icp.voxel, o.icp.max_depth,

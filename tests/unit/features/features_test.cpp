@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
 #include "headway/features/extract.hpp"
+#include "headway/features/lift.hpp"
 #include "headway/features/match.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/sequence.hpp"
@@ -169,6 +171,44 @@ TEST(Extract, UnreadableOrWrongTypeImagesAreClearErrors) {
   testing::WriteText(root / "depth.txt", "2.0 depth/2.png\n");
   testing::ExpectErrorContaining<io::DataError>([&] { ExtractFeatures(io::ReadSequence(root)); },
                                                 "rgb/2.png: cannot read the colour image");
+}
+
+}  // namespace
+}  // namespace headway::features
+
+namespace headway::features {
+namespace {
+
+// A keypoint lifted through a colour pinhole equal to the depth pinhole lands where registered
+// depth puts it, with lens distortion too (the depth lookup follows the distortion model).
+TEST(Lift, ColourPinholeEqualToDepthsMatchesRegisteredLookup) {
+  const core::CameraIntrinsics k = core::TumPreset(core::TumCamera::kFreiburg1);  // distorted
+  cv::Mat depth(k.height, k.width, CV_16UC1);
+  for (int v = 0; v < depth.rows; ++v) {
+    for (int u = 0; u < depth.cols; ++u) {
+      depth.at<std::uint16_t>(v, u) =
+          static_cast<std::uint16_t>(5000 * (1.5 + 0.002 * u + 0.001 * v));
+    }
+  }
+  const ExtractOptions options;
+  core::CameraIntrinsics unregistered = k;
+  unregistered.color = core::Pinhole{k.fx, k.fy, k.cx, k.cy};
+  const KeypointLifter registered_lifter(k, options);
+  const KeypointLifter colour_lifter(unregistered, options);
+  const cv::Matx33d K(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
+  const std::vector<double> dist(k.distortion.begin(), k.distortion.end());
+  const std::vector<cv::Point2f> raw{{40, 30}, {320, 240}, {600, 60}, {500, 420}, {100, 400}};
+  std::vector<cv::Point2f> undistorted;
+  cv::undistortPoints(raw, undistorted, K, dist, cv::noArray(), K);
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const Eigen::Vector3f a =
+        registered_lifter.Lift(depth, undistorted[i].x, undistorted[i].y, raw[i]);
+    const Eigen::Vector3f b =
+        colour_lifter.Lift(depth, undistorted[i].x, undistorted[i].y, {-100, -100});
+    ASSERT_TRUE(a.allFinite() && b.allFinite()) << i;
+    EXPECT_LT((a - b).norm(), 1e-3f) << i << ": " << a.transpose() << " vs " << b.transpose();
+    EXPECT_NEAR(a.z(), 1.5 + 0.002 * raw[i].x + 0.001 * raw[i].y, 1e-3) << i;
+  }
 }
 
 }  // namespace

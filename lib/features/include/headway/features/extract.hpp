@@ -11,6 +11,23 @@
 
 namespace headway::features {
 
+// The colour camera's own focal length, estimated from the frames when camera.yaml gives one
+// pinhole (for depth) and colour may not be registered to depth: odometry::EstimateColorFocal,
+// which `headway extract` runs after extracting.
+struct ColorCalibrationOptions {
+  bool enabled = true;
+  int pairs = 30;           // frame pairs sampled evenly over the sequence
+  int gap = 5;              // frames from a pair's first to its second
+  double min_ratio = 0.75;  // search range of colour focal / depth focal
+  double max_ratio = 1.25;
+  double truncation = 3.0;    // pixels: a larger reprojection residual counts as this much
+  double min_change = 0.02;   // the estimate replaces 1 when it differs from it by more than this,
+  double significance = 4.0;  // ... by more than this many standard errors (jackknife),
+  double max_sigma = 0.01;    // ... and its standard error is at most this
+  int min_pairs = 10;         // frame pairs registered by depth alone, at least, ...
+  double max_translation_sigma = 0.015;  // ... each in all directions to this (metres, 1 sigma)
+};
+
 struct ExtractOptions {
   int features = 1000;         // keypoints kept per frame
   int levels = 8;              // pyramid levels
@@ -25,6 +42,7 @@ struct ExtractOptions {
   double min_depth = 0.1;   // metres; readings outside [min, max] are ignored
   double max_depth = 10.0;
   int threads = 0;  // 0 = all cores
+  ColorCalibrationOptions color_calibration;
 
   bool IsValid(std::string* why) const;
 };
@@ -58,6 +76,19 @@ void Fields(Io& io, ExtractOptions& o) {
   io.Field("min_depth", o.min_depth);
   io.Field("max_depth", o.max_depth);
   io.Field("threads", o.threads);
+  io.Section("color_calibration");
+  io.Field("enabled", o.color_calibration.enabled);
+  io.Field("pairs", o.color_calibration.pairs);
+  io.Field("gap", o.color_calibration.gap);
+  io.Field("min_ratio", o.color_calibration.min_ratio);
+  io.Field("max_ratio", o.color_calibration.max_ratio);
+  io.Field("truncation", o.color_calibration.truncation);
+  io.Field("min_change", o.color_calibration.min_change);
+  io.Field("significance", o.color_calibration.significance);
+  io.Field("max_sigma", o.color_calibration.max_sigma);
+  io.Field("min_pairs", o.color_calibration.min_pairs);
+  io.Field("max_translation_sigma", o.color_calibration.max_translation_sigma);
+  io.EndSection();
   io.EndSection();
 }
 

@@ -1,0 +1,51 @@
+#pragma once
+// A colour keypoint lifted to 3D with the depth image: used by `extract`, and by the colour
+// camera's self-calibration, which lifts the same keypoints through trial pinholes.
+
+#include <Eigen/Core>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "headway/core/camera.hpp"
+#include "headway/core/features.hpp"
+#include "headway/features/extract.hpp"
+#include "headway/io/sequence.hpp"
+
+namespace headway::features {
+
+class KeypointLifter {
+ public:
+  // `camera` as ExtractOptions and the sequence give it; options: depth_window, min/max_depth.
+  KeypointLifter(const core::CameraIntrinsics& camera, const ExtractOptions& options);
+  // The same depth camera with another colour pinhole (shares the distortion map).
+  KeypointLifter WithColor(const core::Pinhole& color) const;
+
+  // The keypoint at undistorted colour pixel (u, v), whose detected (distorted) pixel is `raw`,
+  // in the camera frame (metres), or NaN where the depth has no reading near it.
+  // Registered depth is looked up at `raw`. Unregistered depth (a colour pinhole is set): where
+  // the ray through the colour pinhole meets the depth image (distorted like the colour image
+  // when the camera has distortion); the point lies on that ray.
+  // `depth`: the frame's 16-bit depth image.
+  Eigen::Vector3f Lift(const cv::Mat& depth, float u, float v, cv::Point2f raw) const;
+
+  // Depth (metres) at `pt`: bilinear between the four surrounding readings when they are valid
+  // and on one surface (a sloping floor changes by centimetres per pixel), else the valid
+  // reading nearest to `pt` within the window; 0 when none.
+  double DepthAt(const cv::Mat& depth, const cv::Point2f& pt) const;
+
+ private:
+  core::CameraIntrinsics k_;
+  // Unregistered depth with distortion: the distorted depth pixel of each undistorted one.
+  std::shared_ptr<const cv::Mat> map_x_, map_y_;
+  int window_;
+  double min_depth_, max_depth_;
+};
+
+// Lifts every keypoint of `frames` again for `sequence.camera.intrinsics`, which must give a
+// colour pinhole (unregistered depth looks up undistorted positions only). Reads the depth
+// images on `options.threads` threads; throws io::DataError for an unreadable one.
+void ReliftKeypoints(const io::Sequence& sequence, std::vector<core::FrameFeatures>& frames,
+                     const ExtractOptions& options);
+
+}  // namespace headway::features

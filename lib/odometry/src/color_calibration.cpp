@@ -1,0 +1,248 @@
+#include "headway/odometry/color_calibration.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <thread>
+
+#include "depth_maps.hpp"
+#include "feature_pairs.hpp"
+#include "headway/features/lift.hpp"
+#include "headway/features/match.hpp"
+#include "icp.hpp"
+#include "ransac.hpp"
+
+namespace headway::odometry {
+namespace {
+
+// The trial pinholes' lifters and projections.
+struct Trial {
+  double ratio;
+  core::Pinhole color;
+  features::KeypointLifter lifter;
+};
+
+// Sum over the pair's matches, both ways, of min(r^2, truncation^2), r the reprojection residual
+// (pixels) of a keypoint lifted in one frame, moved by T_a_b and projected into the other.
+// A keypoint without depth under a trial counts as truncated, so every trial sums as many terms.
+double PairCost(const Trial& trial, const core::FrameFeatures& a, const core::FrameFeatures& b,
+                const core::FrameMatches& m, const cv::Mat& depth_a, const cv::Mat& depth_b,
+                const core::Pose3& T_a_b, double truncation) {
+  const double t2 = truncation * truncation;
+  const core::Pose3 T_b_a = T_a_b.Inverse();
+  const core::Pinhole& c = trial.color;
+  auto term = [&](const core::Keypoint& from, const cv::Mat& depth, const core::Pose3& T,
+                  const core::Keypoint& to) {
+    const Eigen::Vector3f p = trial.lifter.Lift(depth, from.u, from.v, {from.u, from.v});
+    if (!p.allFinite()) return t2;
+    const Eigen::Vector3d q = T * p.cast<double>();
+    if (q.z() < 0.1) return t2;
+    const double du = c.fx * q.x() / q.z() + c.cx - to.u;
+    const double dv = c.fy * q.y() / q.z() + c.cy - to.v;
+    return std::min(du * du + dv * dv, t2);
+  };
+  double cost = 0.0;
+  for (const auto& x : m.matches) {
+    const auto& ka = a.keypoints[x.query];
+    const auto& kb = b.keypoints[x.train];
+    cost += term(kb, depth_b, T_a_b, ka) + term(ka, depth_a, T_b_a, kb);
+  }
+  return cost;
+}
+
+// Minimum of a sampled curve, refined by the parabola through it and its neighbours; NaN when
+// the minimum lies on the range's edge.
+double CurveMinimum(const std::vector<double>& cost, double first, double step) {
+  const auto best = std::min_element(cost.begin(), cost.end()) - cost.begin();
+  if (best == 0 || best + 1 == static_cast<std::ptrdiff_t>(cost.size())) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  const double l = cost[best - 1], c = cost[best], r = cost[best + 1];
+  const double denom = l - 2 * c + r;
+  const double offset = denom > 0 ? 0.5 * (l - r) / denom : 0.0;
+  return first + (static_cast<double>(best) + offset) * step;
+}
+
+}  // namespace
+
+ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
+                                      const std::vector<core::FrameFeatures>& frames,
+                                      const features::ExtractOptions& options,
+                                      const OdometryOptions& odo) {
+  const auto start = std::chrono::steady_clock::now();
+  const features::ColorCalibrationOptions& o = options.color_calibration;
+  const core::CameraIntrinsics& k = seq.camera.intrinsics;
+  ColorFocalEstimate out;
+  out.color = {k.fx, k.fy, k.cx, k.cy};
+  const std::size_t n = std::min(frames.size(), seq.frames.size());
+  if (n < 2) {
+    out.summary = "too few frames to estimate the colour focal length";
+    return out;
+  }
+  const std::size_t gap = std::min<std::size_t>(static_cast<std::size_t>(o.gap), n - 1);
+  const std::size_t count = std::min<std::size_t>(static_cast<std::size_t>(o.pairs), n - gap);
+  std::vector<std::size_t> first;
+  for (std::size_t p = 0; p < count; ++p) {
+    const std::size_t i = count == 1 ? 0 : (p * (n - 1 - gap) + (count - 1) / 2) / (count - 1);
+    if (first.empty() || first.back() != i) first.push_back(i);
+  }
+
+  // A step of a quarter per cent: the parabola refines within it.
+  const double step = 0.0025;
+  const int trials = static_cast<int>(std::floor((o.max_ratio - o.min_ratio) / step)) + 1;
+  std::vector<Trial> grid;
+  const features::KeypointLifter lifter(k, options);
+  for (int j = 0; j < trials; ++j) {
+    const double s = o.min_ratio + j * step;
+    const core::Pinhole color{k.fx * s, k.fy * s, k.cx, k.cy};
+    grid.push_back({s, color, lifter.WithColor(color)});
+  }
+
+  const double focal = 0.5 * (k.fx + k.fy);
+  const internal::DepthLoader loader(k, odo.icp.voxel, odo.icp.max_depth, odo.icp.depth_noise);
+  auto nearest_trial = [&](double ratio) -> const Trial& {
+    const long j = std::lround((ratio - o.min_ratio) / step);
+    return grid[static_cast<std::size_t>(std::clamp<long>(j, 0, trials - 1))];
+  };
+  std::vector<std::vector<double>> curves(first.size());
+  std::vector<int> terms(first.size(), 0);
+
+  // One pair's cost curve over the trials.
+  auto run_pair = [&](std::size_t p) {
+    const std::size_t ia = first[p], ib = first[p] + gap;
+    const core::FrameFeatures& a = frames[ia];
+    const core::FrameFeatures& b = frames[ib];
+    const core::FrameMatches m = features::MatchPair(a, b, odo.keyframe_match);
+    const cv::Mat depth_a = internal::ReadDepthImage(seq.frames[ia].depth);
+    const cv::Mat depth_b = internal::ReadDepthImage(seq.frames[ib].depth);
+    const internal::DepthMaps maps_a = loader.Build(depth_a);
+    const internal::DepthMaps maps_b = loader.Build(depth_b);
+    // The motion by depth alone, started from the features' RANSAC motion with the keypoints
+    // lifted through `init`. None where depth does not fix every direction (a corridor's axis):
+    // there the features would carry the trial pinhole's error into the motion.
+    auto register_from = [&](const Trial& init) -> std::optional<core::Pose3> {
+      std::vector<Eigen::Vector3d> ref, cur;
+      for (const auto& x : m.matches) {
+        const auto& ka = a.keypoints[x.query];
+        const auto& kb = b.keypoints[x.train];
+        const Eigen::Vector3f pa = init.lifter.Lift(depth_a, ka.u, ka.v, {ka.u, ka.v});
+        const Eigen::Vector3f pb = init.lifter.Lift(depth_b, kb.u, kb.v, {kb.u, kb.v});
+        if (!pa.allFinite() || !pb.allFinite()) continue;
+        ref.push_back(pa.cast<double>());
+        cur.push_back(pb.cast<double>());
+      }
+      const auto ransac = internal::EstimateRigidRansac(ref, cur, odo.ransac, focal * init.ratio,
+                                                        odo.seed * 7919ULL + ia * 31ULL + ib);
+      if (!ransac.ok) return std::nullopt;
+      const auto icp = internal::RefineIcp(&maps_a, &maps_b, ransac.T_ref_cur, {}, odo.icp);
+      if (!icp.ok) return std::nullopt;
+      const Eigen::Matrix3d cov_t = icp.information.inverse().topLeftCorner<3, 3>();
+      const double worst_sigma = std::sqrt(std::max(
+          0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov_t).eigenvalues().maxCoeff()));
+      if (!(worst_sigma <= o.max_translation_sigma)) return std::nullopt;
+      return icp.T_ref_cur;
+    };
+    auto curve_for = [&](const core::Pose3& T_a_b, std::size_t stride) {
+      std::vector<double> curve;
+      for (std::size_t j = 0; j < grid.size(); j += stride) {
+        curve.push_back(PairCost(grid[j], a, b, m, depth_a, depth_b, T_a_b, o.truncation));
+      }
+      return curve;
+    };
+    // Round 1 from the depth pinhole, on a coarse grid; round 2 from the pair's own round-1
+    // ratio: ICP from a biased start lands slightly biased.
+    const std::optional<core::Pose3> first_motion = register_from(nearest_trial(1.0));
+    if (!first_motion) return;
+    constexpr std::size_t kCoarse = 4;
+    const double own = CurveMinimum(curve_for(*first_motion, kCoarse), o.min_ratio, kCoarse * step);
+    std::optional<core::Pose3> motion = first_motion;
+    if (std::isfinite(own) && std::abs(own - 1.0) > step)
+      motion = register_from(nearest_trial(own));
+    if (!motion) return;
+    curves[p] = curve_for(*motion, 1);
+    terms[p] = 2 * static_cast<int>(m.matches.size());
+  };
+  // Pairs split over the cores by index; a pair's curve depends on that pair alone.
+  const int threads = std::max(1, std::min(static_cast<int>(std::thread::hardware_concurrency()),
+                                           static_cast<int>(first.size())));
+  std::vector<std::thread> pool;
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&, t]() {
+      try {
+        for (std::size_t p = static_cast<std::size_t>(t); p < first.size(); p += threads) {
+          run_pair(p);
+        }
+      } catch (...) {
+        errors[static_cast<std::size_t>(t)] = std::current_exception();
+      }
+    });
+  }
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  std::vector<std::size_t> used;
+  std::vector<double> total(grid.size(), 0.0);
+  for (std::size_t p = 0; p < curves.size(); ++p) {
+    if (curves[p].empty()) continue;
+    used.push_back(p);
+    out.residuals += terms[p];
+    for (std::size_t j = 0; j < grid.size(); ++j) total[j] += curves[p][j];
+  }
+  out.pairs = static_cast<int>(used.size());
+  char line[256];
+  if (out.pairs < o.min_pairs) {
+    std::snprintf(line, sizeof line,
+                  "colour focal not estimated: %d of %zu frame pairs fixed in every direction by "
+                  "depth alone, %d needed",
+                  out.pairs, first.size(), o.min_pairs);
+    out.summary = line;
+    return out;
+  }
+  out.ratio = CurveMinimum(total, o.min_ratio, step);
+  if (!std::isfinite(out.ratio)) {
+    out.ratio = 1.0;
+    std::snprintf(line, sizeof line,
+                  "colour focal not estimated: the best ratio lies on the search range's edge "
+                  "[%.3f, %.3f]",
+                  o.min_ratio, o.max_ratio);
+    out.summary = line;
+    return out;
+  }
+  // Jackknife over the pairs: the motion error is shared by a pair's residuals.
+  std::vector<double> leave_one_out;
+  for (std::size_t p : used) {
+    std::vector<double> rest(total);
+    for (std::size_t j = 0; j < grid.size(); ++j) rest[j] -= curves[p][j];
+    const double r = CurveMinimum(rest, o.min_ratio, step);
+    leave_one_out.push_back(
+        std::isfinite(r) ? r : (rest.front() < rest.back() ? o.min_ratio : o.max_ratio));
+  }
+  double mean = 0.0;
+  for (double r : leave_one_out) mean += r / static_cast<double>(leave_one_out.size());
+  double var = 0.0;
+  for (double r : leave_one_out) var += (r - mean) * (r - mean);
+  const double m = static_cast<double>(leave_one_out.size());
+  out.sigma = std::sqrt(var * (m - 1) / m);
+  out.color = {k.fx * out.ratio, k.fy * out.ratio, k.cx, k.cy};
+  const double change = std::abs(out.ratio - 1.0);
+  const bool differs = change > o.min_change;
+  const bool certain = out.sigma <= o.max_sigma && change > o.significance * out.sigma;
+  out.applied = differs && certain;
+  std::snprintf(line, sizeof line,
+                "colour focal %.1f px = %.4f x the depth focal (+- %.4f, %d frame pairs): %s",
+                focal * out.ratio, out.ratio, out.sigma, out.pairs,
+                out.applied ? "colour is not registered to depth; keypoints lifted through it"
+                : !differs  ? "within the tolerance of the depth pinhole; one pinhole kept"
+                            : "too uncertain; one pinhole kept");
+  out.summary = line;
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace headway::odometry

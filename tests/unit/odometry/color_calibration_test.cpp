@@ -1,0 +1,164 @@
+// The colour camera's focal length estimated from the frames (extract's self-calibration).
+
+#include "headway/odometry/color_calibration.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../../../lib/sim/src/render.hpp"
+#include "headway/features/extract.hpp"
+#include "headway/features/lift.hpp"
+#include "headway/io/atomic_file.hpp"
+#include "headway/io/image_io.hpp"
+#include "headway/sim/scene.hpp"
+#include "test_helpers.hpp"
+
+namespace headway::odometry {
+namespace {
+
+void AddBox(std::vector<sim::Triangle>& t, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi,
+            sim::Material material) {
+  const Eigen::Vector3f c[8] = {{lo.x(), lo.y(), lo.z()}, {hi.x(), lo.y(), lo.z()},
+                                {hi.x(), hi.y(), lo.z()}, {lo.x(), hi.y(), lo.z()},
+                                {lo.x(), lo.y(), hi.z()}, {hi.x(), lo.y(), hi.z()},
+                                {hi.x(), hi.y(), hi.z()}, {lo.x(), hi.y(), hi.z()}};
+  const int faces[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                           {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 3, 7, 4}};
+  for (const auto& f : faces) {
+    t.push_back({c[f[0]], c[f[1]], c[f[2]], material});
+    t.push_back({c[f[0]], c[f[2]], c[f[3]], material});
+  }
+}
+
+// A hand-held camera in a furnished room (4 x 4 x 2.8 m, boxes on the floor and against the
+// walls): depth fixes every direction of motion, unlike a roadway's axis. 60 frames; the camera
+// sways 0.3 m and turns 25 degrees of yaw and 10 of pitch. Registered, no lens distortion.
+io::Sequence RenderRoom(const std::filesystem::path& dir) {
+  std::vector<sim::Triangle> t;
+  AddBox(t, {-2, -2, -0.1f}, {2, 2, 0}, sim::Material::kFloor);
+  AddBox(t, {-2, -2, 2.8f}, {2, 2, 2.9f}, sim::Material::kRoofMesh);
+  AddBox(t, {-2.1f, -2, 0}, {-2, 2, 2.8f}, sim::Material::kRock);
+  AddBox(t, {2, -2, 0}, {2.1f, 2, 2.8f}, sim::Material::kRock);
+  AddBox(t, {-2, 2, 0}, {2, 2.1f, 2.8f}, sim::Material::kRock);
+  AddBox(t, {-2, -2.1f, 0}, {2, -2, 2.8f}, sim::Material::kRock);
+  AddBox(t, {-1.5f, 1.2f, 0}, {-0.6f, 2, 0.9f}, sim::Material::kPaint);
+  AddBox(t, {0.3f, 1.5f, 0}, {1.2f, 2, 1.6f}, sim::Material::kSteel);
+  AddBox(t, {1.3f, 0.2f, 0}, {2, 1.0f, 0.7f}, sim::Material::kPaint);
+  AddBox(t, {-2, 0.0f, 0.8f}, {-1.6f, 1.1f, 1.3f}, sim::Material::kBelt);
+  AddBox(t, {-0.4f, 1.7f, 1.9f}, {0.5f, 2, 2.3f}, sim::Material::kBoltPlate);
+  const sim::Scene scene(std::move(t));
+  const sim::internal::Texturer texturer(3);
+  io::CameraConfig camera;
+  camera.intrinsics = core::TumPreset(core::TumCamera::kFreiburg3);
+  const auto rays = sim::internal::PixelRays(camera.intrinsics);
+  const sim::CameraOptions camera_options;
+  sim::LightingOptions light;
+  light.ambient = 0.3;
+  const sim::internal::RenderContext ctx{scene,          texturer, rays, camera.intrinsics,
+                                         camera_options, light};
+  sim::internal::VisibilityBuffer visibility(rays, camera.intrinsics.width,
+                                             camera.intrinsics.height);
+  std::filesystem::create_directories(dir / "rgb");
+  std::filesystem::create_directories(dir / "depth");
+  std::vector<std::pair<double, std::string>> rgb, depth;
+  constexpr int kFrames = 60;
+  constexpr double kPi = 3.14159265358979;
+  for (int k = 0; k < kFrames; ++k) {
+    const double phase = 2 * kPi * k / kFrames;
+    const double yaw = 25.0 * kPi / 180 * std::sin(phase);
+    const double pitch = 10.0 * kPi / 180 * std::sin(2 * phase);
+    const Eigen::Vector3d forward(std::sin(yaw) * std::cos(pitch), std::cos(yaw) * std::cos(pitch),
+                                  std::sin(pitch));
+    const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
+    Eigen::Matrix3d R;
+    R << right, forward.cross(right), forward;  // camera x right, y down, z forward
+    const Eigen::Vector3d origin(0.3 * std::sin(phase), -1.0 + 0.15 * std::cos(phase), 1.4);
+    const core::Pose3 T_W_camera(Eigen::Quaterniond(R), origin);
+    const auto frame = sim::internal::RenderFrame(ctx, visibility, T_W_camera, 11 + k);
+    const std::string name = std::to_string(1000 + k) + ".png";
+    io::WriteBytesAtomically(dir / "rgb" / name, io::EncodePng(frame.colour));
+    io::WriteBytesAtomically(dir / "depth" / name, io::EncodePng(frame.depth));
+    rgb.emplace_back(1000 + k / 30.0, "rgb/" + name);
+    depth.emplace_back(1000 + k / 30.0, "depth/" + name);
+  }
+  io::WriteImageList(dir / "rgb.txt", rgb);
+  io::WriteImageList(dir / "depth.txt", depth);
+  io::WriteCameraYaml(dir / "camera.yaml", camera);
+  return io::ReadSequence(dir);
+}
+
+// The same frames as an unregistered camera whose depth image has `1 / ratio` times the colour
+// focal length (same principal point): depth resampled, nearest reading, into that pinhole.
+io::Sequence WithNarrowerDepth(const io::Sequence& seq, double ratio,
+                               const std::filesystem::path& dir) {
+  io::Sequence out = seq;
+  core::CameraIntrinsics& k = out.camera.intrinsics;
+  k.fx /= ratio;
+  k.fy /= ratio;
+  std::filesystem::create_directories(dir);
+  for (std::size_t i = 0; i < seq.frames.size(); ++i) {
+    const cv::Mat d = io::ReadImage(seq.frames[i].depth, io::ImageMode::kUnchanged);
+    cv::Mat r(d.size(), CV_16UC1, cv::Scalar(0));
+    for (int v = 0; v < d.rows; ++v) {
+      for (int u = 0; u < d.cols; ++u) {
+        const long su = std::lround(k.cx + ratio * (u - k.cx));
+        const long sv = std::lround(k.cy + ratio * (v - k.cy));
+        if (su >= 0 && sv >= 0 && su < d.cols && sv < d.rows) {
+          r.at<std::uint16_t>(v, u) =
+              d.at<std::uint16_t>(static_cast<int>(sv), static_cast<int>(su));
+        }
+      }
+    }
+    out.frames[i].depth = dir / seq.frames[i].depth.filename();
+    io::WriteBytesAtomically(out.frames[i].depth, io::EncodePng(r));
+  }
+  return out;
+}
+
+TEST(ColorCalibration, FindsAnUnregisteredColourFocalAndKeepsARegisteredOne) {
+  testing::TempDir dir;
+  const io::Sequence seq = RenderRoom(dir / "seq");
+  ASSERT_EQ(seq.frames.size(), 60u);
+  const features::ExtractOptions options;
+  const auto registered = features::ExtractFeatures(seq, options).frames;
+
+  // Registered depth: the ratio comes out at 1 and one pinhole is kept.
+  const ColorFocalEstimate same = EstimateColorFocal(seq, registered, options);
+  EXPECT_NEAR(same.ratio, 1.0, 0.01) << same.summary;
+  EXPECT_FALSE(same.applied) << same.summary;
+  EXPECT_GE(same.pairs, options.color_calibration.min_pairs);
+
+  // Depth with a 1/0.9 times longer focal length, as a Kinect v1's: colour focal 0.9 x depth's.
+  io::Sequence narrow = WithNarrowerDepth(seq, 0.9, dir / "depth_narrow");
+  auto frames = features::ExtractFeatures(narrow, options).frames;
+  const ColorFocalEstimate est = EstimateColorFocal(narrow, frames, options);
+  EXPECT_NEAR(est.ratio, 0.9, 0.01) << est.summary;
+  EXPECT_TRUE(est.applied) << est.summary;
+  EXPECT_LT(est.sigma, options.color_calibration.max_sigma);
+  EXPECT_NEAR(est.color.fx, seq.camera.intrinsics.fx, 0.01 * seq.camera.intrinsics.fx);
+
+  // Lifted again through the estimate, the keypoints land where registered depth put them.
+  narrow.camera.intrinsics.color = est.color;
+  features::ReliftKeypoints(narrow, frames, options);
+  std::vector<double> gaps;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    ASSERT_EQ(frames[f].keypoints.size(), registered[f].keypoints.size());
+    for (std::size_t i = 0; i < frames[f].keypoints.size(); ++i) {
+      const auto& a = frames[f].keypoints[i].point;
+      const auto& b = registered[f].keypoints[i].point;
+      if (a.allFinite() && b.allFinite()) gaps.push_back((a - b).norm() / b.z());
+    }
+  }
+  ASSERT_GT(gaps.size(), frames.size() * 300);
+  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  EXPECT_LT(gaps[gaps.size() / 2], 0.01);  // median under 1 % of the depth
+
+  // Without frames to compare there is no estimate, and no error.
+  const ColorFocalEstimate none = EstimateColorFocal(seq, {registered.front()}, options);
+  EXPECT_FALSE(none.applied);
+  EXPECT_DOUBLE_EQ(none.ratio, 1.0);
+}
+
+}  // namespace
+}  // namespace headway::odometry
