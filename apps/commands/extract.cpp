@@ -2,14 +2,12 @@
 
 #include "headway/features/extract.hpp"
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "commands/commands.hpp"
 #include "commands/options_file.hpp"
 #include "commands/progress.hpp"
-#include "headway/features/lift.hpp"
 #include "headway/io/feature_io.hpp"
 #include "headway/io/manifest.hpp"
 #include "headway/odometry/color_calibration.hpp"
@@ -29,23 +27,16 @@ void Run(ExtractArgs& a) {
   if (a.sequence.empty()) throw CLI::RequiredError("SEQ");
   if (a.out.empty()) throw CLI::RequiredError("--out");
   io::Sequence seq = io::ReadSequence(a.sequence);
-  ProgressBar bar("extract", "frames", !a.quiet || a.progress);
-  features::ExtractResult r = features::ExtractFeatures(seq, a.options, bar.Callback());
-  bar.Finish();
   // One pinhole given: find out whether colour is registered to depth, and if it is not, lift
-  // the keypoints again through the colour camera's own pinhole, which the manifest keeps.
+  // the keypoints through the colour camera's own pinhole, which the manifest then keeps.
   if (!seq.camera.intrinsics.color && a.options.color_calibration.enabled) {
-    const odometry::ColorFocalEstimate c = odometry::EstimateColorFocal(seq, r.frames, a.options);
-    if (c.applied) {
-      seq.camera.intrinsics.color = c.color;
-      features::ReliftKeypoints(seq, r.frames, a.options);
-      r.with_depth = 0;
-      for (const auto& f : r.frames) {
-        for (const auto& k : f.keypoints) r.with_depth += std::isfinite(k.point.z());
-      }
-    }
+    const odometry::ColorFocalEstimate c = odometry::EstimateColorFocal(seq, a.options);
+    if (c.applied) seq.camera.intrinsics.color = c.color;
     if (!a.quiet) std::printf("extract: %s\n", c.summary.c_str());
   }
+  ProgressBar bar("extract", "frames", !a.quiet || a.progress);
+  const features::ExtractResult r = features::ExtractFeatures(seq, a.options, bar.Callback());
+  bar.Finish();
   const std::filesystem::path ws = a.out;
   std::filesystem::create_directories(ws);
   io::WriteFeatures(ws / "features.hwf", r.frames);

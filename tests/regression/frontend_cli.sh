@@ -39,16 +39,17 @@ if [ -d "$SEVEN" ]; then
   rpe=$(value translational_error.rmse "$WORK/seven.txt")
   echo "7-Scenes 0-599: ATE $ate m, RPE per frame $rpe m"
   # camera.yaml gives the depth pinhole only: extract estimates the unregistered colour
-  # camera's focal length from the frames (measured 524.7 px; ATE 0.0351 m, 0.0455 m without).
+  # camera's focal length from the frames (measured 524.7 px; ATE 0.0237 m: the aim is
+  # 0.03 m; 0.0455 m with the depth pinhole).
   fx=$(awk '$1 == "color_fx:" { print $2; exit }' "$WORK/seven/manifest.yaml")
   [ -n "$fx" ] || fail "extract did not find 7-Scenes colour unregistered"
   below 515 "$fx" && below "$fx" 545 || fail "estimated colour focal $fx px outside [515, 545]"
-  below "$ate" 0.045 || fail "7-Scenes ATE $ate m above the regression bound 0.045"
+  below "$ate" 0.03 || fail "7-Scenes ATE $ate m above 0.03 m"
   below "$rpe" 0.006 || fail "7-Scenes RPE $rpe m above the regression bound 0.006"
 
   # The same frames with the colour camera's own pinhole given (Kinect v1 colour focal 525 px):
   # a copy of the sequence whose camera.yaml says so, and nothing is estimated.
-  # Measured 0.0331 m ATE.
+  # Measured 0.0233 m ATE.
   mkdir -p "$WORK/seven_color"
   for f in rgb depth rgb.txt depth.txt groundtruth.txt; do
     ln -s "$SEVEN/$f" "$WORK/seven_color/$f"
@@ -60,7 +61,7 @@ if [ -d "$SEVEN" ]; then
     >"$WORK/seven_color.txt"
   ate_color=$(value absolute_translational_error.rmse "$WORK/seven_color.txt")
   echo "7-Scenes 0-599 with the colour pinhole: ATE $ate_color m"
-  below "$ate_color" 0.045 || fail "7-Scenes ATE with the colour pinhole $ate_color m above 0.045"
+  below "$ate_color" 0.03 || fail "7-Scenes ATE with the colour pinhole $ate_color m above 0.03"
   grep -q "color_fx: 525$" "$WORK/seven_color_ws/manifest.yaml" ||
     fail "the workspace manifest lost the colour pinhole"
 fi

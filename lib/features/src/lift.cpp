@@ -4,11 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <opencv2/calib3d.hpp>
-#include <stdexcept>
-
-#include "frame_pool.hpp"
-#include "headway/io/error.hpp"
-#include "headway/io/image_io.hpp"
 
 namespace headway::features {
 
@@ -88,30 +83,6 @@ double KeypointLifter::DepthAt(const cv::Mat& depth, const cv::Point2f& pt) cons
     }
   }
   return z;
-}
-
-void ReliftKeypoints(const io::Sequence& seq, std::vector<core::FrameFeatures>& frames,
-                     const ExtractOptions& options) {
-  if (!seq.camera.intrinsics.color) {
-    throw std::invalid_argument("ReliftKeypoints needs the colour camera's pinhole");
-  }
-  if (frames.size() != seq.frames.size()) {
-    throw std::invalid_argument("ReliftKeypoints: features and sequence differ in frames");
-  }
-  const KeypointLifter lifter(seq.camera.intrinsics, options);
-  internal::ForEachFrame(frames.size(), internal::WorkerThreads(options.threads), [&]() {
-    return [&](std::size_t i) {
-      const auto& path = seq.frames[i].depth;
-      const cv::Mat depth = io::ReadImage(path, io::ImageMode::kUnchanged);
-      if (depth.empty()) throw io::DataError(path, "", "cannot read the depth image");
-      if (depth.type() != CV_16UC1) {
-        throw io::DataError(path, "", "depth must be a 16-bit single-channel image");
-      }
-      for (auto& kp : frames[i].keypoints) {
-        kp.point = lifter.Lift(depth, kp.u, kp.v, cv::Point2f(kp.u, kp.v));
-      }
-    };
-  });
 }
 
 }  // namespace headway::features

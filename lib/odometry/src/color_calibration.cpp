@@ -70,7 +70,6 @@ double CurveMinimum(const std::vector<double>& cost, double first, double step) 
 }  // namespace
 
 ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
-                                      const std::vector<core::FrameFeatures>& frames,
                                       const features::ExtractOptions& options,
                                       const OdometryOptions& odo) {
   const auto start = std::chrono::steady_clock::now();
@@ -78,7 +77,7 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
   const core::CameraIntrinsics& k = seq.camera.intrinsics;
   ColorFocalEstimate out;
   out.color = {k.fx, k.fy, k.cx, k.cy};
-  const std::size_t n = std::min(frames.size(), seq.frames.size());
+  const std::size_t n = seq.frames.size();
   if (n < 2) {
     out.summary = "too few frames to estimate the colour focal length";
     return out;
@@ -90,6 +89,20 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
     const std::size_t i = count == 1 ? 0 : (p * (n - 1 - gap) + (count - 1) / 2) / (count - 1);
     if (first.empty() || first.back() != i) first.push_back(i);
   }
+  // Features of the sampled frames only.
+  io::Sequence sample = seq;
+  sample.frames.clear();
+  std::vector<std::size_t> position(n, n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool used = std::any_of(first.begin(), first.end(),
+                                  [&](std::size_t f) { return i == f || i == f + gap; });
+    if (!used) continue;
+    position[i] = sample.frames.size();
+    sample.frames.push_back(seq.frames[i]);
+  }
+  features::ExtractOptions extract = options;
+  extract.color_calibration.enabled = false;
+  const std::vector<core::FrameFeatures> frames = features::ExtractFeatures(sample, extract).frames;
 
   // A step of a quarter per cent: the parabola refines within it.
   const double step = 0.0025;
@@ -114,8 +127,8 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
   // One pair's cost curve over the trials.
   auto run_pair = [&](std::size_t p) {
     const std::size_t ia = first[p], ib = first[p] + gap;
-    const core::FrameFeatures& a = frames[ia];
-    const core::FrameFeatures& b = frames[ib];
+    const core::FrameFeatures& a = frames[position[ia]];
+    const core::FrameFeatures& b = frames[position[ib]];
     const core::FrameMatches m = features::MatchPair(a, b, odo.keyframe_match);
     const cv::Mat depth_a = internal::ReadDepthImage(seq.frames[ia].depth);
     const cv::Mat depth_b = internal::ReadDepthImage(seq.frames[ib].depth);

@@ -71,8 +71,8 @@ bool OdometryOptions::IsValid(std::string* why) const {
   }
   if (!keyframe_match.IsValid(why)) return false;
   if (!(keyframes.threshold > 0) || keyframes.weight_translation < 0 ||
-      keyframes.weight_rotation < 0) {
-    return fail("odometry.keyframes: threshold > 0, weights >= 0");
+      keyframes.weight_rotation < 0 || !(keyframes.max_angle >= 0)) {
+    return fail("odometry.keyframes: threshold > 0, weights >= 0, max_angle >= 0");
   }
   return true;
 }
@@ -228,7 +228,9 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
     const core::Pose3 since = T_c0[kf].Inverse() * T_c0[k];
     const double index = o.keyframes.weight_translation * since.translation().norm() +
                          o.keyframes.weight_rotation * since.Angle();
-    if (index >= o.keyframes.threshold) {
+    const bool turned =
+        o.keyframes.max_angle > 0 && since.Angle() >= o.keyframes.max_angle * M_PI / 180.0;
+    if (index >= o.keyframes.threshold || turned) {
       core::Edge3 e;
       e.from = static_cast<int>(kf);
       e.to = static_cast<int>(k);

@@ -9,6 +9,7 @@
 #include "../../../lib/sim/src/render.hpp"
 #include "headway/features/extract.hpp"
 #include "headway/features/lift.hpp"
+#include "headway/features/match.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/image_io.hpp"
 #include "headway/sim/scene.hpp"
@@ -33,8 +34,9 @@ void AddBox(std::vector<sim::Triangle>& t, const Eigen::Vector3f& lo, const Eige
 
 // A hand-held camera in a furnished room (4 x 4 x 2.8 m, boxes on the floor and against the
 // walls): depth fixes every direction of motion, unlike a roadway's axis. 60 frames; the camera
-// sways 0.3 m and turns 25 degrees of yaw and 10 of pitch. Registered, no lens distortion.
-io::Sequence RenderRoom(const std::filesystem::path& dir) {
+// sways 0.3 m and turns 25 degrees of yaw and 10 of pitch (times `amplitude`). Registered, no
+// lens distortion.
+io::Sequence RenderRoom(const std::filesystem::path& dir, double amplitude = 1.0) {
   std::vector<sim::Triangle> t;
   AddBox(t, {-2, -2, -0.1f}, {2, 2, 0}, sim::Material::kFloor);
   AddBox(t, {-2, -2, 2.8f}, {2, 2, 2.9f}, sim::Material::kRoofMesh);
@@ -66,14 +68,15 @@ io::Sequence RenderRoom(const std::filesystem::path& dir) {
   constexpr double kPi = 3.14159265358979;
   for (int k = 0; k < kFrames; ++k) {
     const double phase = 2 * kPi * k / kFrames;
-    const double yaw = 25.0 * kPi / 180 * std::sin(phase);
-    const double pitch = 10.0 * kPi / 180 * std::sin(2 * phase);
+    const double yaw = amplitude * 25.0 * kPi / 180 * std::sin(phase);
+    const double pitch = amplitude * 10.0 * kPi / 180 * std::sin(2 * phase);
     const Eigen::Vector3d forward(std::sin(yaw) * std::cos(pitch), std::cos(yaw) * std::cos(pitch),
                                   std::sin(pitch));
     const Eigen::Vector3d right = forward.cross(Eigen::Vector3d::UnitZ()).normalized();
     Eigen::Matrix3d R;
     R << right, forward.cross(right), forward;  // camera x right, y down, z forward
-    const Eigen::Vector3d origin(0.3 * std::sin(phase), -1.0 + 0.15 * std::cos(phase), 1.4);
+    const Eigen::Vector3d origin(amplitude * 0.3 * std::sin(phase),
+                                 -1.0 + amplitude * 0.15 * std::cos(phase), 1.4);
     const core::Pose3 T_W_camera(Eigen::Quaterniond(R), origin);
     const auto frame = sim::internal::RenderFrame(ctx, visibility, T_W_camera, 11 + k);
     const std::string name = std::to_string(1000 + k) + ".png";
@@ -116,31 +119,37 @@ io::Sequence WithNarrowerDepth(const io::Sequence& seq, double ratio,
   return out;
 }
 
+// The room, rendered once for the tests of this file.
+const io::Sequence& Room() {
+  static testing::TempDir dir;
+  static const io::Sequence seq = RenderRoom(dir / "seq");
+  return seq;
+}
+
 TEST(ColorCalibration, FindsAnUnregisteredColourFocalAndKeepsARegisteredOne) {
   testing::TempDir dir;
-  const io::Sequence seq = RenderRoom(dir / "seq");
+  const io::Sequence& seq = Room();
   ASSERT_EQ(seq.frames.size(), 60u);
   const features::ExtractOptions options;
   const auto registered = features::ExtractFeatures(seq, options).frames;
 
   // Registered depth: the ratio comes out at 1 and one pinhole is kept.
-  const ColorFocalEstimate same = EstimateColorFocal(seq, registered, options);
+  const ColorFocalEstimate same = EstimateColorFocal(seq, options);
   EXPECT_NEAR(same.ratio, 1.0, 0.01) << same.summary;
   EXPECT_FALSE(same.applied) << same.summary;
   EXPECT_GE(same.pairs, options.color_calibration.min_pairs);
 
   // Depth with a 1/0.9 times longer focal length, as a Kinect v1's: colour focal 0.9 x depth's.
   io::Sequence narrow = WithNarrowerDepth(seq, 0.9, dir / "depth_narrow");
-  auto frames = features::ExtractFeatures(narrow, options).frames;
-  const ColorFocalEstimate est = EstimateColorFocal(narrow, frames, options);
+  const ColorFocalEstimate est = EstimateColorFocal(narrow, options);
   EXPECT_NEAR(est.ratio, 0.9, 0.01) << est.summary;
   EXPECT_TRUE(est.applied) << est.summary;
   EXPECT_LT(est.sigma, options.color_calibration.max_sigma);
   EXPECT_NEAR(est.color.fx, seq.camera.intrinsics.fx, 0.01 * seq.camera.intrinsics.fx);
 
-  // Lifted again through the estimate, the keypoints land where registered depth put them.
+  // Lifted through the estimate, the keypoints land where registered depth put them.
   narrow.camera.intrinsics.color = est.color;
-  features::ReliftKeypoints(narrow, frames, options);
+  const auto frames = features::ExtractFeatures(narrow, options).frames;
   std::vector<double> gaps;
   for (std::size_t f = 0; f < frames.size(); ++f) {
     ASSERT_EQ(frames[f].keypoints.size(), registered[f].keypoints.size());
@@ -155,9 +164,36 @@ TEST(ColorCalibration, FindsAnUnregisteredColourFocalAndKeepsARegisteredOne) {
   EXPECT_LT(gaps[gaps.size() / 2], 0.01);  // median under 1 % of the depth
 
   // Without frames to compare there is no estimate, and no error.
-  const ColorFocalEstimate none = EstimateColorFocal(seq, {registered.front()}, options);
+  io::Sequence one = seq;
+  one.frames.resize(1);
+  const ColorFocalEstimate none = EstimateColorFocal(one, options);
   EXPECT_FALSE(none.applied);
   EXPECT_DOUBLE_EQ(none.ratio, 1.0);
+}
+
+// keyframes.max_angle: a hand-held camera's turn makes keyframes that the motion index alone
+// would not; none is more than the limit plus one frame's turn from the one before.
+TEST(Odometry, TurnsMakeKeyframes) {
+  testing::TempDir dir;
+  // A fifth of the motion: about half a degree a frame, 0.03 of motion index.
+  const io::Sequence seq = RenderRoom(dir / "slow", 0.2);
+  const auto frames = features::ExtractFeatures(seq).frames;
+  const auto matches = features::MatchSequence(frames);
+  OdometryOptions index_only;
+  index_only.keyframes.max_angle = 0.0;
+  const OdometryResult a = RunOdometry(seq, frames, matches, index_only);
+  const OdometryResult b = RunOdometry(seq, frames, matches);
+  EXPECT_GT(b.keyframes.size(), a.keyframes.size() + 5);
+  double step = 0.0;  // largest frame-to-frame turn, radians
+  for (std::size_t k = 1; k < b.trajectory.size(); ++k) {
+    step = std::max(step, (b.trajectory[k - 1].pose.Inverse() * b.trajectory[k].pose).Angle());
+  }
+  const double limit = OdometryOptions{}.keyframes.max_angle * M_PI / 180.0 + step;
+  for (std::size_t i = 1; i < b.keyframes.size(); ++i) {
+    const core::Pose3 since = b.trajectory[b.keyframes[i - 1].frame].pose.Inverse() *
+                              b.trajectory[b.keyframes[i].frame].pose;
+    EXPECT_LE(since.Angle(), limit) << "keyframe " << b.keyframes[i].frame;
+  }
 }
 
 }  // namespace

@@ -5,12 +5,9 @@
 #include <Eigen/Core>
 #include <memory>
 #include <opencv2/core.hpp>
-#include <vector>
 
 #include "headway/core/camera.hpp"
-#include "headway/core/features.hpp"
 #include "headway/features/extract.hpp"
-#include "headway/io/sequence.hpp"
 
 namespace headway::features {
 
@@ -41,11 +38,5 @@ class KeypointLifter {
   int window_;
   double min_depth_, max_depth_;
 };
-
-// Lifts every keypoint of `frames` again for `sequence.camera.intrinsics`, which must give a
-// colour pinhole (unregistered depth looks up undistorted positions only). Reads the depth
-// images on `options.threads` threads; throws io::DataError for an unreadable one.
-void ReliftKeypoints(const io::Sequence& sequence, std::vector<core::FrameFeatures>& frames,
-                     const ExtractOptions& options);
 
 }  // namespace headway::features

@@ -31,9 +31,9 @@ struct ColorFocalEstimate {
 // and projected into the other frame, and the truncated squared pixel residuals are summed.
 // Keypoint flow scales with the colour camera's focal length, the depth motion does not, so
 // the sum is least at the colour camera's ratio; registered depth gives 1. Deterministic.
-// `frames`: extract's features of the whole sequence (their pixels are used, not their points).
+// Extracts the sampled frames' features itself (`options`); `sequence` must give no colour
+// pinhole. Throws io::DataError for an unreadable image.
 ColorFocalEstimate EstimateColorFocal(const io::Sequence& sequence,
-                                      const std::vector<core::FrameFeatures>& frames,
                                       const features::ExtractOptions& options,
                                       const OdometryOptions& odometry = {});
 

@@ -46,6 +46,9 @@ struct KeyframeOptions {
   double weight_translation = 1.0;  // per metre
   double weight_rotation = 3.0;     // per radian: 0.1 is 10 cm or 1.9 degrees
   double threshold = 0.1;           // motion index that makes a new keyframe
+  // Degrees: a turn this large makes a new keyframe whatever the index (0 = off). Registering
+  // across a turn is less precise than across the same index of travel (a hand-held camera).
+  double max_angle = 0.6;
 };
 
 struct OdometryOptions {
@@ -142,6 +145,7 @@ void Fields(Io& io, OdometryOptions& o) {
   io.Field("weight_translation", o.keyframes.weight_translation);
   io.Field("weight_rotation", o.keyframes.weight_rotation);
   io.Field("threshold", o.keyframes.threshold);
+  io.Field("max_angle", o.keyframes.max_angle);
   io.EndSection();
   io.EndSection();
 }
