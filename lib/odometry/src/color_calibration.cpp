@@ -10,7 +10,6 @@
 #include <thread>
 
 #include "depth_maps.hpp"
-#include "feature_pairs.hpp"
 #include "headway/features/lift.hpp"
 #include "headway/features/match.hpp"
 #include "icp.hpp"

@@ -26,12 +26,12 @@ class KeypointLifter {
   // `depth`: the frame's 16-bit depth image.
   Eigen::Vector3f Lift(const cv::Mat& depth, float u, float v, cv::Point2f raw) const;
 
+ private:
   // Depth (metres) at `pt`: bilinear between the four surrounding readings when they are valid
   // and on one surface (a sloping floor changes by centimetres per pixel), else the valid
   // reading nearest to `pt` within the window; 0 when none.
   double DepthAt(const cv::Mat& depth, const cv::Point2f& pt) const;
 
- private:
   core::CameraIntrinsics k_;
   // Unregistered depth with distortion: the distorted depth pixel of each undistorted one.
   std::shared_ptr<const cv::Mat> map_x_, map_y_;
