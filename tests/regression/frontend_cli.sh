@@ -39,8 +39,8 @@ if [ -d "$SEVEN" ]; then
   rpe=$(value translational_error.rmse "$WORK/seven.txt")
   echo "7-Scenes 0-599: ATE $ate m, RPE per frame $rpe m"
   # camera.yaml gives the depth pinhole only: extract estimates the unregistered colour
-  # camera's focal length from the frames (measured 524.7 px; ATE 0.0237 m: the aim is
-  # 0.03 m; 0.0455 m with the depth pinhole).
+  # camera's focal length from the frames (measured 523.8 px; ATE 0.0254 m: the aim is
+  # 0.03 m; 0.0431 m with the depth pinhole).
   fx=$(awk '$1 == "color_fx:" { print $2; exit }' "$WORK/seven/manifest.yaml")
   [ -n "$fx" ] || fail "extract did not find 7-Scenes colour unregistered"
   below 515 "$fx" && below "$fx" 545 || fail "estimated colour focal $fx px outside [515, 545]"

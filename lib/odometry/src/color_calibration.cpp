@@ -198,21 +198,47 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
   for (const auto& e : errors) {
     if (e) std::rethrow_exception(e);
   }
-  std::vector<std::size_t> used;
-  std::vector<double> total(grid.size(), 0.0);
+  // Pairs whose own best ratio lies far from the others' (a wrong motion, a repeated texture)
+  // are left out: more than 3 robust standard deviations (MAD, at least 1 %) from the median.
+  std::vector<std::size_t> registered;
+  std::vector<double> own;
   for (std::size_t p = 0; p < curves.size(); ++p) {
     if (curves[p].empty()) continue;
+    registered.push_back(p);
+    own.push_back(CurveMinimum(curves[p], o.min_ratio, step));
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<double> finite;
+  for (double r : own) {
+    if (std::isfinite(r)) finite.push_back(r);
+  }
+  double centre = 1.0, spread = 0.0;
+  if (!finite.empty()) {
+    centre = median(finite);
+    std::vector<double> deviation;
+    for (double r : finite) deviation.push_back(std::abs(r - centre));
+    spread = std::max(0.01, 1.4826 * median(deviation));
+  }
+  std::vector<std::size_t> used;
+  std::vector<double> total(grid.size(), 0.0);
+  for (std::size_t i = 0; i < registered.size(); ++i) {
+    if (!std::isfinite(own[i]) || std::abs(own[i] - centre) > 3.0 * spread) continue;
+    const std::size_t p = registered[i];
     used.push_back(p);
     out.residuals += terms[p];
     for (std::size_t j = 0; j < grid.size(); ++j) total[j] += curves[p][j];
   }
   out.pairs = static_cast<int>(used.size());
+  out.outliers = static_cast<int>(registered.size() - used.size());
   char line[256];
   if (out.pairs < o.min_pairs) {
     std::snprintf(line, sizeof line,
-                  "colour focal not estimated: %d of %zu frame pairs fixed in every direction by "
-                  "depth alone, %d needed",
-                  out.pairs, first.size(), o.min_pairs);
+                  "colour focal not estimated: %zu of %zu frame pairs fixed in every direction by "
+                  "depth alone, %d of them consistent, %d needed",
+                  registered.size(), first.size(), out.pairs, o.min_pairs);
     out.summary = line;
     return out;
   }
@@ -226,29 +252,27 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
     out.summary = line;
     return out;
   }
-  // Jackknife over the pairs: the motion error is shared by a pair's residuals.
-  std::vector<double> leave_one_out;
-  for (std::size_t p : used) {
-    std::vector<double> rest(total);
-    for (std::size_t j = 0; j < grid.size(); ++j) rest[j] -= curves[p][j];
-    const double r = CurveMinimum(rest, o.min_ratio, step);
-    leave_one_out.push_back(
-        std::isfinite(r) ? r : (rest.front() < rest.back() ? o.min_ratio : o.max_ratio));
+  // Standard error from the pairs' own ratios (a pair's residuals share its motion's error, so
+  // pairs, not residuals, are the independent samples): the robust spread (MAD) over the root
+  // of their number, times 1.253 as for a median.
+  {
+    std::vector<double> deviation;
+    for (std::size_t i = 0; i < registered.size(); ++i) {
+      if (std::find(used.begin(), used.end(), registered[i]) != used.end()) {
+        deviation.push_back(std::abs(own[i] - centre));
+      }
+    }
+    out.sigma = 1.253 * 1.4826 * median(deviation) / std::sqrt(static_cast<double>(used.size()));
   }
-  double mean = 0.0;
-  for (double r : leave_one_out) mean += r / static_cast<double>(leave_one_out.size());
-  double var = 0.0;
-  for (double r : leave_one_out) var += (r - mean) * (r - mean);
-  const double m = static_cast<double>(leave_one_out.size());
-  out.sigma = std::sqrt(var * (m - 1) / m);
   out.color = {k.fx * out.ratio, k.fy * out.ratio, k.cx, k.cy};
   const double change = std::abs(out.ratio - 1.0);
   const bool differs = change > o.min_change;
   const bool certain = out.sigma <= o.max_sigma && change > o.significance * out.sigma;
   out.applied = differs && certain;
   std::snprintf(line, sizeof line,
-                "colour focal %.1f px = %.4f x the depth focal (+- %.4f, %d frame pairs): %s",
-                focal * out.ratio, out.ratio, out.sigma, out.pairs,
+                "colour focal %.1f px = %.4f x the depth focal (+- %.4f, %d frame pairs, %d "
+                "left out): %s",
+                focal * out.ratio, out.ratio, out.sigma, out.pairs, out.outliers,
                 out.applied ? "colour is not registered to depth; keypoints lifted through it"
                 : !differs  ? "within the tolerance of the depth pinhole; one pinhole kept"
                             : "too uncertain; one pinhole kept");

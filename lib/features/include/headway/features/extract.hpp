@@ -22,7 +22,7 @@ struct ColorCalibrationOptions {
   double max_ratio = 1.25;
   double truncation = 3.0;    // pixels: a larger reprojection residual counts as this much
   double min_change = 0.02;   // the estimate replaces 1 when it differs from it by more than this,
-  double significance = 4.0;  // ... by more than this many standard errors (jackknife),
+  double significance = 4.0;  // ... by more than this many standard errors,
   double max_sigma = 0.01;    // ... and its standard error is at most this
   int min_pairs = 10;         // frame pairs registered by depth alone, at least, ...
   double max_translation_sigma = 0.015;  // ... each in all directions to this (metres, 1 sigma)

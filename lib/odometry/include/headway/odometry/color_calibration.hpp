@@ -17,8 +17,9 @@ namespace headway::odometry {
 struct ColorFocalEstimate {
   bool applied = false;  // differs from the depth pinhole by more than min_change, and certain
   double ratio = 1.0;    // colour focal / depth focal that fits best
-  double sigma = 0.0;    // its jackknife standard error over the frame pairs
-  int pairs = 0;         // frame pairs registered by depth alone
+  double sigma = 0.0;    // its standard error, from the spread of the pairs' own ratios
+  int pairs = 0;         // frame pairs registered by depth alone and used
+  int outliers = 0;      // ... and left out, their own best ratio far from the others'
   int residuals = 0;     // keypoint reprojections per trial pinhole
   core::Pinhole color;   // the depth camera's principal point, its focal lengths times ratio
   double seconds = 0.0;
