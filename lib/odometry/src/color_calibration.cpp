@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "depth_maps.hpp"
@@ -72,6 +74,8 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
                                       const features::ExtractOptions& options,
                                       const OdometryOptions& odo) {
   const auto start = std::chrono::steady_clock::now();
+  std::string why;
+  if (!options.IsValid(&why) || !odo.IsValid(&why)) throw std::invalid_argument(why);
   const features::ColorCalibrationOptions& o = options.color_calibration;
   const core::CameraIntrinsics& k = seq.camera.intrinsics;
   ColorFocalEstimate out;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "../../../lib/sim/src/render.hpp"
 #include "headway/features/extract.hpp"
@@ -169,6 +170,10 @@ TEST(ColorCalibration, FindsAnUnregisteredColourFocalAndKeepsARegisteredOne) {
   const ColorFocalEstimate none = EstimateColorFocal(one, options);
   EXPECT_FALSE(none.applied);
   EXPECT_DOUBLE_EQ(none.ratio, 1.0);
+  // Invalid options are an error, not a guess.
+  features::ExtractOptions bad = options;
+  bad.color_calibration.pairs = 0;
+  EXPECT_THROW(EstimateColorFocal(seq, bad), std::invalid_argument);
 }
 
 // keyframes.max_angle: a hand-held camera's turn makes keyframes that the motion index alone
