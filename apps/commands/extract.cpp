@@ -29,13 +29,20 @@ void Run(ExtractArgs& a) {
   io::Sequence seq = io::ReadSequence(a.sequence);
   // One pinhole given: find out whether colour is registered to depth, and if it is not, lift
   // the keypoints through the colour camera's own pinhole, which the manifest then keeps.
+  // When it finds one pinhole right, its sampled frames' features are already extract's.
+  std::vector<core::FrameFeatures> known;
   if (!seq.camera.intrinsics.color && a.options.color_calibration.enabled) {
-    const odometry::ColorFocalEstimate c = odometry::EstimateColorFocal(seq, a.options);
-    if (c.applied) seq.camera.intrinsics.color = c.color;
+    odometry::ColorFocalEstimate c = odometry::EstimateColorFocal(seq, a.options);
+    if (c.applied) {
+      seq.camera.intrinsics.color = c.color;
+    } else {
+      known = std::move(c.sampled);
+    }
     if (!a.quiet) std::printf("extract: %s\n", c.summary.c_str());
   }
   ProgressBar bar("extract", "frames", !a.quiet || a.progress);
-  const features::ExtractResult r = features::ExtractFeatures(seq, a.options, bar.Callback());
+  const features::ExtractResult r =
+      features::ExtractFeatures(seq, a.options, bar.Callback(), std::move(known));
   bar.Finish();
   const std::filesystem::path ws = a.out;
   std::filesystem::create_directories(ws);

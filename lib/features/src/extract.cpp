@@ -173,23 +173,35 @@ bool ExtractOptions::IsValid(std::string* why) const {
 }
 
 ExtractResult ExtractFeatures(const io::Sequence& seq, const ExtractOptions& options,
-                              const core::ProgressFn& progress) {
+                              const core::ProgressFn& progress,
+                              std::vector<core::FrameFeatures> known) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
   const auto start = std::chrono::steady_clock::now();
   ExtractResult result;
   result.frames.resize(seq.frames.size());
+  std::vector<bool> have(seq.frames.size(), false);
+  for (auto& f : known) {
+    if (f.frame >= seq.frames.size() || have[f.frame]) {
+      throw std::invalid_argument("ExtractFeatures: known features name a frame twice or none");
+    }
+    have[f.frame] = true;
+    result.frames[f.frame] = std::move(f);
+  }
   const int threads = internal::WorkerThreads(options.threads);
   result.threads = threads;
   // OpenCV's own parallelism would fight the frame workers; results do not depend on it.
   const int cv_threads = cv::getNumThreads();
   cv::setNumThreads(1);
-  std::atomic<std::size_t> done{0};
+  std::atomic<std::size_t> done{
+      static_cast<std::size_t>(std::count(have.begin(), have.end(), true))};
   try {
     internal::ForEachFrame(seq.frames.size(), threads, [&]() {
       // One ORB per thread.
       return [&, extractor = FrameExtractor(seq.camera.intrinsics, options)](std::size_t i) {
-        result.frames[i] = extractor.Extract(seq.frames[i], static_cast<std::uint32_t>(i));
+        if (!have[i]) {
+          result.frames[i] = extractor.Extract(seq.frames[i], static_cast<std::uint32_t>(i));
+        }
         if (progress) progress(++done, seq.frames.size());
       };
     });

@@ -105,7 +105,14 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
   }
   features::ExtractOptions extract = options;
   extract.color_calibration.enabled = false;
-  const std::vector<core::FrameFeatures> frames = features::ExtractFeatures(sample, extract).frames;
+  std::vector<core::FrameFeatures> frames = features::ExtractFeatures(sample, extract).frames;
+  // Hands the sampled features back, numbered as in the sequence (after the pairs are done).
+  auto hand_over = [&]() {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (position[i] < n) frames[position[i]].frame = static_cast<std::uint32_t>(i);
+    }
+    out.sampled = std::move(frames);
+  };
 
   // A step of a quarter per cent: the parabola refines within it.
   const double step = 0.0025;
@@ -244,6 +251,7 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
                   "depth alone, %d of them consistent, %d needed",
                   registered.size(), first.size(), out.pairs, o.min_pairs);
     out.summary = line;
+    hand_over();
     return out;
   }
   out.ratio = CurveMinimum(total, o.min_ratio, step);
@@ -254,6 +262,7 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
                   "[%.3f, %.3f]",
                   o.min_ratio, o.max_ratio);
     out.summary = line;
+    hand_over();
     return out;
   }
   // Standard error from the pairs' own ratios (a pair's residuals share its motion's error, so
@@ -282,6 +291,7 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
                             : "too uncertain; one pinhole kept");
   out.summary = line;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  hand_over();
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
+#include <stdexcept>
 
 #include "headway/features/extract.hpp"
 #include "headway/features/lift.hpp"
@@ -71,6 +72,29 @@ TEST(Match, WindowPairsEachFrameWithItsPredecessors) {
   EXPECT_EQ(pairs[1].frame_b, 2u);
   o.window = 0;
   EXPECT_THROW(MatchSequence(frames, o), std::invalid_argument);
+}
+
+// Frames handed in as already extracted are taken as they are; the rest come out as always.
+TEST(Extract, KnownFramesAreKept) {
+  HEADWAY_REQUIRE_DATA(root, "tum/rgbd_dataset_freiburg1_desk_excerpt9");
+  const io::Sequence seq = io::ReadSequence(root);
+  const ExtractResult all = ExtractFeatures(seq);
+  core::FrameFeatures marked = all.frames[2];  // recognisable: only its first 10 keypoints
+  marked.keypoints.resize(10);
+  const ExtractResult some = ExtractFeatures(seq, {}, {}, {marked, all.frames[5]});
+  ASSERT_EQ(some.frames.size(), all.frames.size());
+  EXPECT_EQ(some.frames[2].keypoints.size(), 10u);
+  for (std::size_t i = 0; i < all.frames.size(); ++i) {
+    ASSERT_EQ(some.frames[i].frame, all.frames[i].frame);
+    if (i == 2) continue;
+    ASSERT_EQ(some.frames[i].keypoints.size(), all.frames[i].keypoints.size());
+    for (std::size_t k = 0; k < all.frames[i].keypoints.size(); ++k) {
+      EXPECT_EQ(some.frames[i].keypoints[k].descriptor, all.frames[i].keypoints[k].descriptor);
+    }
+  }
+  core::FrameFeatures stray = all.frames[0];
+  stray.frame = 99;
+  EXPECT_THROW(ExtractFeatures(seq, {}, {}, {stray}), std::invalid_argument);
 }
 
 TEST(Extract, RealTumFramesAreBucketedAndLifted) {

@@ -56,9 +56,12 @@ struct ExtractResult {
 };
 
 // Throws io::DataError naming the image when one is unreadable or of the wrong type.
-// `progress` hears of each frame done (from the worker threads).
+// `progress` hears of each frame done (from the worker threads). `known`: frames already
+// extracted with these options and this camera (FrameFeatures::frame = index in `sequence`),
+// taken as they are.
 ExtractResult ExtractFeatures(const io::Sequence& sequence, const ExtractOptions& options = {},
-                              const core::ProgressFn& progress = {});
+                              const core::ProgressFn& progress = {},
+                              std::vector<core::FrameFeatures> known = {});
 
 template <typename Io>
 void Fields(Io& io, ExtractOptions& o) {
