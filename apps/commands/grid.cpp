@@ -263,7 +263,7 @@ void Run(GridArgs& a) {
     io::RecordStage(in.out, "grid", FlattenOptions(a.options), inputs, outputs);
   }
   if (!a.quiet) {
-    std::printf("grid: %s; %zu scans, grid %dx%d at %.2f m", mode.c_str(), n, grid.width(),
+    std::printf("grid: %s; %zu scans, grid %dx%d at %g m", mode.c_str(), n, grid.width(),
                 grid.height(), grid.resolution());
     if (slam) std::printf(", %zu loops, %zu submaps", slam->stats.loops, slam->stats.submaps);
     std::printf("; %.2f s (%.0f scans/s)\n", seconds, n / std::max(1e-9, seconds));

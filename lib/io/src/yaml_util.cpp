@@ -6,6 +6,27 @@
 
 namespace headway::io::internal {
 
+namespace {
+
+// YAML keys must be unique within a map, but yaml-cpp keeps every pair and reads the first: a
+// repeated option would be silently ignored.
+void RejectDuplicateKeys(const std::filesystem::path& file, const YAML::Node& node) {
+  if (node.IsSequence()) {
+    for (const auto& child : node) RejectDuplicateKeys(file, child);
+  } else if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      if (kv.first.IsScalar() && !seen.insert(kv.first.Scalar()).second) {
+        throw DataError(file, static_cast<std::size_t>(kv.first.Mark().line + 1),
+                        "duplicate key '" + kv.first.Scalar() + "'");
+      }
+      RejectDuplicateKeys(file, kv.second);
+    }
+  }
+}
+
+}  // namespace
+
 YAML::Node LoadYamlFile(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw DataError(file, "", "cannot open");
@@ -13,11 +34,14 @@ YAML::Node LoadYamlFile(const std::filesystem::path& file) {
   buffer << in.rdbuf();
   const std::string text = buffer.str();
   if (text.find('\0') != std::string::npos) throw DataError(file, "", "binary data in a YAML file");
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw DataError(file, static_cast<std::size_t>(e.mark.line + 1), e.msg);
   }
+  RejectDuplicateKeys(file, root);
+  return root;
 }
 
 std::size_t LineOf(const YAML::Node& node) {

@@ -103,6 +103,9 @@ TEST(CameraYaml, RoundTripAndUnknownKey) {
   WriteText(dir / "bad.yaml", "fx: 1\nfy: 1\ncx: 1\ncy: 1\nfocal: 3\n");
   testing::ExpectErrorContaining<DataError>([&] { ReadCameraYaml(dir / "bad.yaml"); },
                                             "bad.yaml:5: unknown key 'focal'");
+  WriteText(dir / "bad.yaml", "fx: 1\nfy: 1\ncx: 1\ncy: 1\nfx: 2\n");
+  testing::ExpectErrorContaining<DataError>([&] { ReadCameraYaml(dir / "bad.yaml"); },
+                                            "bad.yaml:5: duplicate key 'fx'");
   WriteText(dir / "bad.yaml", "fx: [1\n");
   EXPECT_THROW(ReadCameraYaml(dir / "bad.yaml"), DataError);
   WriteText(dir / "bad.yaml", "fx: one\nfy: 1\ncx: 1\ncy: 1\n");
