@@ -41,7 +41,7 @@ headway_add_test(eval_test
   DEPENDS headway::eval headway::io)
 
 headway_add_test(sim_test
-  SOURCES unit/sim/sim_test.cpp
+  SOURCES unit/sim/sim_test.cpp unit/sim/map_laser_test.cpp
   DEPENDS headway::sim headway::io ${OpenCV_LIBS})
 
 headway_add_test(features_test

@@ -1,4 +1,5 @@
-// headway simulate: a synthetic roadway sequence (RGB-D, laser, odometry) with exact ground truth.
+// headway simulate: a synthetic roadway sequence (RGB-D, laser, odometry) with exact ground truth,
+// or laser scans ray-cast in a map along a trajectory (a CARMEN log with exact truth).
 
 #include "headway/sim/simulate.hpp"
 
@@ -8,12 +9,18 @@
 #include "commands/commands.hpp"
 #include "commands/progress.hpp"
 #include "headway/io/config.hpp"
+#include "headway/io/error.hpp"
+#include "headway/io/laser_io.hpp"
+#include "headway/io/map_server.hpp"
+#include "headway/io/trajectory_io.hpp"
+#include "headway/sim/map_laser.hpp"
 
 namespace headway::apps {
 namespace {
 
 struct SimulateArgs {
   std::string out, config, preset = "roadway";
+  std::string laser_map, poses;
   std::uint64_t seed = 0;
   bool seed_given = false;
   int threads = -1;
@@ -21,7 +28,40 @@ struct SimulateArgs {
   bool quiet = false, progress = false;
 };
 
+// --laser-map: scans in a map_server map at the poses of a trajectory, written as a CARMEN log.
+void RunInMap(const SimulateArgs& args) {
+  sim::MapLaserOptions options;
+  if (!args.config.empty()) {
+    io::ConfigReader reader(args.config);
+    Fields(reader, options);
+    reader.Finish();
+  }
+  if (args.seed_given) options.seed = args.seed;
+  if (args.dump_config) {
+    io::ConfigWriter writer;
+    Fields(writer, options);
+    std::cout << writer.Text();
+    return;
+  }
+  if (args.poses.empty()) throw CLI::RequiredError("--poses");
+  if (args.out.empty()) throw CLI::RequiredError("--out");
+  const core::OccupancyGrid map = io::ReadOccupancyMap(args.laser_map);
+  const core::Trajectory poses = io::ReadTumTrajectory(args.poses);
+  if (poses.empty()) throw io::DataError(args.poses, "", "no poses");
+  const std::vector<core::LaserScan> scans = sim::SimulateScansInMap(map, poses, options);
+  io::WriteCarmenLog(args.out, scans);
+  if (!args.quiet) {
+    std::printf(
+        "simulate: %zu laser scans of %d beams in %s (%dx%d cells at %g m), %.1f m driven\n"
+        "simulate: wrote %s\n",
+        scans.size(), options.beams, args.laser_map.c_str(), map.width(), map.height(),
+        map.resolution(), poses.Length(), args.out.c_str());
+  }
+}
+
 void Run(const SimulateArgs& args) {
+  if (!args.laser_map.empty()) return RunInMap(args);
+  if (!args.poses.empty()) throw CLI::ValidationError("--poses", "needs --laser-map");
   sim::SimOptions options = sim::Preset(args.preset);
   if (!args.config.empty()) {
     io::ConfigReader reader(args.config);
@@ -57,13 +97,22 @@ void AddSimulateCommand(CLI::App& root) {
       "simulate",
       "Render a synthetic roadway driven by a roadheader: RGB-D frames (TUM layout), laser scans, "
       "track odometry, the roadway design and exact ground truth");
-  cmd->add_option("--out", args->out, "Output sequence folder");
+  cmd->add_option("--out", args->out,
+                  "Output sequence folder (with --laser-map: the CARMEN log to write)");
   cmd->add_option("--preset", args->preset,
                   "roadway (60 m, thousands of frames), small, dark, junction")
       ->capture_default_str()
       ->check(CLI::IsMember(sim::PresetNames()));
+  cmd->add_option("--laser-map", args->laser_map,
+                  "Instead of a roadway: ray-cast laser scans in this map_server map (YAML) at "
+                  "the poses of --poses, and write them as a CARMEN log whose pose fields hold "
+                  "the exact truth")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--poses", args->poses,
+                  "With --laser-map: TUM trajectory of the laser in the map's frame");
   cmd->add_option("--config", args->config,
-                  "YAML options on top of the preset (see --dump-config)");
+                  "YAML options on top of the preset (see --dump-config; with --laser-map, "
+                  "section map_laser)");
   cmd->add_option("--seed", args->seed, "Seed of every random choice and noise")
       ->each([args](const std::string&) { args->seed_given = true; });
   cmd->add_option("--threads", args->threads, "Render threads (0: all cores)");

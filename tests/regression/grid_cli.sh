@@ -5,9 +5,11 @@ require_data laser/intel-corrected.log.gz
 require_data laser/aces-corrected.log.gz
 L=$DATA/laser
 
-# slam LOG NAME MAX_TRANS_M MAX_ROT_DEG
+# slam LOG NAME MAX_TRANS_M MAX_ROT_DEG (LOG in the shared data, or a path)
 slam() {
-  "$HEADWAY" grid "$L/$1" --out "$WORK/$2" --noisy-odometry 1 -q
+  local log="$L/$1"
+  [ -e "$log" ] || log=$1
+  "$HEADWAY" grid "$log" --out "$WORK/$2" --noisy-odometry 1 -q
   for f in grid.pgm grid.yaml laser_trajectory.txt laser_graph.g2o log_poses.txt grid_summary.txt; do
     [ -s "$WORK/$2/$f" ] || fail "$2: grid left no $f"
   done
@@ -26,6 +28,19 @@ slam() {
 # Measured 0.054 m / 0.57 deg and 0.052 m / 0.36 deg; odometry alone is metres off.
 slam intel-corrected.log.gz intel 0.075 0.8
 slam aces-corrected.log.gz aces 0.075 0.5
+
+# Scans ray-cast in aces's own map along its reference poses, where the truth is exact: the
+# issue's aim of 0.03 m / 0.5 deg holds (measured 0.017 m / 0.11 deg).
+"$HEADWAY" grid "$L/aces-corrected.log.gz" --out "$WORK/aces_map" --log-poses --resolution 0.025 -q
+"$HEADWAY" simulate --laser-map "$WORK/aces_map/grid.yaml" --poses "$WORK/aces_map/log_poses.txt" \
+  --out "$WORK/aces_sim.log" -q
+slam "$WORK/aces_sim.log" aces_sim 0.03 0.5
+# Bad input to the map simulation: named file and line, no log left behind.
+printf '0 1 2 0 0 0 0 1\n1 x 2 0 0 0 0 1\n' >"$WORK/bad_poses.txt"
+expect_exit 1 "bad_poses.txt:2" "$HEADWAY" simulate --laser-map "$WORK/aces_map/grid.yaml" \
+  --poses "$WORK/bad_poses.txt" --out "$WORK/bad_sim.log"
+[ ! -e "$WORK/bad_sim.log" ] || fail "simulate left a log after an error"
+expect_exit 2 "--laser-map" "$HEADWAY" simulate --poses "$WORK/bad_poses.txt" --out "$WORK/bad_sim.log"
 
 # The log's own poses: a map, no SLAM outputs.
 "$HEADWAY" grid "$L/intel-corrected.log.gz" --out "$WORK/own" --log-poses -q

@@ -23,6 +23,7 @@
 #include "headway/sim/motion.hpp"
 #include "render.hpp"
 #include "roadway_scene.hpp"
+#include "seed.hpp"
 
 namespace headway::sim {
 namespace fs = std::filesystem;
@@ -82,14 +83,6 @@ core::Pose3 SensorMount(const std::vector<double>& position, const core::Pose3& 
       Eigen::AngleAxisd(tilt_deg / kRadToDeg, Eigen::Vector3d::UnitX()).toRotationMatrix();
   return core::Pose3(Eigen::Matrix3d(tilt * axes.RotationMatrix()),
                      Eigen::Vector3d(position[0], position[1], position[2]));
-}
-
-std::uint64_t FrameSeed(std::uint64_t seed, std::uint64_t index, std::uint64_t stream) {
-  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                    static_cast<std::uint32_t>(index), static_cast<std::uint32_t>(stream)};
-  std::uint32_t out[2];
-  seq.generate(out, out + 2);
-  return (static_cast<std::uint64_t>(out[0]) << 32) | out[1];
 }
 
 std::vector<core::Obstacle> PlanningObstacles(const Midline& midline, const RoadwayOptions& r,
@@ -215,7 +208,7 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in,
   // Track odometry with slip, heading drift and noise.
   core::Trajectory odom;
   {
-    std::mt19937_64 rng(FrameSeed(options.seed, 0, 7));
+    std::mt19937_64 rng(internal::StreamSeed(options.seed, 0, 7));
     std::normal_distribution<double> gauss(0.0, 1.0);
     const auto& o = options.odometry;
     core::Pose3 pose = core::Pose3::Identity();
@@ -239,8 +232,8 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in,
   for (std::size_t k = 0; k < n_scans; ++k) {
     const double t = round6(t0 + static_cast<double>(k) / options.laser.rate);
     const core::Pose3 T_W_laser = plan.BodyAt(t - t0) * camera.mounting.T_body_laser;
-    scans[k] =
-        internal::ScanLaser(scene, options.laser, T_W_laser, t, FrameSeed(options.seed, k, 3));
+    scans[k] = internal::ScanLaser(scene, options.laser, T_W_laser, t,
+                                   internal::StreamSeed(options.seed, k, 3));
   }
 
   io::WriteImageList(dir / "rgb.txt", rgb_list);
@@ -278,8 +271,8 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in,
     for (std::size_t k = next++; k < n_frames; k = next++) {
       try {
         const core::Pose3 T_W_camera = T_W_body0 * bodies[k] * camera.mounting.T_body_camera;
-        const auto frame =
-            internal::RenderFrame(ctx, visibility, T_W_camera, FrameSeed(options.seed, k, 1));
+        const auto frame = internal::RenderFrame(ctx, visibility, T_W_camera,
+                                                 internal::StreamSeed(options.seed, k, 1));
         const std::string name = StampName(stamps[k]);
         io::WriteBytesAtomically(dir / "rgb" / name,
                                  io::EncodePng(frame.colour, 1, io::PngStrategy::kHuffmanOnly));

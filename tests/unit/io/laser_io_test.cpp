@@ -103,6 +103,35 @@ TEST(LaserTxt, RoundTripAndBadInput) {
   EXPECT_THROW(ReadLaserTxt(dir / "bad.txt"), DataError);
 }
 
+TEST(Carmen, WrittenLogReadsBack) {
+  TempDir dir;
+  std::vector<core::LaserScan> scans(2);
+  for (int k = 0; k < 2; ++k) {
+    scans[k].stamp = 3.0 + 0.2 * k;
+    scans[k].angle_min = -2.0;
+    scans[k].angle_increment = 0.01;
+    scans[k].range_min = 0.1;
+    scans[k].range_max = 40.0;
+    scans[k].ranges = {1.25f, 45.0f, 0.05f, 7.5f};
+    scans[k].pose = core::Pose2(1.5 * k, -2.0, 0.3);
+  }
+  scans[1].odometry = core::Pose2(4.0, 5.0, -0.1);
+  WriteCarmenLog(dir / "out.log", scans);
+  const LaserLog back = ReadCarmenLog(dir / "out.log");
+  ASSERT_EQ(back.scans.size(), 2u);
+  const core::LaserScan& s = back.scans[1];
+  EXPECT_NEAR(s.stamp, 3.2, 1e-9);
+  EXPECT_NEAR(s.angle_min, -2.0, 1e-9);
+  EXPECT_NEAR(s.angle_increment, 0.01, 1e-9);
+  EXPECT_NEAR(s.range_max, 40.0, 1e-9);
+  ASSERT_EQ(s.Points().size(), 2u);  // 45 m is no return, 0.05 m below the minimum
+  EXPECT_NEAR(s.Points()[1].norm(), 7.5, 1e-4);
+  EXPECT_NEAR(s.pose->x(), 1.5, 1e-6);
+  EXPECT_NEAR(s.pose->theta(), 0.3, 1e-8);
+  EXPECT_NEAR(s.odometry->y(), 5.0, 1e-6);
+  EXPECT_NEAR(back.scans[0].odometry->x(), 0.0, 1e-12);  // none given
+}
+
 TEST(Carmen, RealLogs) {
   HEADWAY_REQUIRE_DATA(intel, "laser/intel-corrected.log.gz");
   const LaserLog a = ReadCarmenLog(intel);

@@ -34,6 +34,12 @@ struct CarmenOptions {
 // odometry lines; other message types (PARAM, NEFF, SYNC, ...) are skipped.
 LaserLog ReadCarmenLog(const std::filesystem::path& file, const CarmenOptions& options = {});
 
+// Writes scans as a CARMEN log of ROBOTLASER1 lines (any field of view; plain text, atomically):
+// the laser pose fields hold `pose` and the robot pose fields `odometry` (each 0 0 0 where a scan
+// has none), as ReadCarmenLog reads them back. Readings >= range_max are written as range_max
+// (no return), readings below range_min as 0 (no reading).
+void WriteCarmenLog(const std::filesystem::path& file, const std::vector<core::LaserScan>& scans);
+
 // laser.txt: `timestamp angle_min angle_increment range_min range_max n r_1 ... r_n` a line.
 std::vector<core::LaserScan> ReadLaserTxt(const std::filesystem::path& file);
 void WriteLaserTxt(const std::filesystem::path& file, const std::vector<core::LaserScan>& scans);
