@@ -244,8 +244,8 @@ TEST(SimOptions, PresetsValidateAndConfigRoundTrips) {
       "bad.yaml:3: unknown key 'roadway.widht'");
   // A repeated key is an error, not the first of the two silently winning.
   testing::WriteText(dir / "twice.yaml", "roadway:\n  width: 4\n  width: 5\n");
-  testing::ExpectErrorContaining<io::DataError>(
-      [&] { io::ConfigReader r(dir / "twice.yaml"); }, "twice.yaml:3: duplicate key 'width'");
+  testing::ExpectErrorContaining<io::DataError>([&] { io::ConfigReader r(dir / "twice.yaml"); },
+                                                "twice.yaml:3: duplicate key 'width'");
   SimOptions invalid = Fast();
   invalid.roadway.width = 1.0;
   EXPECT_THROW(Simulate(invalid, dir / "x"), std::invalid_argument);
