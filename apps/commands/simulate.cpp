@@ -4,11 +4,10 @@
 #include "headway/sim/simulate.hpp"
 
 #include <cstdio>
-#include <iostream>
 
 #include "commands/commands.hpp"
+#include "commands/options_file.hpp"
 #include "commands/progress.hpp"
-#include "headway/io/config.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/laser_io.hpp"
 #include "headway/io/map_server.hpp"
@@ -31,18 +30,9 @@ struct SimulateArgs {
 // --laser-map: scans in a map_server map at the poses of a trajectory, written as a CARMEN log.
 void RunInMap(const SimulateArgs& args) {
   sim::MapLaserOptions options;
-  if (!args.config.empty()) {
-    io::ConfigReader reader(args.config);
-    Fields(reader, options);
-    reader.Finish();
-  }
+  LoadOptions(args.config, options);
   if (args.seed_given) options.seed = args.seed;
-  if (args.dump_config) {
-    io::ConfigWriter writer;
-    Fields(writer, options);
-    std::cout << writer.Text();
-    return;
-  }
+  if (args.dump_config) return DumpOptions(options);
   if (args.poses.empty()) throw CLI::RequiredError("--poses");
   if (args.out.empty()) throw CLI::RequiredError("--out");
   const core::OccupancyGrid map = io::ReadOccupancyMap(args.laser_map);
@@ -63,19 +53,10 @@ void Run(const SimulateArgs& args) {
   if (!args.laser_map.empty()) return RunInMap(args);
   if (!args.poses.empty()) throw CLI::ValidationError("--poses", "needs --laser-map");
   sim::SimOptions options = sim::Preset(args.preset);
-  if (!args.config.empty()) {
-    io::ConfigReader reader(args.config);
-    Fields(reader, options);
-    reader.Finish();
-  }
+  LoadOptions(args.config, options);
   if (args.seed_given) options.seed = args.seed;
   if (args.threads >= 0) options.threads = args.threads;
-  if (args.dump_config) {
-    io::ConfigWriter writer;
-    Fields(writer, options);
-    std::cout << writer.Text();
-    return;
-  }
+  if (args.dump_config) return DumpOptions(options);
   if (args.out.empty()) throw CLI::RequiredError("--out");
   ProgressBar bar("simulate", "frames", !args.quiet || args.progress);
   const sim::SimulationSummary s = sim::Simulate(options, args.out, bar.Callback());
