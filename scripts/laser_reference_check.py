@@ -11,6 +11,9 @@ laser_trajectory.txt). For each trajectory it prints:
   relative pose, to the nearest point of scan i (best 80 % of points; lower is better);
 - sharpness: the median distance from each point to the nearest point of a scan more than GAP
   scans away, for GAP 3 and 50 (revisits), below 0.2 m.
+Then, over every other consecutive pair, a plain point-to-line ICP (normals from 5 neighbours,
+correspondences within 0.3 m, Huber at 3 cm) started at the reference's relative pose: how far it
+moves from the reference's relation, and how far the estimate's relation lies from ICP's.
 Needs Debian's python3-numpy and python3-scipy.
 """
 import gzip
@@ -78,6 +81,43 @@ def sharpness(scans, P, gap, cap=0.2, k=64):
     return np.median(best[best < cap])
 
 
+def icp_from(a, tree, normals, b, x):
+    """Point-to-line ICP of points b onto a from relative pose x; None when it loses overlap."""
+    x = x.copy()
+    for _ in range(30):
+        p = place(b, x)
+        d, j = tree.query(p)
+        m = d < 0.3
+        if m.sum() < 10:
+            return None
+        n = normals[j[m]]
+        r = ((p[m] - a[j[m]]) * n).sum(1)
+        c, s = np.cos(x[2]), np.sin(x[2])
+        dp = np.stack([-s * b[m, 0] - c * b[m, 1], c * b[m, 0] - s * b[m, 1]], 1)
+        jac = np.stack([n[:, 0], n[:, 1], (dp * n).sum(1)], 1)
+        w = np.minimum(1.0, 0.03 / np.maximum(np.abs(r), 1e-9))
+        x = x - np.linalg.solve((jac * w[:, None]).T @ jac + 1e-9 * np.eye(3), (jac * w[:, None]).T @ r)
+    return x
+
+
+def icp_check(scans, trees, ref, est):
+    moved, apart = [], []
+    for i in range(0, len(scans) - 1, 2):
+        a, b = scans[i], scans[i + 1]
+        if len(a) < 20 or len(b) < 20:
+            continue
+        _, nn = trees[i].query(a, k=5)
+        normals = np.array([np.linalg.eigh((q - q.mean(0)).T @ (q - q.mean(0)))[1][:, 0]
+                            for q in (a[k] for k in nn)])
+        x0 = relative(ref[i], ref[i + 1])
+        x = icp_from(a, trees[i], normals, b, x0)
+        if x is None:
+            continue
+        moved.append(np.linalg.norm(x[:2] - x0[:2]))
+        apart.append(np.linalg.norm(relative(est[i], est[i + 1])[:2] - x[:2]))
+    return np.array(moved), np.array(apart)
+
+
 def main():
     if len(sys.argv) != 4:
         sys.exit(__doc__)
@@ -94,6 +134,10 @@ def main():
               f"gap>50 {1000 * sharpness(scans, P, 50):.1f} mm")
     better = (fits["estimate"] < fits["reference"]).mean()
     print(f"the estimate fits consecutive scans better on {100 * better:.0f} % of the pairs")
+    moved, apart = icp_check(scans, trees, trajectories["reference"], trajectories["estimate"])
+    print(f"ICP from the reference's relation ({len(moved)} pairs) moves {100 * moved.mean():.2f} cm "
+          f"(median {100 * np.median(moved):.2f}); the estimate lies {100 * apart.mean():.2f} cm "
+          f"(median {100 * np.median(apart):.2f}) from ICP's relation")
 
 
 if __name__ == "__main__":
