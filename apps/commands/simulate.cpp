@@ -51,7 +51,6 @@ void RunInMap(const SimulateArgs& args) {
 
 void Run(const SimulateArgs& args) {
   if (!args.laser_map.empty()) return RunInMap(args);
-  if (!args.poses.empty()) throw CLI::ValidationError("--poses", "needs --laser-map");
   sim::SimOptions options = sim::Preset(args.preset);
   LoadOptions(args.config, options);
   if (args.seed_given) options.seed = args.seed;
@@ -80,23 +79,27 @@ void AddSimulateCommand(CLI::App& root) {
       "track odometry, the roadway design and exact ground truth");
   cmd->add_option("--out", args->out,
                   "Output sequence folder (with --laser-map: the CARMEN log to write)");
-  cmd->add_option("--preset", args->preset,
-                  "roadway (60 m, thousands of frames), small, dark, junction")
-      ->capture_default_str()
-      ->check(CLI::IsMember(sim::PresetNames()));
-  cmd->add_option("--laser-map", args->laser_map,
-                  "Instead of a roadway: ray-cast laser scans in this map_server map (YAML) at "
-                  "the poses of --poses, and write them as a CARMEN log whose pose fields hold "
-                  "the exact truth")
-      ->check(CLI::ExistingFile);
+  CLI::Option* preset =
+      cmd->add_option("--preset", args->preset,
+                      "roadway (60 m, thousands of frames), small, dark, junction")
+          ->capture_default_str()
+          ->check(CLI::IsMember(sim::PresetNames()));
+  CLI::Option* laser_map =
+      cmd->add_option("--laser-map", args->laser_map,
+                      "Instead of a roadway: ray-cast laser scans in this map_server map (YAML) at "
+                      "the poses of --poses, and write them as a CARMEN log whose pose fields hold "
+                      "the exact truth")
+          ->check(CLI::ExistingFile)
+          ->excludes(preset);
   cmd->add_option("--poses", args->poses,
-                  "With --laser-map: TUM trajectory of the laser in the map's frame");
+                  "With --laser-map: TUM trajectory of the laser in the map's frame")
+      ->needs(laser_map);
   cmd->add_option("--config", args->config,
                   "YAML options on top of the preset (see --dump-config; with --laser-map, "
                   "section map_laser)");
   cmd->add_option("--seed", args->seed, "Seed of every random choice and noise")
       ->each([args](const std::string&) { args->seed_given = true; });
-  cmd->add_option("--threads", args->threads, "Render threads (0: all cores)");
+  cmd->add_option("--threads", args->threads, "Render threads (0: all cores)")->excludes(laser_map);
   cmd->add_flag("--dump-config", args->dump_config, "Print the options (preset + config) and exit");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   AddProgressFlag(cmd, &args->progress);
