@@ -248,6 +248,11 @@ BranchAndBoundMatcher::BranchAndBoundMatcher(const ProbabilityGrid& grid, int le
   }
   const std::uint8_t base_outside = base.outside;
   levels_.push_back(std::move(base));
+  // Scratch for the pass along x, sized for the last level and reused by every level.
+  const int last_offset = (1 << (levels - 1)) - 1, last_h = levels > 1 ? 1 << (levels - 2) : 0;
+  std::vector<std::uint8_t> along_x(static_cast<std::size_t>(grid.width() + last_offset) *
+                                    static_cast<std::size_t>(grid.height() + last_offset + last_h));
+  std::vector<std::uint8_t> padded;
   for (int d = 1; d < levels; ++d) {
     const Level& prev = levels_.back();
     const int h = 1 << (d - 1);
@@ -257,16 +262,21 @@ BranchAndBoundMatcher::BranchAndBoundMatcher(const ProbabilityGrid& grid, int le
     next.width = grid.width() + next.offset;
     next.height = grid.height() + next.offset;
     // Cell (x, y) holds the maximum of prev at (g, g), (g + h, g), (g, g + h), (g + h, g + h)
-    // with g = (x, y) - offset: first along x for every prev row needed, then along y.
+    // with g = (x, y) - offset: first along x for every prev row needed, then along y. In prev's
+    // own indices (its offset is h - 1 less) the pair along x is x - h and x: a row copied into
+    // `padded` behind h cells of `outside` reads them at x and x + h.
     const auto nw = static_cast<std::size_t>(next.width);
-    std::vector<std::uint8_t> along_x(nw * static_cast<std::size_t>(next.height + h));
+    const auto pw = static_cast<std::size_t>(prev.width);
+    padded.assign(pw + 2 * static_cast<std::size_t>(h), base_outside);
     for (int r = 0; r < next.height + h; ++r) {
-      const int gy = r - next.offset;
+      const int py = r - next.offset + prev.offset;
       std::uint8_t* row = along_x.data() + static_cast<std::size_t>(r) * nw;
-      for (int x = 0; x < next.width; ++x) {
-        const int gx = x - next.offset;
-        row[x] = static_cast<std::uint8_t>(std::max(prev.At(gx, gy), prev.At(gx + h, gy)));
+      if (py < 0 || py >= prev.height) {
+        std::fill(row, row + nw, base_outside);
+        continue;
       }
+      std::copy_n(prev.value.data() + static_cast<std::size_t>(py) * pw, pw, padded.data() + h);
+      for (std::size_t x = 0; x < nw; ++x) row[x] = std::max(padded[x], padded[x + h]);
     }
     next.value.resize(nw * static_cast<std::size_t>(next.height));
     for (int y = 0; y < next.height; ++y) {
