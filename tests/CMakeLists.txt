@@ -41,7 +41,7 @@ headway_add_test(eval_test
   DEPENDS headway::eval headway::io)
 
 headway_add_test(sim_test
-  SOURCES unit/sim/sim_test.cpp unit/sim/map_laser_test.cpp
+  SOURCES unit/sim/sim_test.cpp unit/sim/map_laser_test.cpp unit/sim/floor_plan_test.cpp
   DEPENDS headway::sim headway::io ${OpenCV_LIBS})
 
 headway_add_test(features_test
@@ -69,7 +69,7 @@ headway_add_test(octree_test
   DEPENDS headway::octree headway_map_truth headway::sim headway::io)
 
 headway_add_test(laser_test
-  SOURCES unit/laser/laser_test.cpp
+  SOURCES unit/laser/laser_test.cpp unit/laser/front_end_test.cpp
   DEPENDS headway::laser)
 
 headway_add_test(navigation_test

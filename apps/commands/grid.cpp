@@ -74,24 +74,29 @@ core::Trajectory ToTum(const std::vector<core::LaserScan>& scans,
   return t;
 }
 
-std::string Summary(const std::string& mode, std::size_t scans, std::size_t mapped,
+std::string Summary(const std::string& mode, bool renumbered, std::size_t scans, std::size_t mapped,
                     const laser::SlamStats* s, const core::OccupancyGrid& g, double seconds) {
   char buf[1024];
   std::snprintf(buf, sizeof(buf),
-                "mode: %s\nscans: %zu\nscans_mapped: %zu\ngrid_width: %d\ngrid_height: %d\n"
+                "mode: %s\nstamps_renumbered: %s\nscans: %zu\nscans_mapped: %zu\ngrid_width: "
+                "%d\ngrid_height: %d\n"
                 "resolution: %.3f\nseconds_total: %.3f\nscans_per_second: %.1f\n",
-                mode.c_str(), scans, mapped, g.width(), g.height(), g.resolution(), seconds,
-                scans / std::max(1e-9, seconds));
+                mode.c_str(), renumbered ? "yes" : "no", scans, mapped, g.width(), g.height(),
+                g.resolution(), seconds, scans / std::max(1e-9, seconds));
   std::string text = buf;
   if (s) {
-    std::snprintf(buf, sizeof(buf),
-                  "nodes: %zu\nsubmaps: %zu\nloop_searches: %zu\nloop_candidates: %zu\nloops: %zu\n"
-                  "loops_rejected: %zu\noptimizations: %zu\n"
-                  "mean_match_score: %.3f\nseconds_matching: %.3f\nseconds_loops: %.3f\n"
-                  "seconds_optimizing: %.3f\nrefine_pairs: %zu\nseconds_refining: %.3f\n",
-                  s->nodes, s->submaps, s->loop_searches, s->loop_candidates, s->loops,
-                  s->loops_rejected, s->optimizations, s->mean_match_score, s->seconds_matching,
-                  s->seconds_loops, s->seconds_optimizing, s->refine_pairs, s->seconds_refining);
+    std::snprintf(
+        buf, sizeof(buf),
+        "scans_matched: %zu\nscans_degenerate: %zu\nscans_odometry: %zu\nscans_unmatched: %zu\n"
+        "nodes: %zu\nsubmaps: %zu\nloop_searches: %zu\nloop_candidates: %zu\nloops: %zu\n"
+        "loops_rejected: %zu\nloops_gated: %zu\nloops_on_edge: %zu\noptimizations: %zu\n"
+        "mean_match_score: %.3f\nseconds_matching: %.3f\nseconds_loops: %.3f\n"
+        "seconds_optimizing: %.3f\nrefine_pairs: %zu\nseconds_refining: %.3f\n",
+        s->scans_matched, s->scans_degenerate, s->scans_odometry, s->scans_unmatched, s->nodes,
+        s->submaps, s->loop_searches, s->loop_candidates, s->loops, s->loops_rejected,
+        s->loops_gated, s->loops_on_edge, s->optimizations, s->mean_match_score,
+        s->seconds_matching, s->seconds_loops, s->seconds_optimizing, s->refine_pairs,
+        s->seconds_refining);
     text += buf;
   }
   return text;
@@ -256,8 +261,8 @@ void Run(GridArgs& a) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const std::string summary =
-      Summary(mode, n, projected.size(), slam ? &slam->stats : nullptr, grid, seconds);
+  const std::string summary = Summary(mode, log.renumbered, n, projected.size(),
+                                      slam ? &slam->stats : nullptr, grid, seconds);
   io::WriteAtomically(in.out / "grid_summary.txt", [&](std::ostream& o) { o << summary; });
   if (in.manifest && fs::equivalent(in.out, a.input)) {
     io::RecordStage(in.out, "grid", FlattenOptions(a.options), inputs, outputs);

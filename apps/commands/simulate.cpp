@@ -4,6 +4,7 @@
 #include "headway/sim/simulate.hpp"
 
 #include <cstdio>
+#include <filesystem>
 
 #include "commands/commands.hpp"
 #include "commands/options_file.hpp"
@@ -12,6 +13,7 @@
 #include "headway/io/laser_io.hpp"
 #include "headway/io/map_server.hpp"
 #include "headway/io/trajectory_io.hpp"
+#include "headway/sim/floor_plan.hpp"
 #include "headway/sim/map_laser.hpp"
 
 namespace headway::apps {
@@ -19,7 +21,7 @@ namespace {
 
 struct SimulateArgs {
   std::string out, config, preset = "roadway";
-  std::string laser_map, poses;
+  std::string laser_map, poses, floor_plan;
   std::uint64_t seed = 0;
   bool seed_given = false;
   int threads = -1;
@@ -49,8 +51,48 @@ void RunInMap(const SimulateArgs& args) {
   }
 }
 
+// Options of --floor-plan: the plan and the laser that scans it.
+struct FloorPlanRun {
+  sim::FloorPlanOptions plan;
+  sim::MapLaserOptions laser;
+};
+template <typename Io>
+void Fields(Io& io, FloorPlanRun& o) {
+  Fields(io, o.plan);
+  Fields(io, o.laser);
+}
+
+// --floor-plan: a corridor, ring or branches map, a path through it and the scans along it.
+void RunFloorPlan(const SimulateArgs& args) {
+  FloorPlanRun options;
+  options.plan = sim::FloorPlanPreset(args.floor_plan);
+  LoadOptions(args.config, options);
+  options.plan.layout = args.floor_plan;  // the flag over the file
+  if (args.seed_given) options.plan.seed = options.laser.seed = args.seed;
+  if (args.dump_config) return DumpOptions(options);
+  if (args.out.empty()) throw CLI::RequiredError("--out");
+  std::string why;
+  if (!options.plan.IsValid(&why)) throw io::DataError(args.config, "", why);
+  const sim::FloorPlan plan = sim::MakeFloorPlan(options.plan);
+  const std::vector<core::LaserScan> scans =
+      sim::SimulateScansInMap(plan.map, plan.path, options.laser);
+  const std::filesystem::path out = args.out;
+  std::filesystem::create_directories(out);
+  io::WriteOccupancyMap(out / "map.yaml", plan.map);
+  io::WriteTumTrajectory(out / "truth.txt", plan.path);
+  io::WriteCarmenLog(out / "laser.log", scans);
+  if (!args.quiet) {
+    std::printf(
+        "simulate: %s floor plan, %dx%d cells at %g m; %zu laser scans along %.1f m\n"
+        "simulate: wrote %s/{map.yaml,map.pgm,truth.txt,laser.log}\n",
+        options.plan.layout.c_str(), plan.map.width(), plan.map.height(), plan.map.resolution(),
+        scans.size(), plan.path.Length(), args.out.c_str());
+  }
+}
+
 void Run(const SimulateArgs& args) {
   if (!args.laser_map.empty()) return RunInMap(args);
+  if (!args.floor_plan.empty()) return RunFloorPlan(args);
   sim::SimOptions options = sim::Preset(args.preset);
   LoadOptions(args.config, options);
   if (args.seed_given) options.seed = args.seed;
@@ -91,6 +133,15 @@ void AddSimulateCommand(CLI::App& root) {
                       "the exact truth")
           ->check(CLI::ExistingFile)
           ->excludes(preset);
+  CLI::Option* floor_plan =
+      cmd->add_option(
+             "--floor-plan", args->floor_plan,
+             "Instead of a roadway: a floor plan (corridor, ring, branches; section "
+             "floor_plan), a path through it and laser scans along it (section map_laser); "
+             "--out DIR gets map.yaml/.pgm, truth.txt and laser.log (CARMEN, exact truth)")
+          ->check(CLI::IsMember(sim::FloorPlanLayouts()))
+          ->excludes(preset)
+          ->excludes(laser_map);
   cmd->add_option("--poses", args->poses,
                   "With --laser-map: TUM trajectory of the laser in the map's frame")
       ->needs(laser_map);
@@ -99,7 +150,9 @@ void AddSimulateCommand(CLI::App& root) {
                   "section map_laser)");
   cmd->add_option("--seed", args->seed, "Seed of every random choice and noise")
       ->each([args](const std::string&) { args->seed_given = true; });
-  cmd->add_option("--threads", args->threads, "Render threads (0: all cores)")->excludes(laser_map);
+  cmd->add_option("--threads", args->threads, "Render threads (0: all cores)")
+      ->excludes(laser_map)
+      ->excludes(floor_plan);
   cmd->add_flag("--dump-config", args->dump_config, "Print the options (preset + config) and exit");
   cmd->add_flag("-q,--quiet", args->quiet, "Print nothing on success");
   AddProgressFlag(cmd, &args->progress);

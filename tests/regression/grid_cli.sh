@@ -35,6 +35,30 @@ slam aces-corrected.log.gz aces 0.075 0.5
 "$HEADWAY" simulate --laser-map "$WORK/aces_map/grid.yaml" --poses "$WORK/aces_map/log_poses.txt" \
   --out "$WORK/aces_sim.log" -q
 slam "$WORK/aces_sim.log" aces_sim 0.03 0.5
+# A simulated 80 m corridor with smooth walls and sparse niches, driven there and back twice, from
+# seeded noisy odometry, scored against exact truth. Along the corridor only the niches and the
+# dead ends fix the position; the previous front end slid back at every scan (ATE 16.5 m, worst
+# relation 26 m). Measured 0.40 m ATE and 0.96 m worst relation (the issue's aim, 0.3 m, is not
+# met yet); a gross failure is above 2 m.
+printf 'floor_plan:\n  length: 80\n  passes: 2\n' >"$WORK/corridor.yaml"
+"$HEADWAY" simulate --floor-plan corridor --config "$WORK/corridor.yaml" --out "$WORK/corridor" -q
+for f in map.yaml map.pgm truth.txt laser.log; do
+  [ -s "$WORK/corridor/$f" ] || fail "simulate --floor-plan left no $f"
+done
+"$HEADWAY" grid "$WORK/corridor/laser.log" --out "$WORK/corridor_slam" --noisy-odometry 1 -q
+"$HEADWAY" evaluate --gt "$WORK/corridor/truth.txt" --make-relations "$WORK/corridor/rel.txt" >/dev/null
+"$HEADWAY" evaluate --gt "$WORK/corridor/truth.txt" --est "$WORK/corridor_slam/laser_trajectory.txt" \
+  --relations "$WORK/corridor/rel.txt" >"$WORK/corridor_eval.txt"
+ate=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/corridor_eval.txt")
+worst=$(awk '$1 == "relations.max_translational_error" { print $2 }' "$WORK/corridor_eval.txt")
+echo "corridor: ATE $ate m, worst relation $worst m ($(grep '^scans_degenerate:' "$WORK/corridor_slam/grid_summary.txt"))"
+metric corridor_slam.ate_m "$ate"
+metric corridor_slam.max_relation_m "$worst"
+awk -v w="$worst" 'BEGIN { exit !(w < 2.0) }' || fail "corridor: worst relation $worst m (gross failure)"
+grep -q '^scans_degenerate: [1-9]' "$WORK/corridor_slam/grid_summary.txt" ||
+  fail "corridor: no scan was found degenerate"
+expect_exit 2 "floor-plan" "$HEADWAY" simulate --floor-plan maze --out "$WORK/maze"
+
 # Bad input to the map simulation: named file and line, no log left behind.
 printf '0 1 2 0 0 0 0 1\n1 x 2 0 0 0 0 1\n' >"$WORK/bad_poses.txt"
 expect_exit 1 "bad_poses.txt:2" "$HEADWAY" simulate --laser-map "$WORK/aces_map/grid.yaml" \

@@ -30,7 +30,7 @@ void StatsLines(std::ostringstream& out, const std::string& prefix, const ErrorS
 
 std::string ToText(const EvaluationReport& r) {
   std::ostringstream out;
-  char buf[200];
+  char buf[400];
   if (r.ate) {
     out << "compared_pose_pairs " << r.ate->error.count << " pairs\n";
     StatsLines(out, "absolute_translational_error", r.ate->error, "m");
@@ -59,9 +59,10 @@ std::string ToText(const EvaluationReport& r) {
     const auto& x = *r.relations;
     std::snprintf(buf, sizeof(buf),
                   "relations %zu compared, %zu skipped\nrelations.translational_error %f +- %f m\n"
-                  "relations.rotational_error %f +- %f deg\n",
+                  "relations.rotational_error %f +- %f deg\n"
+                  "relations.max_translational_error %f m\nrelations.max_rotational_error %f deg\n",
                   x.translation.count, x.skipped, x.translation.mean, x.translation.std,
-                  x.rotation_deg.mean, x.rotation_deg.std);
+                  x.rotation_deg.mean, x.rotation_deg.std, x.translation.max, x.rotation_deg.max);
     out << buf;
   }
   return out.str();
@@ -101,6 +102,8 @@ std::string ToJson(const EvaluationReport& r) {
     sections.push_back("\"relations\": {\"trans_mean\": " + Num(x.translation.mean) +
                        ", \"trans_std\": " + Num(x.translation.std) + ", \"rot_mean_deg\": " +
                        Num(x.rotation_deg.mean) + ", \"rot_std_deg\": " + Num(x.rotation_deg.std) +
+                       ", \"trans_max\": " + Num(x.translation.max) +
+                       ", \"rot_max_deg\": " + Num(x.rotation_deg.max) +
                        ", \"count\": " + std::to_string(x.translation.count) +
                        ", \"skipped\": " + std::to_string(x.skipped) + "}");
   }

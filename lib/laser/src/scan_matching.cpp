@@ -182,6 +182,9 @@ Match CorrelativeSearch(const ProbabilityGrid& grid, const std::vector<Eigen::Ve
           best.score = score;
           best.pose = core::Pose2(initial.x() + dx * grid.resolution(),
                                   initial.y() + dy * grid.resolution(), theta);
+          best.edge_x = n_cells > 0 && std::abs(dx) == n_cells;
+          best.edge_y = n_cells > 0 && std::abs(dy) == n_cells;
+          best.edge_theta = n_angles > 0 && std::abs(a) == n_angles;
         }
       }
     }
@@ -189,28 +192,35 @@ Match CorrelativeSearch(const ProbabilityGrid& grid, const std::vector<Eigen::Ve
   return best;
 }
 
-core::Pose2 RefineWithCeres(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
-                            const core::Pose2& initial, const RefineWeights& w) {
-  if (points.empty()) return initial;
+Refined RefineWithCeres(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
+                        const core::Pose2& initial, const RefineWeights& w) {
+  Refined out;
+  out.pose = initial;
+  if (points.empty()) return out;
   double pose[3] = {initial.x(), initial.y(), initial.theta()};
   ceres::Problem problem;
   const double scale = w.occupied / std::sqrt(static_cast<double>(points.size()));
-  std::unique_ptr<DistanceCrop> crop;
+  // The distance field around the points at the initial pose, with room to move: the cost when
+  // distance_cap > 0, and the Hessian always.
+  constexpr double kHessianCap = 0.3;  // metres, when the cost is on the probabilities
+  const double cap = w.distance_cap > 0.0 ? w.distance_cap : kHessianCap;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
+  for (const auto& p : points) {
+    const Eigen::Vector2d q = initial * p;
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const Eigen::Vector2d margin = Eigen::Vector2d::Constant(0.5);
+  const DistanceCrop crop(grid, grid.CellOf(lo - margin), grid.CellOf(hi + margin), cap);
+  using DistanceCost = PointsOnFieldCost<DistanceAdapter>;
+  // Unscaled residuals (metres), for the Hessian; owned here, not by the problem.
+  const ceres::AutoDiffCostFunction<DistanceCost, ceres::DYNAMIC, 3> distance(
+      new DistanceCost(DistanceAdapter{&crop}, grid, points, 1.0, false),
+      static_cast<int>(points.size()));
   if (w.distance_cap > 0.0) {
-    // The field around the points at the initial pose, with room to move.
-    Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
-    for (const auto& p : points) {
-      const Eigen::Vector2d q = initial * p;
-      lo = lo.cwiseMin(q);
-      hi = hi.cwiseMax(q);
-    }
-    const Eigen::Vector2d margin = Eigen::Vector2d::Constant(0.5);
-    crop = std::make_unique<DistanceCrop>(grid, grid.CellOf(lo - margin), grid.CellOf(hi + margin),
-                                          w.distance_cap);
-    using Cost = PointsOnFieldCost<DistanceAdapter>;
     problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<Cost, ceres::DYNAMIC, 3>(
-            new Cost(DistanceAdapter{crop.get()}, grid, points, scale / w.distance_cap, false),
+        new ceres::AutoDiffCostFunction<DistanceCost, ceres::DYNAMIC, 3>(
+            new DistanceCost(DistanceAdapter{&crop}, grid, points, scale / cap, false),
             static_cast<int>(points.size())),
         nullptr, pose);
   } else {
@@ -230,7 +240,85 @@ core::Pose2 RefineWithCeres(const ProbabilityGrid& grid, const std::vector<Eigen
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-  return core::Pose2(pose[0], pose[1], pose[2]);
+  out.pose = core::Pose2(pose[0], pose[1], pose[2]);
+
+  const std::size_t n = points.size();
+  out.distance.assign(n, cap);
+  std::vector<double> jacobian(3 * n, 0.0);
+  const double* parameters[] = {pose};
+  double* jacobians[] = {jacobian.data()};
+  distance.Evaluate(parameters, out.distance.data(), jacobians);
+  out.gradient.resize(n);
+  for (std::size_t i = 0; i < n; ++i) out.gradient[i] = {jacobian[3 * i], jacobian[3 * i + 1]};
+  return out;
+}
+
+std::vector<Eigen::Vector2d> ScanNormals(const std::vector<Eigen::Vector2d>& points,
+                                         double beam_increment, double max_incidence) {
+  // Neighbours in beam order each side, and how many returns a fit needs: a line through 1 cm
+  // range noise over a few centimetres of wall would point anywhere, and its random component
+  // along a corridor would read as information there.
+  constexpr std::size_t kSide = 8;
+  constexpr int kMinPoints = 5;
+  constexpr double kMinRadius = 0.05;  // metres: the range noise, a few times over
+  const double spread = 2.0 * std::abs(beam_increment) / std::cos(max_incidence);
+  const std::size_t n = points.size();
+  std::vector<Eigen::Vector2d> normals(n, Eigen::Vector2d::Zero());
+  for (std::size_t i = 0; i < n; ++i) {
+    // Two returns either side on one surface seen at most max_incidence from its normal lie
+    // within this of the return.
+    const double radius = std::max(kMinRadius, spread * points[i].norm());
+    const double r2 = radius * radius;
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    int count = 0;
+    const std::size_t lo = i >= kSide ? i - kSide : 0, hi = std::min(n - 1, i + kSide);
+    for (std::size_t j = lo; j <= hi; ++j) {
+      if ((points[j] - points[i]).squaredNorm() > r2) continue;
+      mean += points[j];
+      ++count;
+    }
+    if (count < kMinPoints) continue;
+    mean /= count;
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (std::size_t j = lo; j <= hi; ++j) {
+      if ((points[j] - points[i]).squaredNorm() > r2) continue;
+      const Eigen::Vector2d d = points[j] - mean;
+      cov += d * d.transpose();
+    }
+    // Smallest eigenvector of the 2x2 scatter: across the line.
+    const double a = cov(0, 0), b = cov(0, 1), c = cov(1, 1);
+    const double theta = 0.5 * std::atan2(2.0 * b, a - c);  // major axis
+    const Eigen::Vector2d normal(-std::sin(theta), std::cos(theta));
+    // Seen more obliquely than max_incidence: a grazing return, no normal.
+    if (std::abs(normal.dot(points[i].normalized())) < std::cos(max_incidence)) continue;
+    normals[i] = normal;
+  }
+  return normals;
+}
+
+Geometry MatchGeometry(const std::vector<Eigen::Vector2d>& points,
+                       const std::vector<Eigen::Vector2d>& normals,
+                       const std::vector<double>& distance,
+                       const std::vector<Eigen::Vector2d>& gradient, const core::Pose2& pose,
+                       double max_distance) {
+  Geometry g;
+  const double c = std::cos(pose.theta()), s = std::sin(pose.theta());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2d& m = normals[i];
+    if ((m.x() == 0.0 && m.y() == 0.0) || !(distance[i] < max_distance)) continue;
+    const Eigen::Vector2d n(c * m.x() - s * m.y(), s * m.x() + c * m.y());
+    // Off the wall's own line the field's gradient is the submap wall's normal: a return whose
+    // surface turns another way than the wall it lies near (the side of a niche the submap does
+    // not have) is no inlier.
+    const double slope = gradient[i].norm();
+    if (slope > 0.5 && std::abs(n.dot(gradient[i])) < std::cos(M_PI / 4.0) * slope) continue;
+    const Eigen::Vector2d& p = points[i];
+    const Eigen::Vector2d dp(-s * p.x() - c * p.y(), c * p.x() - s * p.y());  // d(R p)/dtheta
+    const Eigen::Vector3d J(n.x(), n.y(), n.dot(dp));
+    g.hessian += J * J.transpose();
+    ++g.inliers;
+  }
+  return g;
 }
 
 BranchAndBoundMatcher::BranchAndBoundMatcher(const ProbabilityGrid& grid, int levels, float unknown)
@@ -334,8 +422,14 @@ Match BranchAndBoundMatcher::Search(const std::vector<Eigen::Vector2d>& points,
     }
     c.score = sum * inv_n;
   };
-  auto by_score = [](const Candidate& a, const Candidate& b) {
+  // Equal scores (a corridor's ridge scores the same all along it) go to the candidate nearest
+  // the window's centre, the prior, not to one end of the window.
+  auto by_score = [n_angles](const Candidate& a, const Candidate& b) {
     if (a.score != b.score) return a.score > b.score;
+    const int da = a.dx * a.dx + a.dy * a.dy, db = b.dx * b.dx + b.dy * b.dy;
+    if (da != db) return da < db;
+    const int ta = std::abs(a.angle - n_angles), tb = std::abs(b.angle - n_angles);
+    if (ta != tb) return ta < tb;
     if (a.angle != b.angle) return a.angle < b.angle;
     if (a.dx != b.dx) return a.dx < b.dx;
     return a.dy < b.dy;

@@ -15,6 +15,9 @@ namespace headway::laser::internal {
 struct Match {
   core::Pose2 pose;    // of the scan in the grid's frame
   double score = 0.0;  // mean probability of the points' cells
+  // CorrelativeSearch: the best candidate lies on the window's edge along x, y or theta (the
+  // score still rose toward the outside: no peak inside the window along that axis).
+  bool edge_x = false, edge_y = false, edge_theta = false;
 };
 
 // Exhaustive search over ±linear (metres) and ±angular (radians) around `initial`, at the grid
@@ -31,9 +34,45 @@ struct RefineWeights {
   double distance_cap = 0.0;
 };
 
+struct Refined {
+  core::Pose2 pose;
+  // Per point, the capped distance (metres) to the nearest occupied cell at `pose`, and its
+  // gradient in the grid frame (unit length off a wall's own line, zero beyond the cap).
+  std::vector<double> distance;
+  std::vector<Eigen::Vector2d> gradient;
+};
+
+// Unit normals of a scan's returns (laser frame, in beam order, `beam_increment` radians apart):
+// across the line fitted to each return and its neighbours in beam order (up to eight each side)
+// as near as two returns either side on a surface seen at `max_incidence` radians from its
+// normal; zero where fewer than five returns are that near, or the surface is seen more
+// obliquely (a wall at a grazing angle, a lone post).
+std::vector<Eigen::Vector2d> ScanNormals(const std::vector<Eigen::Vector2d>& points,
+                                         double beam_increment, double max_incidence);
+
+struct Geometry {
+  // Sum over the inliers of J J^T, J the gradient of the point-to-line distance over (x, y,
+  // theta) of the pose in the grid frame: the match's information for unit variance per return.
+  // It depends on the scan's own shape, not on the submap's rendering of it, so it is flat along
+  // a corridor's length even where the submap's wall is dotted with gaps.
+  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
+  int inliers = 0;  // returns with a normal near a wall of the same direction
+};
+
+// At `pose`; inliers are the returns whose distance (from RefineWithCeres) is below
+// `max_distance` (metres, below the field's cap) and whose normal lies within 45 degrees of the
+// submap wall's (the distance field's gradient).
+Geometry MatchGeometry(const std::vector<Eigen::Vector2d>& points,
+                       const std::vector<Eigen::Vector2d>& normals,
+                       const std::vector<double>& distance,
+                       const std::vector<Eigen::Vector2d>& gradient, const core::Pose2& pose,
+                       double max_distance);
+
 // Ceres (dense QR, a few iterations) on the interpolated grid; `initial` also anchors the priors.
-core::Pose2 RefineWithCeres(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
-                            const core::Pose2& initial, const RefineWeights& weights);
+// The distances are capped at weights.distance_cap, or 0.3 m when the refinement runs on the
+// probabilities.
+Refined RefineWithCeres(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
+                        const core::Pose2& initial, const RefineWeights& weights);
 
 // Fraction of the points that fall on cells the grid has observed.
 double KnownFraction(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,

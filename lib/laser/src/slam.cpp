@@ -16,6 +16,7 @@
 #include "graph_options.hpp"
 #include "headway/backend/optimize.hpp"
 #include "headway/laser/occupancy.hpp"
+#include "motion_fusion.hpp"
 #include "pair_refinement.hpp"
 #include "probability_grid.hpp"
 #include "scan_matching.hpp"
@@ -51,6 +52,37 @@ std::vector<Eigen::Vector2d> MatchPoints(const core::LaserScan& scan, const Slam
   return points;
 }
 
+// A match's information about the pose in the grid frame: the point-to-line Hessian of its
+// inliers (within 3 point_sigma of a wall: a return farther off, a niche's side lying near a
+// straight wall of the submap, is no evidence) for `point_sigma` per return, counted as at most
+// `effective_points` independent ones.
+Eigen::Matrix3d MatchInformation(const std::vector<Eigen::Vector2d>& points,
+                                 const std::vector<Eigen::Vector2d>& normals,
+                                 const internal::Refined& m, double cap, const FrontEndOptions& f) {
+  const internal::Geometry g = internal::MatchGeometry(points, normals, m.distance, m.gradient,
+                                                       m.pose, std::min(cap, 3.0 * f.point_sigma));
+  if (g.inliers <= 0) return Eigen::Matrix3d::Zero();
+  const double independent = std::min(1.0, f.effective_points / g.inliers);
+  const Eigen::Matrix3d info = g.hessian * (independent / (f.point_sigma * f.point_sigma));
+  return 0.5 * (info + info.transpose());
+}
+
+// Information about a pose in the grid frame (x, y, theta) as information about the error of a
+// relative pose ending there (in that pose's own frame, as the pose graph's residual).
+Eigen::Matrix3d InFrameOf(const core::Pose2& pose, const Eigen::Matrix3d& information) {
+  const double c = std::cos(pose.theta()), s = std::sin(pose.theta());
+  Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
+  A.topLeftCorner<2, 2>() << c, -s, s, c;
+  return A.transpose() * information * A;
+}
+
+// (L^-1 + S)^-1 = L (I + S L)^-1: information `L` with the variances `floor` added, defined for a
+// singular L (nothing known along some direction stays nothing).
+Eigen::Matrix3d WithFloor(const Eigen::Matrix3d& L, const Eigen::Vector3d& floor) {
+  const Eigen::Matrix3d out = L * (Eigen::Matrix3d::Identity() + floor.asDiagonal() * L).inverse();
+  return 0.5 * (out + out.transpose());
+}
+
 Eigen::Matrix3d Information(double sigma_xy, double sigma_theta) {
   return Eigen::Vector3d(1.0 / (sigma_xy * sigma_xy), 1.0 / (sigma_xy * sigma_xy),
                          1.0 / (sigma_theta * sigma_theta))
@@ -79,6 +111,16 @@ void Validate(const SlamOptions& o) {
            o.loop_sigma_theta > 0 && o.loop_loss_scale > 0,
        "sigmas and loop_loss_scale must be > 0");
   need(o.threads >= 0, "threads must be >= 0");
+  const FrontEndOptions& f = o.front_end;
+  need(f.point_sigma > 0.0 && f.effective_points > 0.0 && f.gate > 0.0,
+       "front_end.point_sigma, effective_points and gate must be > 0");
+  need(f.max_incidence > 0.0 && f.max_incidence < 90.0,
+       "front_end.max_incidence must be in (0, 90) degrees");
+  for (const MotionModelOptions* m : {&f.odometry, &f.constant_velocity}) {
+    need(m->translation_per_metre >= 0.0 && m->rotation_per_metre >= 0.0 &&
+             m->rotation_per_radian >= 0.0 && m->translation_floor > 0.0 && m->rotation_floor > 0.0,
+         "front_end motion model: sigmas must be >= 0, floors > 0");
+  }
   need(o.max_memory_gb >= 0.0, "max_memory_gb must be >= 0");
   const PairRefineOptions& r = o.refine;
   need(r.rounds >= 0 && r.max_pairs >= 0, "refine.rounds and refine.max_pairs must be >= 0");
@@ -124,6 +166,7 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
   const internal::RefineWeights weights{1.0, o.translation_weight, o.rotation_weight,
                                         o.refine_distance_cap};
   const backend::OptimizeOptions opt = internal::GraphOptions(o.loop_loss_scale);
+  const double cap = o.refine_distance_cap > 0.0 ? o.refine_distance_cap : 0.3;  // as the matcher
 
   auto new_submap = [&]() {
     auto s = std::make_unique<Submap>();
@@ -199,11 +242,33 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
     return graph.vertices.at(s.reference) * local[static_cast<std::size_t>(s.reference)].Inverse();
   };
 
+  const FrontEndOptions& fe = o.front_end;
+  const MotionModelOptions& motion = odometry ? fe.odometry : fe.constant_velocity;
+  std::vector<Eigen::Matrix3d> covariance(n, Eigen::Matrix3d::Zero());  // of local[k]
+  // The relative pose from the last node to the current scan, by the prediction's steps, and its
+  // covariance in the last node's frame: the odometry part of the next node edge.
+  core::Pose2 chain;
+  Eigen::Matrix3d chain_covariance = Eigen::Matrix3d::Zero();
   for (std::size_t k = 0; k < n; ++k) {
     if (progress) progress(k + 1, n);
     const core::LaserScan& scan = scans[k];
-    const std::vector<Eigen::Vector2d> points = MatchPoints(scan, o);
+    std::vector<Eigen::Vector2d> points = MatchPoints(scan, o);
+    std::vector<Eigen::Vector2d> normals;
+    if (fe.fuse) {
+      // Only the returns with a normal are matched: no grazing ones.
+      const std::vector<Eigen::Vector2d> all_normals =
+          internal::ScanNormals(points, scan.angle_increment, fe.max_incidence * M_PI / 180.0);
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        if (all_normals[i].x() == 0.0 && all_normals[i].y() == 0.0) continue;
+        points[kept] = points[i];
+        normals.push_back(all_normals[i]);
+        ++kept;
+      }
+      points.resize(kept);
+    }
     const auto t_match = Clock::now();
+    Eigen::Matrix3d match_information = Eigen::Matrix3d::Zero();  // of local[k], this scan's
     if (k > 0) {
       core::Pose2 delta;
       if (odometry) {
@@ -212,6 +277,11 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
         delta = local[k - 2].Inverse() * local[k - 1];
       }
       const core::Pose2 predicted = local[k - 1] * delta;
+      const Eigen::Matrix3d Q = internal::StepCovariance(delta, motion);
+      const Eigen::Matrix3d predicted_covariance =
+          internal::PropagateCovariance(local[k - 1], covariance[k - 1], delta, Q);
+      chain_covariance = internal::PropagateCovariance(chain, chain_covariance, delta, Q);
+      chain = chain * delta;
       bool match = true;
       if (odometry && o.match_nodes_only && last_node >= 0) {
         const core::Pose2 moved = local[static_cast<std::size_t>(last_node)].Inverse() * predicted;
@@ -219,15 +289,37 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
                 std::abs(moved.theta()) >= o.node_rotation ||
                 scan.stamp - scans[static_cast<std::size_t>(last_node)].stamp >= o.node_seconds;
       }
+      local[k] = predicted;
+      covariance[k] = predicted_covariance;
       if (match) {
         const internal::ProbabilityGrid& grid = *active.front()->grid;
         const internal::Match coarse =
             internal::CorrelativeSearch(grid, points, predicted, o.search_linear, o.search_angular);
-        local[k] = internal::RefineWithCeres(grid, points, coarse.pose, weights);
+        const internal::Refined refined =
+            internal::RefineWithCeres(grid, points, coarse.pose, weights);
+        if (fe.fuse) {
+          match_information = MatchInformation(points, normals, refined, cap, fe);
+          const internal::Fusion fused = internal::FuseMatch(
+              predicted, predicted_covariance, refined.pose, match_information, fe.gate);
+          local[k] = fused.pose;
+          covariance[k] = fused.covariance;
+          match_information = fused.information;
+          if (!fused.accepted) {
+            match_information.setZero();
+            ++stats.scans_odometry;
+          } else if (fused.degenerate) {
+            ++stats.scans_degenerate;
+          } else {
+            ++stats.scans_matched;
+          }
+        } else {
+          local[k] = refined.pose;
+          ++stats.scans_matched;
+        }
         score_sum += internal::Score(grid, points, local[k], grid.unknown());
         ++scored;
       } else {
-        local[k] = predicted;
+        ++stats.scans_unmatched;
       }
     }
     stats.seconds_matching += Seconds(t_match);
@@ -254,9 +346,26 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
     } else {
       const core::Pose2 rel = local[static_cast<std::size_t>(last_node)].Inverse() * local[k];
       graph.vertices[id] = graph.vertices.at(last_node) * rel;
-      graph.edges.push_back(
-          {last_node, id, rel, Information(o.odometry_sigma_xy, o.odometry_sigma_theta)});
+      Eigen::Matrix3d information = Information(o.odometry_sigma_xy, o.odometry_sigma_theta);
+      if (fe.fuse) {
+        // The prediction's chain since the last node (its covariance in the edge residual's
+        // frame, the new node's), and half this node's match: its error relative to the submap
+        // is shared by the edges on either side.
+        Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
+        const double c = std::cos(chain.theta()), s = std::sin(chain.theta());
+        A.topLeftCorner<2, 2>() << c, -s, s, c;
+        const Eigen::Matrix3d odometry_part = (A.transpose() * chain_covariance * A).inverse();
+        const Eigen::Vector3d floor(o.odometry_sigma_xy * o.odometry_sigma_xy,
+                                    o.odometry_sigma_xy * o.odometry_sigma_xy,
+                                    o.odometry_sigma_theta * o.odometry_sigma_theta);
+        information =
+            odometry_part + WithFloor(0.5 * InFrameOf(local[k], match_information), floor);
+        information = 0.5 * (information + information.transpose()).eval();
+      }
+      graph.edges.push_back({last_node, id, rel, information});
     }
+    chain = core::Pose2();
+    chain_covariance.setZero();
     last_node = id;
     ++stats.nodes;
     ++nodes_since_opt;
@@ -348,6 +457,7 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
           1, (points.size() + o.loop_points - 1) / std::max(1, o.loop_points));
       for (std::size_t i = 0; i < points.size(); i += every) sparse.push_back(points[i]);
       std::vector<internal::Match> found(candidates.size());
+      std::vector<Eigen::Matrix3d> loop_information(candidates.size(), Eigen::Matrix3d::Zero());
       std::atomic<std::size_t> next{0};
       std::vector<std::thread> pool;
       const int workers = std::min<int>(threads, static_cast<int>(candidates.size()));
@@ -358,7 +468,11 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
             internal::Match m = s.matcher->Search(sparse, centers[i], windows[i].x(),
                                                   windows[i].y(), o.loop_min_score);
             if (m.score > 0.0) {
-              m.pose = internal::RefineWithCeres(*s.grid, points, m.pose, weights);
+              const internal::Refined refined =
+                  internal::RefineWithCeres(*s.grid, points, m.pose, weights);
+              m.pose = refined.pose;
+              if (fe.fuse)
+                loop_information[i] = MatchInformation(points, normals, refined, cap, fe);
               m.score =
                   internal::Score(*s.grid, points, m.pose, static_cast<float>(o.loop_unknown));
               const Eigen::Vector2i at = s.grid->CellOf(m.pose.translation());
@@ -386,11 +500,53 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
         if (found[i].score < o.loop_min_score) continue;
         ++stats.loop_candidates;
         const Submap& s = *candidates[i];
+        core::Pose2 measured = found[i].pose;
+        Eigen::Matrix3d information = Information(o.loop_sigma_xy, o.loop_sigma_theta);
+        if (fe.fuse) {
+          // The search window is three standard deviations of the drift since the submap was
+          // anchored: a prior on where the node lies in the submap. Fused with the match by its
+          // information, a loop keeps the prior along what the scan does not constrain (along a
+          // corridor's length it says nothing), and is refused when the drift cannot explain it.
+          const double sl = windows[i].x() / 3.0, sa = windows[i].y() / 3.0;
+          const Eigen::Matrix3d prior = Eigen::Vector3d(sl * sl, sl * sl, sa * sa).asDiagonal();
+          // A loop edge is trusted to loop_sigma_*: it keeps only the directions the match pins
+          // at least that well (a niche far down a corridor pins its length only loosely).
+          const Eigen::Matrix3d trusted =
+              Eigen::Vector3d(o.loop_sigma_xy * o.loop_sigma_xy, o.loop_sigma_xy * o.loop_sigma_xy,
+                              o.loop_sigma_theta * o.loop_sigma_theta)
+                  .asDiagonal();
+          const internal::Fusion fused = internal::FuseMatch(
+              centers[i], prior, found[i].pose, loop_information[i], fe.gate, &trusted);
+          if (!fused.accepted) {
+            ++stats.loops_gated;
+            continue;
+          }
+          // An optimum on the window's edge along a direction the match is trusted in is no
+          // verified peak: the score still rose toward the outside (a corridor's ridge, a place
+          // that aliases), and where it stopped is the window's doing.
+          const Eigen::Vector2d moved = found[i].pose.translation() - centers[i].translation();
+          const double edge = windows[i].x() - o.resolution;
+          const bool on_edge =
+              (std::abs(moved.x()) >= edge && fused.information(0, 0) > prior.inverse()(0, 0)) ||
+              (std::abs(moved.y()) >= edge && fused.information(1, 1) > prior.inverse()(1, 1)) ||
+              (std::abs(core::NormalizeAngle(found[i].pose.theta() - centers[i].theta())) >=
+                   0.95 * windows[i].y() &&
+               fused.information(2, 2) > prior.inverse()(2, 2));
+          if (on_edge) {
+            ++stats.loops_on_edge;
+            continue;
+          }
+          measured = fused.pose;
+          // No surer than loop_sigma_* along what the match constrains.
+          information = WithFloor(
+              InFrameOf(measured, fused.information),
+              Eigen::Vector3d(o.loop_sigma_xy * o.loop_sigma_xy, o.loop_sigma_xy * o.loop_sigma_xy,
+                              o.loop_sigma_theta * o.loop_sigma_theta));
+        }
         Pending p;
         p.edge = {s.reference, id,
-                  local[static_cast<std::size_t>(s.reference)].Inverse() * found[i].pose,
-                  Information(o.loop_sigma_xy, o.loop_sigma_theta)};
-        p.correction = centers[i].Inverse() * found[i].pose;
+                  local[static_cast<std::size_t>(s.reference)].Inverse() * measured, information};
+        p.correction = centers[i].Inverse() * measured;
         bool confirmed = false;
         for (Pending& q : pending) {
           if (q.edge.to != id && consistent(q.correction, p.correction)) {

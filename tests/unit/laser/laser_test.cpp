@@ -163,7 +163,7 @@ TEST(ScanMatching, CorrelativeAndCeresRecoverAnOffset) {
   const auto coarse = internal::CorrelativeSearch(grid, points, guess, 0.15, 0.09);
   // The likelihood-field refinement, weakly tied to the correlative result (the stage's default).
   const core::Pose2 fine =
-      internal::RefineWithCeres(grid, points, coarse.pose, {1.0, 0.1, 0.1, 0.3});
+      internal::RefineWithCeres(grid, points, coarse.pose, {1.0, 0.1, 0.1, 0.3}).pose;
   EXPECT_LT((fine.translation() - truth.translation()).norm(), 0.015);
   EXPECT_LT(std::abs(fine.theta() - truth.theta()), 0.003);
   EXPECT_GT(internal::Score(grid, points, fine, 0.5f), internal::Score(grid, points, guess, 0.5f));

@@ -42,6 +42,45 @@ struct PairRefineOptions {
   double loss_scale = 3.0;         // Huber on non-consecutive pairs, in sigmas
 };
 
+// Standard deviations of one motion step of the prediction, growing with the step's length
+// (metres) and rotation (radians).
+struct MotionModelOptions {
+  double translation_per_metre = 0.1;  // slip and scale error, fraction of the distance
+  double translation_floor = 0.01;     // metres per step: stamp jitter, vibration
+  double rotation_per_metre = 0.05;    // radians per metre driven (about 3 deg/m)
+  double rotation_per_radian = 0.05;   // fraction of the step's own rotation
+  double rotation_floor = 0.005;       // radians per step
+};
+
+// How a scan match is weighed against the motion prediction (a Kalman update in the submap
+// frame). The match's information is the Hessian of its cost (the capped distance of each return
+// to the submap's walls) at the solution: along a featureless corridor it is flat, and there the
+// prediction is kept instead of wherever the matcher slid (Zhang, Kaess & Singh, ICRA 2016). A
+// match whose offset from the prediction the two uncertainties cannot explain is refused: the
+// scan is carried by the prediction, whose uncertainty then grows until a match is accepted.
+struct FrontEndOptions {
+  bool fuse = true;  // false: the match replaces the prediction whatever it constrains
+  // A return's distance to the submap's wall, standard deviation: range noise of a 2D laser
+  // (1-3 cm) and the submap's 5 cm cells.
+  double point_sigma = 0.03;
+  // A full scan counts as at most this many independent returns: neighbouring beams see the same
+  // wall, whose place in the submap is uncertain as a whole (as refine.effective_points).
+  double effective_points = 30.0;
+  // Degrees: returns on a surface seen more obliquely than this from its normal are not matched
+  // (they are still inserted). Their hits lie far apart along the surface, so the submap holds
+  // such a wall as dots, and a scan matches the dots of the scans before it best where it did
+  // not move along the wall: along a corridor every match would say "stood still".
+  double max_incidence = 89.0;
+  // Mahalanobis gate on the match's offset from the prediction, chi-square with 3 degrees of
+  // freedom: 16.27 refuses one consistent match in a thousand.
+  double gate = 16.27;
+  // The correlative window grows to 3 standard deviations of the prediction (after refused
+  // matches, or over long steps), up to these (metres, radians).
+  MotionModelOptions odometry;  // with an odometry prior
+  // Without one: constant velocity, which people and machines break by starting and stopping.
+  MotionModelOptions constant_velocity{0.5, 0.05, 0.5, 0.5, 0.05};
+};
+
 struct SlamOptions {
   double resolution = 0.05;      // submap cells, metres
   double max_range = 30.0;       // metres; farther returns and no-returns only clear
@@ -99,6 +138,8 @@ struct SlamOptions {
   double loop_consistency_theta = 0.035;
   int optimize_every = 40;  // nodes between optimisations when new loops exist
   // Edge uncertainty (standard deviations, metres and radians).
+  // With front_end.fuse: the floor of a front-end edge's uncertainty along what the scan match
+  // constrains (the submap's own drift from node to node); the odometry adds the rest.
   double odometry_sigma_xy = 0.02, odometry_sigma_theta = 0.005;
   double loop_sigma_xy = 0.05, loop_sigma_theta = 0.01;
   double loop_loss_scale = 3.0;  // Huber, in sigmas
@@ -111,7 +152,32 @@ struct SlamOptions {
   // a front end that lost track spreads its submaps over hundreds of metres.
   double max_memory_gb = 0.0;
   int threads = 0;  // loop searches and refinement pairs in parallel; 0 = all cores
+  FrontEndOptions front_end;
 };
+
+template <typename Io>
+void Fields(Io& io, MotionModelOptions& o) {
+  io.Field("translation_per_metre", o.translation_per_metre);
+  io.Field("translation_floor", o.translation_floor);
+  io.Field("rotation_per_metre", o.rotation_per_metre);
+  io.Field("rotation_per_radian", o.rotation_per_radian);
+  io.Field("rotation_floor", o.rotation_floor);
+}
+
+template <typename Io>
+void Fields(Io& io, FrontEndOptions& o) {
+  io.Field("fuse", o.fuse);
+  io.Field("point_sigma", o.point_sigma);
+  io.Field("effective_points", o.effective_points);
+  io.Field("max_incidence", o.max_incidence);
+  io.Field("gate", o.gate);
+  io.Section("odometry");
+  Fields(io, o.odometry);
+  io.EndSection();
+  io.Section("constant_velocity");
+  Fields(io, o.constant_velocity);
+  io.EndSection();
+}
 
 template <typename Io>
 void Fields(Io& io, PairRefineOptions& o) {
@@ -181,13 +247,22 @@ void Fields(Io& io, SlamOptions& o) {
   Fields(io, o.refine);
   io.EndSection();
   io.Field("threads", o.threads);
+  io.Section("front_end");
+  Fields(io, o.front_end);
+  io.EndSection();
 }
 
 void Validate(const SlamOptions& options);
 
 struct SlamStats {
   std::size_t scans = 0, nodes = 0, submaps = 0;
+  // How the front end placed the scans after the first: by an accepted match that constrains
+  // every direction, by one degenerate along some direction (the prediction kept there), by the
+  // prediction alone (the match refused by the gate), or unmatched (match_nodes_only).
+  std::size_t scans_matched = 0, scans_degenerate = 0, scans_odometry = 0, scans_unmatched = 0;
   std::size_t loop_searches = 0, loop_candidates = 0, loops = 0, loops_rejected = 0;
+  std::size_t loops_gated = 0;    // candidates the drift since the submap's anchor cannot explain
+  std::size_t loops_on_edge = 0;  // candidates whose optimum lay on the search window's edge
   std::size_t optimizations = 0;
   std::size_t refine_pairs = 0;  // ICP edges of the refinement's last round
   double mean_match_score = 0.0;

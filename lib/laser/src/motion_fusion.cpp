@@ -1,0 +1,86 @@
+#include "motion_fusion.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+
+namespace headway::laser::internal {
+
+Eigen::Matrix3d StepCovariance(const core::Pose2& step, const MotionModelOptions& m) {
+  const double d = step.translation().norm();
+  const double st = m.translation_per_metre * d + m.translation_floor;
+  const double sr =
+      m.rotation_per_metre * d + m.rotation_per_radian * std::abs(step.theta()) + m.rotation_floor;
+  return Eigen::Vector3d(st * st, st * st, sr * sr).asDiagonal();
+}
+
+Eigen::Matrix3d PropagateCovariance(const core::Pose2& prev, const Eigen::Matrix3d& P,
+                                    const core::Pose2& step, const Eigen::Matrix3d& Q) {
+  // p' = p + R(theta) t, theta' = theta + dtheta: F by the previous pose, G by the step.
+  const double c = std::cos(prev.theta()), s = std::sin(prev.theta());
+  const Eigen::Vector2d moved(c * step.x() - s * step.y(), s * step.x() + c * step.y());
+  Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
+  F(0, 2) = -moved.y();
+  F(1, 2) = moved.x();
+  Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
+  G.topLeftCorner<2, 2>() << c, -s, s, c;
+  return F * P * F.transpose() + G * Q * G.transpose();
+}
+
+namespace {
+
+// L restricted to the directions where it exceeds `prior` (generalised eigenvalues of (L, prior)
+// of at least one); `dropped` is set when some direction is dropped.
+Eigen::Matrix3d Truncate(const Eigen::Matrix3d& L, const Eigen::Matrix3d& prior, bool& dropped) {
+  // Generalised eigenvectors, V^T prior V = I, V^T L V = diag(lambda): lambda is how much more
+  // L knows than the prior along each. L = prior V diag(lambda) V^T prior.
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix3d> eig(
+      0.5 * (L + L.transpose()), 0.5 * (prior + prior.transpose()));
+  if (eig.info() != Eigen::Success) {
+    dropped = true;
+    return Eigen::Matrix3d::Zero();
+  }
+  Eigen::Vector3d lambda = eig.eigenvalues();
+  for (int i = 0; i < 3; ++i) {
+    if (lambda(i) < 1.0) {
+      lambda(i) = 0.0;
+      dropped = true;
+    }
+  }
+  const Eigen::Matrix3d PV = prior * eig.eigenvectors();
+  const Eigen::Matrix3d kept = PV * lambda.asDiagonal() * PV.transpose();
+  return 0.5 * (kept + kept.transpose());
+}
+
+}  // namespace
+
+Fusion FuseMatch(const core::Pose2& predicted, const Eigen::Matrix3d& predicted_covariance,
+                 const core::Pose2& matched, const Eigen::Matrix3d& match_information, double gate,
+                 const Eigen::Matrix3d* trusted_covariance) {
+  Fusion out;
+  out.pose = predicted;
+  out.covariance = predicted_covariance;
+  const Eigen::Matrix3d prior = predicted_covariance.inverse();
+  // Where the match knows less than the prediction it is dropped (Zhang et al.'s solution
+  // remapping): its weak, possibly biased pull there (a corridor's far wall ends, the search's
+  // ridge) would add up over many matches. Likewise where it knows less than it is to be trusted
+  // with, when that is given.
+  Eigen::Matrix3d kept = Truncate(match_information, prior, out.degenerate);
+  if (trusted_covariance) kept = Truncate(kept, trusted_covariance->inverse(), out.degenerate);
+  out.information = kept;
+  const Eigen::Matrix3d posterior = (prior + kept).inverse();
+  const Eigen::Vector3d innovation(matched.x() - predicted.x(), matched.y() - predicted.y(),
+                                   core::NormalizeAngle(matched.theta() - predicted.theta()));
+  // (P + L^-1)^-1 = L - L (P^-1 + L)^-1 L, which needs no inverse of a singular L.
+  const Eigen::Matrix3d S_inv = kept - kept * posterior * kept;
+  out.chi2 = innovation.dot(S_inv * innovation);
+  if (!(out.chi2 <= gate)) return out;
+  const Eigen::Vector3d update = posterior * (kept * innovation);
+  out.pose = core::Pose2(predicted.x() + update.x(), predicted.y() + update.y(),
+                         predicted.theta() + update.z());
+  out.covariance = posterior;
+  out.accepted = true;
+  return out;
+}
+
+}  // namespace headway::laser::internal
