@@ -66,10 +66,12 @@ struct FrontEndOptions {
   // A full scan counts as at most this many independent returns: neighbouring beams see the same
   // wall, whose place in the submap is uncertain as a whole (as refine.effective_points).
   double effective_points = 30.0;
-  // Degrees: returns on a surface seen more obliquely than this from its normal are not matched
-  // (they are still inserted). Their hits lie far apart along the surface, so the submap holds
-  // such a wall as dots, and a scan matches the dots of the scans before it best where it did
-  // not move along the wall: along a corridor every match would say "stood still".
+  // Degrees: returns on a surface seen more obliquely than this from its normal, or without
+  // enough neighbours for one, are not matched (they are still inserted). 89: only isolated
+  // returns go. 80 also drops the grazing returns far along a corridor's walls, whose hits lie
+  // metres apart so that the submap holds the wall as dots that a new scan matches best where
+  // it did not move; that helped the front end alone in a simulated corridor (ATE 4.2 -> 1.1 m)
+  // but cost accuracy on the real logs (docs/maps.md).
   double max_incidence = 89.0;
   // Mahalanobis gate on the match's offset from the prediction, chi-square with 3 degrees of
   // freedom: 16.27 refuses one consistent match in a thousand.
