@@ -111,6 +111,7 @@ void Validate(const SlamOptions& o) {
            o.loop_sigma_theta > 0 && o.loop_loss_scale > 0,
        "sigmas and loop_loss_scale must be > 0");
   need(o.threads >= 0, "threads must be >= 0");
+  need(o.loop_loss == "huber" || o.loop_loss == "cauchy", "loop_loss must be huber or cauchy");
   const FrontEndOptions& f = o.front_end;
   need(f.point_sigma > 0.0 && f.effective_points > 0.0 && f.gate > 0.0,
        "front_end.point_sigma, effective_points and gate must be > 0");
@@ -165,7 +166,8 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
                                                     static_cast<double>(sysconf(_SC_PAGESIZE));
   const internal::RefineWeights weights{1.0, o.translation_weight, o.rotation_weight,
                                         o.refine_distance_cap};
-  const backend::OptimizeOptions opt = internal::GraphOptions(o.loop_loss_scale);
+  const backend::OptimizeOptions opt = internal::GraphOptions(
+      o.loop_loss_scale, o.loop_loss == "huber" ? backend::Loss::kHuber : backend::Loss::kCauchy);
   const double cap = o.refine_distance_cap > 0.0 ? o.refine_distance_cap : 0.3;  // as the matcher
 
   auto new_submap = [&]() {

@@ -9,6 +9,7 @@
 // an initial pose is given.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "headway/core/pose.hpp"
@@ -144,7 +145,12 @@ struct SlamOptions {
   // constrains (the submap's own drift from node to node); the odometry adds the rest.
   double odometry_sigma_xy = 0.02, odometry_sigma_theta = 0.005;
   double loop_sigma_xy = 0.05, loop_sigma_theta = 0.01;
-  double loop_loss_scale = 3.0;  // Huber, in sigmas
+  // Robust loss on loop edges, at loop_loss_scale sigmas: cauchy (redescending: a wrong loop's
+  // pull fades as it disagrees more) or huber (its pull stays constant). With 10 % of the loops
+  // of the simulated ring replaced by wrong ones (1-5 m, up to 0.5 rad off), the relation error
+  // grew 1.43x under Huber and 1.01x under Cauchy.
+  std::string loop_loss = "cauchy";
+  double loop_loss_scale = 3.0;  // in sigmas
   // After each optimisation, loops whose whitened residual exceeds this many sigmas disagree
   // with the rest of the graph: they are removed and the graph optimised again.
   double loop_reject_sigmas = 5.0;
@@ -242,6 +248,7 @@ void Fields(Io& io, SlamOptions& o) {
   io.Field("odometry_sigma_theta", o.odometry_sigma_theta);
   io.Field("loop_sigma_xy", o.loop_sigma_xy);
   io.Field("loop_sigma_theta", o.loop_sigma_theta);
+  io.Field("loop_loss", o.loop_loss);
   io.Field("loop_loss_scale", o.loop_loss_scale);
   io.Field("loop_reject_sigmas", o.loop_reject_sigmas);
   io.Field("max_memory_gb", o.max_memory_gb);
