@@ -37,15 +37,17 @@ slam aces-corrected.log.gz aces 0.075 0.5
 slam "$WORK/aces_sim.log" aces_sim 0.03 0.5
 # A simulated 80 m corridor with smooth walls and sparse niches, driven there and back twice, from
 # seeded noisy odometry, scored against exact truth. Along the corridor only the niches and the
-# dead ends fix the position; the previous front end slid back at every scan (ATE 16.5 m, worst
-# relation 26 m). Measured 0.40 m ATE and 0.96 m worst relation (the aim, 0.3 m, is not
-# met yet); a gross failure is above 2 m.
+# dead ends fix the position; the plain front end slides back at every scan (ATE 16.5 m, worst
+# relation 26 m). With front_end.fuse: measured 0.39 m ATE and 1.00 m worst relation (the
+# issue's aim, 0.3 m, is not met yet); a gross failure is above 2 m.
 printf 'floor_plan:\n  length: 80\n  passes: 2\n' >"$WORK/corridor.yaml"
+printf 'grid:\n  slam:\n    front_end:\n      fuse: true\n' >"$WORK/fuse.yaml"
 "$HEADWAY" simulate --floor-plan corridor --config "$WORK/corridor.yaml" --out "$WORK/corridor" -q
 for f in map.yaml map.pgm truth.txt laser.log; do
   [ -s "$WORK/corridor/$f" ] || fail "simulate --floor-plan left no $f"
 done
-"$HEADWAY" grid "$WORK/corridor/laser.log" --out "$WORK/corridor_slam" --noisy-odometry 1 -q
+"$HEADWAY" grid "$WORK/corridor/laser.log" --out "$WORK/corridor_slam" --noisy-odometry 1 -q \
+  --config "$WORK/fuse.yaml"
 "$HEADWAY" evaluate --gt "$WORK/corridor/truth.txt" --make-relations "$WORK/corridor/rel.txt" >/dev/null
 "$HEADWAY" evaluate --gt "$WORK/corridor/truth.txt" --est "$WORK/corridor_slam/laser_trajectory.txt" \
   --relations "$WORK/corridor/rel.txt" >"$WORK/corridor_eval.txt"

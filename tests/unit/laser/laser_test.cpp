@@ -268,6 +268,21 @@ TEST(LaserSlam, ClosesLoopsOnASyntheticHall) {
   EXPECT_LT(slam.worst, 0.08);
   EXPECT_LT(slam.mean, 0.6 * loops_only.mean);
   EXPECT_GT(odometry.worst, 1.0);
+
+  // The degeneracy-aware front end on the same hall: a room, not a corridor, so no direction is
+  // degenerate for long, every scan is carried by a match or the prediction, and the map is as
+  // good.
+  SlamOptions fused;
+  fused.front_end.fuse = true;
+  const SlamResult f = RunLaserSlam(scans, &odom, fused);
+  ASSERT_EQ(f.poses.size(), path.size());
+  EXPECT_EQ(f.stats.scans_matched + f.stats.scans_degenerate + f.stats.scans_odometry +
+                f.stats.scans_unmatched,
+            path.size() - 1);
+  EXPECT_GT(f.stats.scans_matched, path.size() / 2);
+  EXPECT_GT(f.stats.loops, 5u);
+  const Error fused_error = error(f.poses, core::Pose2());
+  EXPECT_LT(fused_error.worst, 0.08) << "mean " << fused_error.mean;
 }
 
 }  // namespace

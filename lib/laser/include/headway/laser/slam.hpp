@@ -60,7 +60,13 @@ struct MotionModelOptions {
 // match whose offset from the prediction the two uncertainties cannot explain is refused: the
 // scan is carried by the prediction, whose uncertainty then grows until a match is accepted.
 struct FrontEndOptions {
-  bool fuse = true;  // false: the match replaces the prediction whatever it constrains
+  // Off by default: the match replaces the prediction whatever it constrains. On, a simulated
+  // 160 m corridor maps with 1.9 m ATE instead of 34 m and freiburg-campus with 4.7 m mean
+  // relation error instead of 11.8 m, but mit-csail-raw's raw odometry breaks the gate (its
+  // jumps exceed the motion model: 347 scans refused, a skewed map) and the other corrected
+  // logs are no better (docs/maps.md). Turn it on for long featureless roadways with odometry
+  // that fits the motion model.
+  bool fuse = false;
   // A return's distance to the submap's wall, standard deviation: range noise of a 2D laser
   // (1-3 cm) and the submap's 5 cm cells.
   double point_sigma = 0.03;
@@ -77,8 +83,6 @@ struct FrontEndOptions {
   // Mahalanobis gate on the match's offset from the prediction, chi-square with 3 degrees of
   // freedom: 16.27 refuses one consistent match in a thousand.
   double gate = 16.27;
-  // The correlative window grows to 3 standard deviations of the prediction (after refused
-  // matches, or over long steps), up to these (metres, radians).
   MotionModelOptions odometry;  // with an odometry prior
   // Without one: constant velocity, which people and machines break by starting and stopping.
   MotionModelOptions constant_velocity{0.5, 0.05, 0.5, 0.5, 0.05};
