@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
@@ -23,6 +24,29 @@ float Range(const internal::LineParser& p, std::size_t field) {
   return static_cast<float>(r);
 }
 
+// After the numeric fields (`numbers` tokens) a CARMEN line ends there or with a host name and a
+// logger stamp. More tokens, or a number where the host name goes, mean the line holds more
+// readings than its count says: reading on would take ranges for poses and stamps.
+void ExpectTail(const internal::LineParser& p, std::size_t numbers, const std::string& what) {
+  if (p.size() == numbers) return;
+  bool host_is_number = false;
+  if (p.size() > numbers) {
+    const std::string host = p.Token(numbers);
+    char* end = nullptr;
+    std::strtod(host.c_str(), &end);
+    host_is_number = end != host.c_str() && *end == '\0';
+  }
+  if (host_is_number) {
+    p.Fail(what + " does not match its fields: a number (" + p.Token(numbers) +
+           ") where the host name goes, so the line holds more readings than its count");
+  }
+  if (p.size() != numbers + 2) {
+    p.Fail(what + " does not match its fields: " + std::to_string(p.size()) + " tokens, expected " +
+           std::to_string(numbers) + " or " + std::to_string(numbers + 2) +
+           " (with host and logger stamp)");
+  }
+}
+
 }  // namespace
 
 LaserLog ReadCarmenLog(const std::filesystem::path& file, const CarmenOptions& options) {
@@ -35,6 +59,7 @@ LaserLog ReadCarmenLog(const std::filesystem::path& file, const CarmenOptions& o
                       "FLASER n r_1..r_n x y theta odom_x odom_y odom_theta ipc_t host logger_t");
       const std::size_t n = BeamCount(p, 1);
       p.ExpectAtLeast(2 + n + 7, "FLASER n r_1..r_n x y theta odom_x odom_y odom_theta ipc_t");
+      ExpectTail(p, 2 + n + 7, "FLASER: its count of readings");
       core::LaserScan scan;
       scan.ranges.resize(n);
       for (std::size_t i = 0; i < n; ++i) scan.ranges[i] = Range(p, 2 + i);
@@ -58,6 +83,7 @@ LaserLog ReadCarmenLog(const std::filesystem::path& file, const CarmenOptions& o
       if (m < 0 || m > 100000) p.Fail("implausible remission count");
       const std::size_t k = 10 + n + static_cast<std::size_t>(m);
       p.ExpectAtLeast(k + 12, "ROBOTLASER1 poses, velocities and timestamp");
+      ExpectTail(p, k + 12, "ROBOTLASER1: its counts of readings and remissions");
       core::LaserScan scan;
       scan.angle_min = p.Double(2);
       scan.angle_increment = p.Double(4);

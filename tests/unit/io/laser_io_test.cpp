@@ -74,6 +74,18 @@ TEST(Carmen, BadInput) {
   EXPECT_THROW(ReadCarmenLog(dir / "a.log"), DataError);  // no scans
   WriteText(dir / "a.log", Flaser(3, 1, 0, 1).replace(9, 1, "x"));
   EXPECT_THROW(ReadCarmenLog(dir / "a.log"), DataError);
+  // More readings than the count: with host and logger stamp the line is two tokens too long;
+  // without them a number stands where the host name goes. Either would read ranges as poses.
+  const std::string five = Flaser(5, 1.0, 0.0, 1.0);
+  WriteText(dir / "a.log", "FLASER 3" + five.substr(std::string("FLASER 5").size()));
+  testing::ExpectErrorContaining<DataError>([&] { ReadCarmenLog(dir / "a.log"); },
+                                            "a.log:1: FLASER: its count of readings");
+  WriteText(dir / "a.log", "FLASER 3 1 1 1 1 1 0 0 0 0 0 0 7.5\n");
+  testing::ExpectErrorContaining<DataError>([&] { ReadCarmenLog(dir / "a.log"); },
+                                            "where the host name goes");
+  // Without host and logger stamp the line is still read.
+  WriteText(dir / "a.log", "FLASER 3 1 1 1 0 0 0 0 0 0 7.5\n");
+  EXPECT_EQ(ReadCarmenLog(dir / "a.log").scans.size(), 1u);
 }
 
 TEST(LaserTxt, RoundTripAndBadInput) {
