@@ -60,5 +60,12 @@ expect_exit 1 "too few to align" "$HEADWAY" evaluate --gt "$GT1" --est "$WORK/fa
 expect_exit 2 "delta-unit" "$HEADWAY" evaluate --gt "$GT1" --est "$GT1" --delta-unit parsecs
 expect_exit 2 "est" "$HEADWAY" evaluate --gt "$GT1"
 expect_exit 2 "" "$HEADWAY" frobnicate
+# Endless devices as inputs fail at once (they used to read until the memory ran out).
+expect_exit 1 "/dev/zero:1: binary data" timeout 30 "$HEADWAY" evaluate --gt /dev/zero --est "$GT1"
+expect_exit 1 "/dev/urandom:[0-9]+: binary data" timeout 30 "$HEADWAY" evaluate --gt /dev/urandom \
+  --est "$GT1"
+expect_exit 1 "/dev/zero:1: binary data" timeout 30 "$HEADWAY" optimize /dev/zero --out "$WORK/o0"
+expect_exit 1 "/dev/zero:1: binary data" timeout 30 "$HEADWAY" grid /dev/zero --out "$WORK/g0"
+expect_exit 1 "/dev/zero: binary data" timeout 30 "$HEADWAY" costmap /dev/zero --out "$WORK/c0"
 ls -A "$WORK" | grep -q '\.tmp' && fail "temporary files left behind"
 finish

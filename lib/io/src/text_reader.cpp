@@ -50,6 +50,10 @@ std::string ReadWholeFile(const std::filesystem::path& file) {
   }
   std::string data;
   char buffer[1 << 16];
+  // A stream (a pipe, a device) or a gzip file is checked as it is read, so that /dev/zero or
+  // /dev/urandom given as a log fails at once instead of filling the memory: text holds no NUL
+  // byte, and no text input of Headway's comes near 4 GiB.
+  constexpr std::size_t kMaxText = std::size_t{4} << 30;
   while (true) {
     const int n = gzread(gz, buffer, sizeof(buffer));
     if (n < 0) {
@@ -59,7 +63,19 @@ std::string ReadWholeFile(const std::filesystem::path& file) {
       throw DataError(file, "", "read error: " + msg);
     }
     if (n == 0) break;
+    if (const void* nul = std::memchr(buffer, '\0', static_cast<std::size_t>(n))) {
+      const auto before = static_cast<std::size_t>(static_cast<const char*>(nul) - buffer);
+      const auto line = 1 + std::count(data.begin(), data.end(), '\n') +
+                        std::count(buffer, buffer + before, '\n');
+      gzclose(gz);
+      throw DataError(file, static_cast<std::size_t>(line),
+                      "binary data (NUL byte) in a text file");
+    }
     data.append(buffer, static_cast<std::size_t>(n));
+    if (data.size() > kMaxText) {
+      gzclose(gz);
+      throw DataError(file, "", "more than 4 GiB of text: not an input Headway reads");
+    }
   }
   const int close_status = gzclose(gz);
   if (close_status == Z_BUF_ERROR) throw DataError(file, "", "truncated gzip stream");

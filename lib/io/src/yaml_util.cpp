@@ -1,6 +1,7 @@
 #include "yaml_util.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -30,9 +31,17 @@ void RejectDuplicateKeys(const std::filesystem::path& file, const YAML::Node& no
 YAML::Node LoadYamlFile(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw DataError(file, "", "cannot open");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  // Read in chunks, stopping at a NUL byte or past 64 MiB (no YAML input of Headway's is near
+  // it), so that a device (/dev/zero) or an endless stream fails at once.
+  constexpr std::size_t kMaxYaml = std::size_t{64} << 20;
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof(chunk)) || in.gcount() > 0) {
+    const auto n = static_cast<std::size_t>(in.gcount());
+    if (std::memchr(chunk, '\0', n)) throw DataError(file, "", "binary data in a YAML file");
+    text.append(chunk, n);
+    if (text.size() > kMaxYaml) throw DataError(file, "", "more than 64 MiB: not a YAML input");
+  }
   if (text.find('\0') != std::string::npos) throw DataError(file, "", "binary data in a YAML file");
   YAML::Node root;
   try {

@@ -10,6 +10,7 @@
 
 #include "headway/io/error.hpp"
 #include "test_helpers.hpp"
+#include "yaml_util.hpp"
 
 namespace headway::io::internal {
 namespace {
@@ -68,6 +69,16 @@ TEST(TextReader, TokensStayValidWhenTheFileIsMoved) {
   for (int i = 0; i < 20; ++i) many.push_back(ReadTokenizedLines(dir / "t.txt"));  // reallocates
   EXPECT_EQ(Tokens(moved), (std::vector<std::vector<std::string>>{{"ab", "c"}}));
   for (const auto& f : many) EXPECT_EQ(Tokens(f)[0][0], "ab");
+}
+
+TEST(TextReader, DevicesFailAtOnceInsteadOfFillingTheMemory) {
+  // /dev/zero and /dev/urandom never end; a NUL byte in the first chunk stops the read.
+  for (const char* device : {"/dev/zero", "/dev/urandom"}) {
+    if (!std::filesystem::exists(device)) GTEST_SKIP() << device << " absent";
+    testing::ExpectErrorContaining<DataError>([&] { ReadTokenizedLines(device); },
+                                              "binary data (NUL byte)");
+    testing::ExpectErrorContaining<DataError>([&] { LoadYamlFile(device); }, "binary data");
+  }
 }
 
 TEST(TextReader, EmptyFileHasNoLines) {
