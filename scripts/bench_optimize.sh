@@ -14,8 +14,13 @@ grep -v '^#' "$DATA/g2o/sesync_fstar.tsv" | tail -n +2 | while IFS=$'\t' read -r
   [ -f "$DATA/g2o/$file" ] || continue
   row="$file $fstar"
   for weights in isotropic full; do
-    /usr/bin/time -f "%e" -o "$OUT/t" "$H" optimize "$DATA/g2o/$file" --out "$OUT/$weights" \
-      --weights "$weights" -q
+    # A file whose information matrices are not positive semi-definite (cubicle) is refused
+    # with full weights.
+    if ! /usr/bin/time -f "%e" -o "$OUT/t" "$H" optimize "$DATA/g2o/$file" --out "$OUT/$weights" \
+      --weights "$weights" -q 2>"$OUT/err"; then
+      row="$row refused -"
+      continue
+    fi
     f=$(awk '$1 == "final_sesync_objective:" { print $2 }' "$OUT/$weights/optimize_summary.txt")
     row="$row $(awk -v f="$f" -v s="$fstar" 'BEGIN { printf "%.5f", f / s }') $(cat "$OUT/t")"
   done

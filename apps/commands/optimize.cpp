@@ -108,6 +108,7 @@ void Run(OptimizeArgs& a) {
   std::string report;  // the output folder is made only once the graph read and solved
   if (io::DetectG2oDimension(graph_file) == io::G2oDimension::k3D) {
     const auto file = io::ReadPoseGraph3(graph_file);
+    if (a.options.weights == backend::Weights::kFull) io::CheckFullInformation(graph_file, file);
     const auto r = backend::OptimizePoseGraph(file.graph, a.options);
     fs::create_directories(out);
     io::WritePoseGraph3(out / "optimized.g2o", r.graph);
@@ -119,6 +120,7 @@ void Run(OptimizeArgs& a) {
     }
   } else {
     const auto file = io::ReadPoseGraph2(graph_file);
+    if (a.options.weights == backend::Weights::kFull) io::CheckFullInformation(graph_file, file);
     const auto r = backend::OptimizePoseGraph(file.graph, a.options);
     fs::create_directories(out);
     io::WritePoseGraph2(out / "optimized.g2o", r.graph);

@@ -1,5 +1,6 @@
 #include "headway/io/g2o.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -33,7 +34,35 @@ Eigen::Matrix<double, N, N> UpperTriangular(const internal::LineParser& p, std::
   for (int r = 0; r < N; ++r) {
     if (m(r, r) < 0) p.Fail("information matrix has a negative diagonal entry");
   }
+  // An edge that knows nothing at all constrains nothing (its vertices' poses would be NaN).
+  if (!(m.cwiseAbs().maxCoeff() > 0.0))
+    p.Fail("information matrix is zero: the edge constrains nothing");
   return m;
+}
+
+// After reading: every FIX names a vertex, and where the file declares vertices, every edge ends
+// at declared ones (only a file without VERTEX lines has its vertices composed from the edges).
+template <typename Graph>
+void CheckReferences(const std::filesystem::path& file, const Graph& graph,
+                     const std::vector<std::size_t>& edge_lines,
+                     const std::vector<std::pair<int, std::size_t>>& fix_lines) {
+  if (!graph.vertices.empty()) {
+    for (std::size_t k = 0; k < graph.edges.size(); ++k) {
+      for (int id : {graph.edges[k].from, graph.edges[k].to}) {
+        if (!graph.vertices.count(id)) {
+          throw DataError(
+              file, edge_lines[k],
+              "edge to vertex " + std::to_string(id) + ", which the file does not declare");
+        }
+      }
+    }
+  }
+  for (const auto& [id, line] : fix_lines) {
+    bool known = graph.vertices.count(id) > 0;
+    for (const auto& e : graph.edges) known = known || e.from == id || e.to == id;
+    if (!known)
+      throw DataError(file, line, "FIX of vertex " + std::to_string(id) + ", which does not exist");
+  }
 }
 
 void CheckEdgeEnds(const internal::LineParser& p, int from, int to) {
@@ -41,6 +70,23 @@ void CheckEdgeEnds(const internal::LineParser& p, int from, int to) {
 }
 
 }  // namespace
+
+template <typename Graph>
+void CheckFullInformation(const std::filesystem::path& file, const G2oFile<Graph>& g) {
+  for (std::size_t k = 0; k < g.graph.edges.size(); ++k) {
+    const auto& m = g.graph.edges[k].information;
+    const Eigen::SelfAdjointEigenSolver<std::decay_t<decltype(m)>> eig(m);
+    const double largest = eig.eigenvalues().cwiseAbs().maxCoeff();
+    if (eig.eigenvalues().minCoeff() < -1e-9 * largest) {
+      throw DataError(file, k < g.edge_lines.size() ? g.edge_lines[k] : 0,
+                      "information matrix is not positive semi-definite (smallest eigenvalue " +
+                          std::to_string(eig.eigenvalues().minCoeff()) +
+                          "); --weights isotropic uses only its traces");
+    }
+  }
+}
+template void CheckFullInformation(const std::filesystem::path&, const G2oFile<core::PoseGraph2>&);
+template void CheckFullInformation(const std::filesystem::path&, const G2oFile<core::PoseGraph3>&);
 
 G2oDimension DetectG2oDimension(const std::filesystem::path& file) {
   bool has2 = false, has3 = false;
@@ -56,6 +102,8 @@ G2oDimension DetectG2oDimension(const std::filesystem::path& file) {
 G2oFile<core::PoseGraph3> ReadPoseGraph3(const std::filesystem::path& file) {
   G2oFile<core::PoseGraph3> result;
   auto& graph = result.graph;
+  std::vector<std::size_t> edge_lines;
+  std::vector<std::pair<int, std::size_t>> fix_lines;
   for (const auto& line : internal::ReadTokenizedLines(file)) {
     internal::LineParser p(file, line);
     const std::string_view tag = line.tokens[0];
@@ -79,15 +127,21 @@ G2oFile<core::PoseGraph3> ReadPoseGraph3(const std::filesystem::path& file) {
       e.T_from_to = core::Pose3(q, {p.Double(3), p.Double(4), p.Double(5)});
       e.information = UpperTriangular<6>(p, 10);
       graph.edges.push_back(e);
+      edge_lines.push_back(line.number);
+      result.edge_lines.push_back(line.number);
     } else if (tag == "FIX") {
       p.ExpectAtLeast(2, "FIX id ...");
-      for (std::size_t i = 1; i < p.size(); ++i) graph.fixed.insert(VertexId(p, i));
+      for (std::size_t i = 1; i < p.size(); ++i) {
+        graph.fixed.insert(VertexId(p, i));
+        fix_lines.push_back({VertexId(p, i), line.number});
+      }
     } else if (Is2dTag(tag)) {
       p.Fail("2D element " + std::string(tag) + " in a 3D pose graph");
     } else {
       p.Fail("unsupported g2o element '" + std::string(tag) + "'");
     }
   }
+  CheckReferences(file, graph, edge_lines, fix_lines);
   result.composed_vertices = core::ComposeMissingVertices(graph);
   if (graph.vertices.empty()) throw DataError(file, "", "the pose graph is empty");
   return result;
@@ -96,6 +150,8 @@ G2oFile<core::PoseGraph3> ReadPoseGraph3(const std::filesystem::path& file) {
 G2oFile<core::PoseGraph2> ReadPoseGraph2(const std::filesystem::path& file) {
   G2oFile<core::PoseGraph2> result;
   auto& graph = result.graph;
+  std::vector<std::size_t> edge_lines;
+  std::vector<std::pair<int, std::size_t>> fix_lines;
   for (const auto& line : internal::ReadTokenizedLines(file)) {
     internal::LineParser p(file, line);
     const std::string_view tag = line.tokens[0];
@@ -114,15 +170,21 @@ G2oFile<core::PoseGraph2> ReadPoseGraph2(const std::filesystem::path& file) {
       e.T_from_to = core::Pose2(p.Double(3), p.Double(4), p.Double(5));
       e.information = UpperTriangular<3>(p, 6);
       graph.edges.push_back(e);
+      edge_lines.push_back(line.number);
+      result.edge_lines.push_back(line.number);
     } else if (tag == "FIX") {
       p.ExpectAtLeast(2, "FIX id ...");
-      for (std::size_t i = 1; i < p.size(); ++i) graph.fixed.insert(VertexId(p, i));
+      for (std::size_t i = 1; i < p.size(); ++i) {
+        graph.fixed.insert(VertexId(p, i));
+        fix_lines.push_back({VertexId(p, i), line.number});
+      }
     } else if (Is3dTag(tag)) {
       p.Fail("3D element " + std::string(tag) + " in a 2D pose graph");
     } else {
       p.Fail("unsupported g2o element '" + std::string(tag) + "'");
     }
   }
+  CheckReferences(file, graph, edge_lines, fix_lines);
   result.composed_vertices = core::ComposeMissingVertices(graph);
   if (graph.vertices.empty()) throw DataError(file, "", "the pose graph is empty");
   return result;

@@ -519,7 +519,8 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
                   .asDiagonal();
           const internal::Fusion fused = internal::FuseMatch(
               centers[i], prior, found[i].pose, loop_information[i], fe.gate, &trusted);
-          if (!fused.accepted) {
+          // Refused by the gate, or pinning nothing well enough to be kept: no loop.
+          if (!fused.accepted || !(fused.information.cwiseAbs().maxCoeff() > 0.0)) {
             ++stats.loops_gated;
             continue;
           }

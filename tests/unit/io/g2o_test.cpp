@@ -73,6 +73,29 @@ TEST(G2o, BadInput) {
   TempDir dir;
   WriteText(dir / "empty.g2o", "# nothing\n");
   EXPECT_THROW(DetectG2oDimension(dir / "empty.g2o"), DataError);
+
+  // Pose graphs that optimised to NaN or to a wrong result without a word.
+  auto bad2 = [&](const std::string& text, const std::string& what) {
+    WriteText(dir / "bad2.g2o", text);
+    testing::ExpectErrorContaining<DataError>([&] { ReadPoseGraph2(dir / "bad2.g2o"); }, what);
+  };
+  const std::string vertices = "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n";
+  bad2(vertices + "EDGE_SE2 0 1 1 0 0 0 0 0 0 0 0\n", "bad2.g2o:3: information matrix is zero");
+  bad2(vertices + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nFIX 1234\n", "bad2.g2o:4: FIX of vertex 1234");
+  bad2(vertices + "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 1 7 1 0 0 1 0 0 1 0 1\n",
+       "bad2.g2o:4: edge to vertex 7, which the file does not declare");
+  // Indefinite information (xx = yy = 100, xy = 1000) reads, but not for full-information use.
+  WriteText(dir / "indef.g2o", vertices + "EDGE_SE2 0 1 1 0 0 100 1000 0 100 0 100\n");
+  const auto indefinite = ReadPoseGraph2(dir / "indef.g2o");
+  testing::ExpectErrorContaining<DataError>(
+      [&] { CheckFullInformation(dir / "indef.g2o", indefinite); },
+      "indef.g2o:3: information matrix is not positive semi-definite");
+  // A file without vertices still has them composed from its edges; a rank-deficient (but
+  // semi-definite) information is fine.
+  WriteText(dir / "edges.g2o", "EDGE_SE2 0 1 1 0 0 1 0 0 0 0 1\nFIX 0\n");
+  const auto composed = ReadPoseGraph2(dir / "edges.g2o");
+  EXPECT_EQ(composed.graph.vertices.size(), 2u);
+  CheckFullInformation(dir / "edges.g2o", composed);
 }
 
 TEST(G2o, RealBenchmarks) {
