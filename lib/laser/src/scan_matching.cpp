@@ -182,9 +182,6 @@ Match CorrelativeSearch(const ProbabilityGrid& grid, const std::vector<Eigen::Ve
           best.score = score;
           best.pose = core::Pose2(initial.x() + dx * grid.resolution(),
                                   initial.y() + dy * grid.resolution(), theta);
-          best.edge_x = n_cells > 0 && std::abs(dx) == n_cells;
-          best.edge_y = n_cells > 0 && std::abs(dy) == n_cells;
-          best.edge_theta = n_angles > 0 && std::abs(a) == n_angles;
         }
       }
     }

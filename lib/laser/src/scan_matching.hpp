@@ -15,9 +15,6 @@ namespace headway::laser::internal {
 struct Match {
   core::Pose2 pose;    // of the scan in the grid's frame
   double score = 0.0;  // mean probability of the points' cells
-  // CorrelativeSearch: the best candidate lies on the window's edge along x, y or theta (the
-  // score still rose toward the outside: no peak inside the window along that axis).
-  bool edge_x = false, edge_y = false, edge_theta = false;
 };
 
 // Exhaustive search over ±linear (metres) and ±angular (radians) around `initial`, at the grid
