@@ -33,6 +33,9 @@ echo "== costmap and plan: along the small roadway's seen part, through its obst
 # With the 2.5 m machine's inscribed radius the free band is about 2 m wide, and map noise at
 # the estimated poses can close it: the planner then says there is no path (not a demo failure);
 # obstacles (the sequence's obstacles.yaml) that appear on the way stop the local plan before them.
+# The goal puts the 9 m machine's front beyond the mapped part: the local plan stops 0.3 m short of
+# the map's end and reports `blocked` with the time and place (plan_summary.txt); it never drives
+# the footprint into anything.
 "$HEADWAY" plan "$OUT/ws/costmap.yaml" --start 0,4,0 --goal 0,9,0 --out "$OUT/ws" ||
   echo "demo: plan found no route for the machine's footprint in this map"
 echo "== run: the whole pipeline in one command, with a report"

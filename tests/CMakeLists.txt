@@ -73,8 +73,8 @@ headway_add_test(laser_test
   DEPENDS headway::laser)
 
 headway_add_test(navigation_test
-  SOURCES unit/navigation/navigation_test.cpp
-  DEPENDS headway::navigation)
+  SOURCES unit/navigation/navigation_test.cpp unit/navigation/collision_test.cpp
+  DEPENDS headway::navigation headway::sim)
 
 add_subdirectory(regression)
 add_subdirectory(bench)

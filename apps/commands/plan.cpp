@@ -17,7 +17,7 @@
 #include "headway/io/roadway_io.hpp"
 #include "headway/io/trajectory_io.hpp"
 #include "headway/navigation/global_planner.hpp"
-#include "headway/navigation/local_planner.hpp"
+#include "headway/navigation/closed_loop.hpp"
 #include "headway/render/map_images.hpp"
 
 namespace headway::apps {
@@ -143,7 +143,8 @@ void Run(PlanArgs& a) {
   for (const auto& p : path) layers.global_path.push_back(p.head<2>());
   navigation::LocalRun local;
   if (a.options.run_local) {
-    local = navigation::RunLocalPlanner(StaticMap(costs), obstacles, path, cm, a.options.local);
+    local = navigation::RunLocalPlanner(StaticMap(costs), obstacles, path, cm, a.options.local,
+                                        a.options.global);
     io::WriteAtomically(out / "local_path.txt", [&](std::ostream& o) {
       for (const auto& s : local.steps) {
         std::snprintf(buf, sizeof(buf), "%.3f %.4f %.4f %.6f %.4f %.5f\n", s.t, s.pose.x(),
@@ -152,35 +153,37 @@ void Run(PlanArgs& a) {
       }
     });
     outputs.push_back("local_path.txt");
-    double min_clear = 1e9, max_v = 0, max_a = 0, ms_sum = 0, ms_max = 0;
+    const navigation::LocalRunStats st = navigation::Stats(local, a.options.local.control_period);
     double last_footprint = -1e9;
     for (std::size_t i = 0; i < local.steps.size(); ++i) {
       const auto& s = local.steps[i];
-      min_clear = std::min(min_clear, s.clearance);
-      max_v = std::max(max_v, std::abs(s.v));
-      if (i > 0)
-        max_a =
-            std::max(max_a, std::abs(s.v - local.steps[i - 1].v) / a.options.local.control_period);
-      ms_sum += s.band_ms;
-      ms_max = std::max(ms_max, s.band_ms);
       layers.local_path.push_back(s.pose.head<2>());
       if (s.t - last_footprint >= 8.0) {
         layers.footprints.push_back({s.pose, cm.footprint});
         last_footprint = s.t;
       }
-      for (const auto& ob : obstacles) {
-        const auto outline = navigation::ObstacleOutline(ob, s.t);
-        if (!outline.empty() && i % 25 == 0) layers.obstacles.push_back(outline);
+      if (i % 25 == 0) {
+        for (const auto& outline : local.obstacle_outlines[i]) layers.obstacles.push_back(outline);
       }
     }
     std::snprintf(buf, sizeof(buf),
-                  "local_reached_goal: %s\nlocal_steps: %zu\nlocal_seconds_simulated: %.1f\n"
-                  "local_min_clearance_m: %.3f\nlocal_max_velocity: %.3f\nlocal_max_acceleration: "
-                  "%.3f\nband_ms_mean: %.2f\nband_ms_max: %.2f\nobstacles: %zu\n",
-                  local.reached ? "yes" : "no", local.steps.size(),
-                  local.steps.empty() ? 0.0 : local.steps.back().t, min_clear, max_v, max_a,
-                  ms_sum / std::max<std::size_t>(1, local.steps.size()), ms_max, obstacles.size());
+                  "local_outcome: %s\nlocal_reached_goal: %s\nlocal_steps: %zu\n"
+                  "local_seconds_simulated: %.1f\nlocal_min_clearance_m: %.3f\n"
+                  "local_max_velocity: %.3f\nlocal_max_acceleration: %.3f\nband_ms_mean: %.2f\n"
+                  "band_ms_max: %.2f\nobstacles: %zu\nlocal_replans: %d\nlocal_vetoed_steps: %d\n"
+                  "local_emergency_stops: %d\nlocal_deferred_obstacles: %d\n",
+                  navigation::OutcomeName(local.outcome), local.reached ? "yes" : "no",
+                  local.steps.size(), st.seconds, st.min_clearance, st.max_velocity,
+                  st.max_acceleration, st.band_ms_mean, st.band_ms_max,
+                  obstacles.size(), local.replans, local.vetoed_steps, local.emergency_stops,
+                  local.deferred_obstacles);
     summary += buf;
+    if (!local.reached) {
+      std::snprintf(buf, sizeof(buf), "local_blocked_at_s: %.1f\nlocal_blocked_pose: %.3f %.3f %.4f\n",
+                    local.blocked_time, local.blocked_pose.x(), local.blocked_pose.y(),
+                    local.blocked_pose.z());
+      summary += buf;
+    }
   }
   io::WriteBytesAtomically(out / "plan.png", render::RenderCostmap(costs, layers));
   io::WriteAtomically(out / "plan_summary.txt", [&](std::ostream& o) { o << summary; });
@@ -194,8 +197,12 @@ void Run(PlanArgs& a) {
                 a.options.global.astar ? "A*" : "Dijkstra", length, cells->cost, cells->expanded,
                 global_s);
     if (a.options.run_local) {
-      std::printf("; local plan %s the goal in %.1f s", local.reached ? "reached" : "did not reach",
-                  local.steps.empty() ? 0.0 : local.steps.back().t);
+      if (local.reached) {
+        std::printf("; local plan reached the goal in %.1f s", local.steps.back().t);
+      } else {
+        std::printf("; local plan blocked at %.1f s at (%.2f, %.2f)", local.blocked_time,
+                    local.blocked_pose.x(), local.blocked_pose.y());
+      }
     }
     std::printf("\n");
   }

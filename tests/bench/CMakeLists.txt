@@ -13,3 +13,6 @@ add_executable(headway_grid_compare grid_compare.cpp)
 target_link_libraries(headway_grid_compare PRIVATE headway::io headway_settings)
 add_executable(headway_bench_navigation navigation_bench.cpp)
 target_link_libraries(headway_bench_navigation PRIVATE headway::navigation headway_settings)
+add_executable(headway_bench_scenarios navigation_scenarios.cpp)
+target_link_libraries(headway_bench_scenarios PRIVATE headway::navigation headway::sim
+                      headway::render headway::io headway_settings)

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "headway/core/pose.hpp"
 #include "headway/navigation/global_planner.hpp"
@@ -239,6 +240,8 @@ void Validate(const LocalPlannerOptions& o) {
        "horizon, dt_ref, control_period > 0");
   need(o.goal_tolerance > 0 && o.iterations >= 1 && o.max_time > 0,
        "goal_tolerance, iterations and max_time must be > 0");
+  need(o.stall_time > 0 && o.replan_wait > 0 && o.backup_distance >= 0 && o.agent_standoff >= 0,
+       "stall_time, replan_wait > 0, backup_distance and agent_standoff >= 0");
 }
 
 ClearanceField::ClearanceField(const core::CostGrid& g)
@@ -350,183 +353,150 @@ Band OptimizeBand(const Band& in, const std::vector<Eigen::Vector2d>& via,
   return band;
 }
 
-LocalRun RunLocalPlanner(const core::OccupancyGrid& map,
-                         const std::vector<core::Obstacle>& obstacles,
-                         const std::vector<Eigen::Vector3d>& path, const CostmapOptions& cm,
-                         const LocalPlannerOptions& o) {
-  Validate(o);
-  LocalRun run;
-  if (path.size() < 2) return run;
-  const auto& fp = cm.footprint;
-  const Eigen::Vector3d goal = path.back();
-  Eigen::Vector3d pose = path.front();  // x, y, yaw
-  double v = 0.0, w = 0.0;
-  std::size_t progress = 0;  // nearest global path index so far
-  Band previous;
-  const double ds = o.max_velocity * o.dt_ref;
-  const core::CostGrid static_layer = StaticLayer(map, cm);
-  auto field_at = [&](double t) {
-    core::CostGrid g = static_layer;
-    MarkObstacles(obstacles, t, g);
-    return ClearanceField(g);
-  };
-  double best_to_goal = 1e18, best_time = 0.0;
-  // Fields at t and t + T; the second becomes the first of the next step.
-  std::unique_ptr<ClearanceField> field_now = std::make_unique<ClearanceField>(field_at(0.0));
-  for (double t = 0.0; t <= o.max_time; t += o.control_period) {
-    auto field_next = std::make_unique<ClearanceField>(field_at(t + o.control_period));
-    const ClearanceField& field = *field_now;
-    const ClearanceField& next_field = *field_next;
-    struct Rotate {
-      std::unique_ptr<ClearanceField>& now;
-      std::unique_ptr<ClearanceField>& next;
-      ~Rotate() { now = std::move(next); }
-    } rotate{field_now, field_next};
-    LocalStep step;
-    step.t = t;
-    step.pose = pose;
-    step.v = v;
-    step.omega = w;
-    step.clearance = FootprintClearance(field, fp, pose);
-    const double to_goal = (goal.head<2>() - pose.head<2>()).norm();
-    const double T = o.control_period;
-    auto limit = [&](double want, double now, double lo, double hi, double acc) {
-      return std::clamp(std::clamp(want, now - acc * T, now + acc * T), lo, hi);
-    };
-    auto advance_from = [&](const Eigen::Vector3d& from, double vv, double ww) {
-      const double h = HeadingOfYaw(from.z()) + 0.5 * ww * T;
-      return Eigen::Vector3d(from.x() + vv * T * std::cos(h), from.y() + vv * T * std::sin(h),
-                             core::NormalizeAngle(from.z() + ww * T));
-    };
-    if (to_goal < best_to_goal - 0.05) best_to_goal = to_goal, best_time = t;
-    if (!run.reached && t - best_time > o.stall_time && std::abs(v) < 1e-9) {
-      run.steps.push_back(step);
-      break;  // blocked: the caller reports that the goal was not reached
-    }
-    if (run.reached || to_goal < o.goal_tolerance) {
-      // Arrived: brake to a stop within the limits.
-      run.reached = true;
-      run.steps.push_back(step);
-      if (std::abs(v) < 1e-9 && std::abs(w) < 1e-9) break;
-      v = limit(0.0, v, -o.max_velocity_backwards, o.max_velocity, o.max_acceleration);
-      w = limit(0.0, w, -o.max_angular_velocity, o.max_angular_velocity,
-                o.max_angular_acceleration);
-      pose = advance_from(pose, v, w);
-      continue;
-    }
-    // Progress along the global path (forward search in a window).
-    for (std::size_t i = progress; i < std::min(path.size(), progress + 200); ++i) {
-      if ((path[i].head<2>() - pose.head<2>()).norm() <
-          (path[progress].head<2>() - pose.head<2>()).norm()) {
-        progress = i;
-      }
-    }
-    // Polyline ahead: the robot, the previous band's poses still ahead, then the global path.
-    const double phi = HeadingOfYaw(pose.z());
-    const Eigen::Vector2d dir(std::cos(phi), std::sin(phi));
-    std::vector<Eigen::Vector2d> line{pose.head<2>()};
-    for (const auto& p : previous.poses) {
-      if ((p.head<2>() - pose.head<2>()).dot(dir) > 0.2) line.push_back(p.head<2>());
-    }
-    std::size_t from = progress + 1;
-    if (line.size() > 1) {
-      // Continue with the global path after the previous band's end.
-      double best = 1e18;
-      for (std::size_t i = progress; i < path.size(); ++i) {
-        const double d = (path[i].head<2>() - line.back()).norm();
-        if (d < best) best = d, from = i + 1;
-        if (d > best + 5.0) break;
-      }
-    }
-    for (std::size_t i = from; i < path.size(); ++i) line.push_back(path[i].head<2>());
-    // Resample by arc length up to the horizon.
-    Band band;
-    std::vector<Eigen::Vector2d> via;
-    band.poses.push_back({pose.x(), pose.y(), phi});
-    double carried = 0.0, total = 0.0;
-    bool ends_at_goal = true;
-    for (std::size_t i = 0; i + 1 < line.size() && ends_at_goal; ++i) {
-      const Eigen::Vector2d a = line[i], b = line[i + 1];
-      const double len = (b - a).norm();
-      double s = ds - carried;
-      while (s <= len) {
-        if (total + ds > o.horizon) {
-          ends_at_goal = false;
-          break;
-        }
-        const Eigen::Vector2d p = a + (b - a) * (s / len);
-        band.poses.push_back({p.x(), p.y(), std::atan2(b.y() - a.y(), b.x() - a.x())});
-        total += ds;
-        s += ds;
-      }
-      carried = len - (s - ds);
-    }
-    if (ends_at_goal) {
-      if ((band.poses.back().head<2>() - goal.head<2>()).norm() < 0.5 * ds &&
-          band.poses.size() > 1) {
-        band.poses.pop_back();
-      }
-      band.poses.push_back({goal.x(), goal.y(), HeadingOfYaw(goal.z())});
-    }
-    for (const auto& p : band.poses) via.push_back(p.head<2>());
-    band.dt.assign(band.poses.size() - 1, o.dt_ref);
-    const auto t0 = std::chrono::steady_clock::now();
-    if (band.poses.size() >= 3) band = OptimizeBand(band, via, next_field, fp, v, o);
-    step.band_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    run.steps.push_back(step);
-    previous = band;
+LocalPlanner::LocalPlanner(std::vector<Eigen::Vector3d> path, std::vector<Eigen::Vector2d> fp,
+                           const LocalPlannerOptions& o)
+    : path_(std::move(path)), footprint_(std::move(fp)), o_(o) {
+  Validate(o_);
+}
 
-    // Command: the band's first segment, within the limits.
-    double v_cmd = 0.0, w_cmd = 0.0;
-    if (band.poses.size() >= 2) {
-      const Eigen::Vector3d& a = band.poses[0];
-      const Eigen::Vector3d& b = band.poses[1];
-      const Eigen::Vector2d d = b.head<2>() - a.head<2>();
-      const double dist = d.norm();
-      v_cmd = (d.dot(Eigen::Vector2d(std::cos(a.z()), std::sin(a.z()))) >= 0 ? dist : -dist) /
-              band.dt[0];
-      w_cmd = core::NormalizeAngle(b.z() - a.z()) / band.dt[0];
+void LocalPlanner::SetGlobalPath(std::vector<Eigen::Vector3d> path) {
+  path_ = std::move(path);
+  progress_ = 0;
+  band_ = Band();
+}
+
+double LocalPlanner::Limit(double want, double now, double lo, double hi, double acc) const {
+  const double T = o_.control_period;
+  return std::clamp(std::clamp(want, now - acc * T, now + acc * T), lo, hi);
+}
+
+Eigen::Vector3d LocalPlanner::Advance(const Eigen::Vector3d& from, double v, double w) const {
+  const double T = o_.control_period;
+  const double h = HeadingOfYaw(from.z()) + 0.5 * w * T;
+  return Eigen::Vector3d(from.x() + v * T * std::cos(h), from.y() + v * T * std::sin(h),
+                         core::NormalizeAngle(from.z() + w * T));
+}
+
+std::pair<double, double> LocalPlanner::Toward(double v_want, double w_want, double v,
+                                               double w) const {
+  return {Limit(v_want, v, -o_.max_velocity_backwards, o_.max_velocity, o_.max_acceleration),
+          Limit(w_want, w, -o_.max_angular_velocity, o_.max_angular_velocity,
+                o_.max_angular_acceleration)};
+}
+
+Band LocalPlanner::InitialBand(const Eigen::Vector3d& pose) {
+  const double ds = o_.max_velocity * o_.dt_ref;
+  const Eigen::Vector3d goal = path_.back();
+  // Progress along the global path (forward search in a window).
+  for (std::size_t i = progress_; i < std::min(path_.size(), progress_ + 200); ++i) {
+    if ((path_[i].head<2>() - pose.head<2>()).norm() <
+        (path_[progress_].head<2>() - pose.head<2>()).norm()) {
+      progress_ = i;
     }
-    double v_new = limit(v_cmd, v, -o.max_velocity_backwards, o.max_velocity, o.max_acceleration);
-    double w_new = limit(w_cmd, w, -o.max_angular_velocity, o.max_angular_velocity,
-                         o.max_angular_acceleration);
-    // Safety: the command must leave room to stop. From the next pose, braking at the limits
-    // (speed and turn rate to zero), every pose keeps min_clearance; else the command is slowed,
-    // down to full braking. (The check is at the control period's end and along the braking;
-    // the footprint moves at most v T between checks.)
-    // Below min_clearance already (an obstacle appeared too near to stop): any motion that does
-    // not come nearer is allowed, so the machine can back or turn away.
-    const double floor = std::min(o.min_clearance, FootprintClearance(next_field, fp, pose) - 1e-6);
-    auto safe = [&](double vv, double ww) {
-      Eigen::Vector3d p = advance_from(pose, vv, ww);
-      for (int k = 0; k < 200; ++k) {
-        if (FootprintClearance(next_field, fp, p) < floor) return false;
-        if (std::abs(vv) < 1e-9 && std::abs(ww) < 1e-9) return true;
-        vv = limit(0.0, vv, -o.max_velocity_backwards, o.max_velocity, o.max_acceleration);
-        ww = limit(0.0, ww, -o.max_angular_velocity, o.max_angular_velocity,
-                   o.max_angular_acceleration);
-        p = advance_from(p, vv, ww);
-      }
-      return true;
-    };
-    for (int k = 0; k < 6 && !safe(v_new, w_new); ++k) {
-      v_new = limit(0.5 * v_new, v, -o.max_velocity_backwards, o.max_velocity, o.max_acceleration);
-      w_new = limit(0.5 * w_new, w, -o.max_angular_velocity, o.max_angular_velocity,
-                    o.max_angular_acceleration);
-    }
-    if (!safe(v_new, w_new)) {
-      v_new = limit(0.0, v, -o.max_velocity_backwards, o.max_velocity, o.max_acceleration);
-      w_new = limit(0.0, w, -o.max_angular_velocity, o.max_angular_velocity,
-                    o.max_angular_acceleration);
-    }
-    pose = advance_from(pose, v_new, w_new);
-    v = v_new;
-    w = w_new;
   }
-  for (const auto& p : previous.poses)
-    run.last_band.emplace_back(p.x(), p.y(), YawOfHeading(p.z()));
-  return run;
+  // Polyline ahead: the machine, the previous band's poses still ahead, then the global path.
+  const double phi = HeadingOfYaw(pose.z());
+  const Eigen::Vector2d dir(std::cos(phi), std::sin(phi));
+  std::vector<Eigen::Vector2d> line{pose.head<2>()};
+  for (const auto& p : band_.poses) {
+    if ((p.head<2>() - pose.head<2>()).dot(dir) > 0.2) line.push_back(p.head<2>());
+  }
+  std::size_t from = progress_ + 1;
+  if (line.size() > 1) {
+    // Continue with the global path after the previous band's end.
+    double best = 1e18;
+    for (std::size_t i = progress_; i < path_.size(); ++i) {
+      const double d = (path_[i].head<2>() - line.back()).norm();
+      if (d < best) best = d, from = i + 1;
+      if (d > best + 5.0) break;
+    }
+  }
+  for (std::size_t i = from; i < path_.size(); ++i) line.push_back(path_[i].head<2>());
+  // Resample by arc length up to the horizon.
+  Band band;
+  band.poses.push_back({pose.x(), pose.y(), phi});
+  double carried = 0.0, total = 0.0;
+  bool ends_at_goal = true;
+  for (std::size_t i = 0; i + 1 < line.size() && ends_at_goal; ++i) {
+    const Eigen::Vector2d a = line[i], b = line[i + 1];
+    const double len = (b - a).norm();
+    double s = ds - carried;
+    while (s <= len) {
+      if (total + ds > o_.horizon) {
+        ends_at_goal = false;
+        break;
+      }
+      const Eigen::Vector2d p = a + (b - a) * (s / len);
+      band.poses.push_back({p.x(), p.y(), std::atan2(b.y() - a.y(), b.x() - a.x())});
+      total += ds;
+      s += ds;
+    }
+    carried = len - (s - ds);
+  }
+  if (ends_at_goal) {
+    if ((band.poses.back().head<2>() - goal.head<2>()).norm() < 0.5 * ds &&
+        band.poses.size() > 1) {
+      band.poses.pop_back();
+    }
+    band.poses.push_back({goal.x(), goal.y(), HeadingOfYaw(goal.z())});
+  }
+  band.dt.assign(band.poses.size() - 1, o_.dt_ref);
+  return band;
+}
+
+LocalPlanner::Command LocalPlanner::Plan(const Eigen::Vector3d& pose, double v, double w,
+                                         const ClearanceField& field) {
+  Command cmd;
+  if (path_.size() < 2) return cmd;
+  Band band = InitialBand(pose);
+  std::vector<Eigen::Vector2d> via;
+  for (const auto& p : band.poses) via.push_back(p.head<2>());
+  const auto t0 = std::chrono::steady_clock::now();
+  if (band.poses.size() >= 3) band = OptimizeBand(band, via, field, footprint_, v, o_);
+  cmd.band_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  band_ = band;
+
+  // Command: the band's first segment, within the limits.
+  double v_cmd = 0.0, w_cmd = 0.0;
+  if (band.poses.size() >= 2) {
+    const Eigen::Vector3d& a = band.poses[0];
+    const Eigen::Vector3d& b = band.poses[1];
+    const Eigen::Vector2d d = b.head<2>() - a.head<2>();
+    const double dist = d.norm();
+    v_cmd = (d.dot(Eigen::Vector2d(std::cos(a.z()), std::sin(a.z()))) >= 0 ? dist : -dist) /
+            band.dt[0];
+    w_cmd = core::NormalizeAngle(b.z() - a.z()) / band.dt[0];
+  }
+  double v_new = Limit(v_cmd, v, -o_.max_velocity_backwards, o_.max_velocity, o_.max_acceleration);
+  double w_new = Limit(w_cmd, w, -o_.max_angular_velocity, o_.max_angular_velocity,
+                       o_.max_angular_acceleration);
+  // The command must leave room to stop: from the next pose, braking at the limits, every pose
+  // keeps min_clearance; else it is slowed, down to full braking. Below min_clearance already
+  // (an obstacle appeared near), any motion that does not come nearer is allowed, so that the
+  // machine can back or turn away.
+  const double floor =
+      std::min(o_.min_clearance, FootprintClearance(field, footprint_, pose) - 1e-6);
+  auto safe = [&](double vv, double ww) {
+    Eigen::Vector3d p = Advance(pose, vv, ww);
+    for (int k = 0; k < 200; ++k) {
+      if (FootprintClearance(field, footprint_, p) < floor) return false;
+      if (std::abs(vv) < 1e-9 && std::abs(ww) < 1e-9) return true;
+      std::tie(vv, ww) = Brake(vv, ww);
+      p = Advance(p, vv, ww);
+    }
+    return true;
+  };
+  for (int k = 0; k < 6 && !safe(v_new, w_new); ++k) {
+    v_new = Limit(0.5 * v_new, v, -o_.max_velocity_backwards, o_.max_velocity,
+                  o_.max_acceleration);
+    w_new = Limit(0.5 * w_new, w, -o_.max_angular_velocity, o_.max_angular_velocity,
+                  o_.max_angular_acceleration);
+  }
+  if (!safe(v_new, w_new)) std::tie(v_new, w_new) = Brake(v, w);
+  cmd.v = v_new;
+  cmd.omega = w_new;
+  return cmd;
 }
 
 }  // namespace headway::navigation

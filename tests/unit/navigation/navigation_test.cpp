@@ -5,7 +5,7 @@
 
 #include "headway/navigation/costmap.hpp"
 #include "headway/navigation/global_planner.hpp"
-#include "headway/navigation/local_planner.hpp"
+#include "headway/navigation/closed_loop.hpp"
 #include "test_helpers.hpp"
 
 namespace headway::navigation {
