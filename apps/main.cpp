@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  } catch (const headway::apps::NotConverged& e) {
+    std::cerr << "headway " << command_name() << ": " << e.what() << "\n";
+    return headway::apps::kExitNotConverged;
   } catch (const headway::io::DataError& e) {
     std::cerr << "headway " << command_name() << ": " << e.what() << "\n";
     return 1;

@@ -1,11 +1,19 @@
 #pragma once
 // Registration of the subcommands of the `headway` binary, one file each in apps/commands/.
 // A command's callback throws io::DataError or std::invalid_argument on bad input; main()
-// prints `headway <cmd>: <message>` and exits 1. Usage errors exit 2.
+// prints `headway <cmd>: <message>` and exits 1. Usage errors exit 2. A result that was written
+// but is not to be trusted as it is (an optimisation that did not converge) throws NotConverged
+// after writing: main prints it and exits 3.
 
 #include <CLI/CLI.hpp>
+#include <stdexcept>
 
 namespace headway::apps {
+
+constexpr int kExitNotConverged = 3;
+struct NotConverged : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 void AddEvaluateCommand(CLI::App& root);
 void AddSimulateCommand(CLI::App& root);

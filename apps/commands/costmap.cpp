@@ -28,7 +28,6 @@ struct CostmapArgs {
 };
 
 void Run(CostmapArgs& a) {
-  LoadOptions(a.config, a.options);
   if (!a.footprint.empty()) a.options.footprint = ParseFootprint(a.footprint);
   if (a.dump_config) return DumpOptions(a.options);
   if (a.grid.empty()) throw CLI::RequiredError("GRID.yaml");
@@ -87,7 +86,7 @@ void AddCostmapCommand(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--obstacles", a->obstacles, "obstacles.yaml: marked lethal at --time");
   cmd->add_option("--time", a->time, "Seconds: which obstacles are present")->capture_default_str();
-  cmd->add_option("--config", a->config, "YAML options (section costmap; see --dump-config)");
+  AddConfigOption(cmd, a->config, a->options, "YAML options (section costmap; see --dump-config)");
   cmd->add_flag("--dump-config", a->dump_config, "Print the options and exit");
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
   cmd->callback([a]() { Run(*a); });

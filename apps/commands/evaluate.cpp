@@ -148,7 +148,9 @@ void AddEvaluateCommand(CLI::App& root) {
   cmd->add_option("--scale", args->ate.scale, "Fixed scale factor applied to the estimate")
       ->capture_default_str();
   cmd->add_flag("--sim3", args->ate.sim3, "Align with scale (Umeyama), for monocular estimates");
-  cmd->add_option("--delta", args->rpe.delta, "RPE delta (in --delta-unit)")->capture_default_str();
+  cmd->add_option("--delta", args->rpe.delta, "RPE delta (in --delta-unit)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--delta-unit", args->delta_unit, "RPE delta unit: frames, seconds or metres")
       ->capture_default_str();
   cmd->add_option("--drift-lengths", args->drift.lengths, "Segment lengths for drift, metres")

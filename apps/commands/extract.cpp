@@ -22,7 +22,6 @@ struct ExtractArgs {
 };
 
 void Run(ExtractArgs& a) {
-  LoadOptions(a.config, a.options);
   if (a.dump_config) return DumpOptions(a.options);
   if (a.sequence.empty()) throw CLI::RequiredError("SEQ");
   if (a.out.empty()) throw CLI::RequiredError("--out");
@@ -78,7 +77,7 @@ void AddExtractCommand(CLI::App& root) {
       "undistorted and lifted to 3D with the depth image; starts a workspace");
   cmd->add_option("SEQ", a->sequence, "Sequence folder (rgb.txt, depth.txt, ...)");
   cmd->add_option("--out", a->out, "Workspace folder to create or update");
-  cmd->add_option("--config", a->config, "YAML options (section extract; see --dump-config)");
+  AddConfigOption(cmd, a->config, a->options, "YAML options (section extract; see --dump-config)");
   cmd->add_option("--features", a->options.features, "Keypoints per frame")->capture_default_str();
   cmd->add_option("--levels", a->options.levels, "Pyramid levels")->capture_default_str();
   cmd->add_option("--scale", a->options.scale, "Pyramid scale factor")->capture_default_str();

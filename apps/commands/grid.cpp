@@ -103,7 +103,6 @@ std::string Summary(const std::string& mode, bool renumbered, std::size_t scans,
 }
 
 void Run(GridArgs& a) {
-  LoadOptions(a.config, a.options);
   if (a.noisy_seed >= 0) a.options.noise.seed = static_cast<std::uint64_t>(a.noisy_seed);
   if (a.dump_config) return DumpOptions(a.options);
   if (a.input.empty()) throw CLI::RequiredError("INPUT");
@@ -298,7 +297,7 @@ void AddGridCommand(CLI::App& root) {
   cmd->add_flag("--no-odometry", a->no_odometry, "SLAM without an odometry prior");
   cmd->add_option("--resolution", a->options.occupancy.resolution, "Grid cell, metres")
       ->capture_default_str();
-  cmd->add_option("--config", a->config, "YAML options (section grid; see --dump-config)");
+  AddConfigOption(cmd, a->config, a->options, "YAML options (section grid; see --dump-config)");
   cmd->add_flag("--dump-config", a->dump_config, "Print the options and exit");
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
   AddProgressFlag(cmd, &a->progress);

@@ -46,7 +46,6 @@ void Train(const LoopArgs& a) {
 }
 
 void Run(LoopArgs& a) {
-  LoadOptions(a.config, a.options);
   if (a.dump_config) return DumpOptions(a.options);
   if (a.workspaces.empty()) throw CLI::RequiredError("WS");
   if (!a.train.empty()) return Train(a);
@@ -97,7 +96,7 @@ void AddLoopcloseCommand(CLI::App& root) {
   cmd->add_option("--vocabulary", a->vocabulary, "Vocabulary file (.hwv)")->capture_default_str();
   cmd->add_option("--train", a->train,
                   "Train a vocabulary on the workspaces' features, write it here");
-  cmd->add_option("--config", a->config, "YAML options (section loopclose)");
+  AddConfigOption(cmd, a->config, a->options, "YAML options (section loopclose)");
   cmd->add_option("--alpha", a->options.alpha, "Candidate when score >= alpha x score(previous)")
       ->capture_default_str();
   cmd->add_option("--min-inliers", a->options.min_inliers, "Inliers to accept a loop")

@@ -21,7 +21,6 @@ struct MatchArgs {
 };
 
 void Run(MatchArgs& a) {
-  LoadOptions(a.config, a.options);
   if (a.dump_config) return DumpOptions(a.options);
   if (a.workspace.empty()) throw CLI::RequiredError("WS");
   const std::filesystem::path ws = a.workspace;
@@ -53,7 +52,7 @@ void AddMatchCommand(CLI::App& root) {
       "Brute-force Hamming matching of each frame with the previous one(s): mutual best, "
       "distance < max(2 x the pair's minimum, a floor), optional ratio test");
   cmd->add_option("WS", a->workspace, "Workspace made by extract");
-  cmd->add_option("--config", a->config, "YAML options (section match; see --dump-config)");
+  AddConfigOption(cmd, a->config, a->options, "YAML options (section match; see --dump-config)");
   cmd->add_option("--window", a->options.window, "Match with this many previous frames")
       ->capture_default_str();
   cmd->add_option("--floor", a->options.distance_floor, "Distance floor of the filter, bits")

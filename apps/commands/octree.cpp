@@ -45,7 +45,6 @@ std::string Summary(const octree::OctreeStats& s, const fs::path& poses) {
 }
 
 void Run(OctreeArgs& a) {
-  LoadOptions(a.config, a.options);
   if (a.frames == "keyframes") a.options.keyframes_only = true;
   if (!a.band.empty()) a.options.band_min = a.band[0], a.options.band_max = a.band[1];
   if (a.dump_config) return DumpOptions(a.options);
@@ -119,7 +118,7 @@ void AddOctreeCommand(CLI::App& root) {
   cmd->add_option("WS", a->workspace, "Workspace (after odometry, or optimize)");
   cmd->add_option("--poses", a->poses,
                   "Camera poses, TUM (default WS/trajectory.txt, else WS/odometry.txt)");
-  cmd->add_option("--config", a->config, "YAML options (section octree; see --dump-config)");
+  AddConfigOption(cmd, a->config, a->options, "YAML options (section octree; see --dump-config)");
   cmd->add_option("--resolution", a->options.resolution, "Octree leaf size, metres")
       ->capture_default_str();
   cmd->add_option("--max-range", a->options.max_range, "Sensor range inserted, metres")

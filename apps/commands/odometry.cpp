@@ -52,13 +52,13 @@ std::string Summary(const odometry::OdometryResult& r, double read_seconds) {
 }
 
 void Run(OdometryArgs& a) {
-  LoadOptions(a.config, a.options);
   if (a.no_icp) a.options.icp.enabled = false;
   if (a.dump_config) return DumpOptions(a.options);
   if (a.workspace.empty()) throw CLI::RequiredError("WS");
   const std::filesystem::path ws = a.workspace;
   const auto t0 = std::chrono::steady_clock::now();
   const io::Manifest manifest = io::ReadManifest(ws);
+  io::RequireCurrent(ws, manifest, "match", "matches.hwm");
   const io::Sequence seq = io::ReadWorkspaceSequence(manifest);
   const auto frames = io::ReadFeatures(ws / "features.hwf");
   if (!std::filesystem::exists(ws / "matches.hwm")) {
@@ -70,11 +70,29 @@ void Run(OdometryArgs& a) {
                         "holds " + std::to_string(frames.size()) + " frames, the sequence " +
                             std::to_string(seq.frames.size()) + ": run `headway extract` again");
   }
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].frame != i) {
+      throw io::DataError(ws / "features.hwf", "record " + std::to_string(i),
+                          "holds frame " + std::to_string(frames[i].frame) +
+                              ": features out of frame order; run `headway extract` again");
+    }
+  }
   for (std::size_t i = 0; i < matches.size(); ++i) {
-    if (matches[i].frame_b >= frames.size()) {
+    const auto& m = matches[i];
+    if (m.frame_b >= frames.size() || m.frame_a >= m.frame_b) {
       throw io::DataError(ws / "matches.hwm", "record " + std::to_string(i),
-                          "names frame " + std::to_string(matches[i].frame_b) +
-                              " beyond the features: run `headway match` again");
+                          "names frames " + std::to_string(m.frame_a) + " and " +
+                              std::to_string(m.frame_b) + " that " + (ws / "features.hwf").string() +
+                              " does not have in that order: run `headway match` again");
+    }
+    for (std::size_t k = 0; k < m.matches.size(); ++k) {
+      if (m.matches[k].query >= frames[m.frame_a].keypoints.size() ||
+          m.matches[k].train >= frames[m.frame_b].keypoints.size()) {
+        throw io::DataError(ws / "matches.hwm", "record " + std::to_string(i),
+                            "match " + std::to_string(k) + " names a keypoint that " +
+                                (ws / "features.hwf").string() +
+                                " does not have: run `headway match` again");
+      }
     }
   }
   const double read_s =
@@ -110,7 +128,7 @@ void AddOdometryCommand(CLI::App& root) {
       "RGB-D odometry: RANSAC + SVD on feature matches, point-to-plane ICP on depth; "
       "keyframes by the motion index; writes odometry.txt, keyframes.txt, graph.g2o");
   cmd->add_option("WS", a->workspace, "Workspace with features.hwf and matches.hwm");
-  cmd->add_option("--config", a->config, "YAML options (section odometry; see --dump-config)");
+  AddConfigOption(cmd, a->config, a->options, "YAML options (section odometry; see --dump-config)");
   cmd->add_option("--keyframe-threshold", a->options.keyframes.threshold,
                   "Motion index (w_t |t| + w_r angle) that makes a keyframe")
       ->capture_default_str();

@@ -73,11 +73,6 @@ core::Trajectory FrameTrajectory(const core::PoseGraph3& graph, const fs::path& 
 }
 
 void Run(OptimizeArgs& a) {
-  if (!a.config.empty()) {
-    io::ConfigReader reader(a.config);
-    backend::Fields(reader, a.options, a.weights, a.init, a.loss);
-    reader.Finish();
-  }
   if (a.dump_config) {
     io::ConfigWriter writer;
     backend::Fields(writer, a.options, a.weights, a.init, a.loss);
@@ -106,6 +101,7 @@ void Run(OptimizeArgs& a) {
     throw io::DataError(graph_file, "", "missing: run `headway odometry WS` first");
   }
   std::string report;  // the output folder is made only once the graph read and solved
+  backend::OptimizeSummary summary;
   if (io::DetectG2oDimension(graph_file) == io::G2oDimension::k3D) {
     const auto file = io::ReadPoseGraph3(graph_file);
     if (a.options.weights == backend::Weights::kFull) io::CheckFullInformation(graph_file, file);
@@ -114,6 +110,7 @@ void Run(OptimizeArgs& a) {
     io::WritePoseGraph3(out / "optimized.g2o", r.graph);
     report =
         Report(r.summary, r.graph.vertices.size(), r.graph.edges.size(), file.composed_vertices);
+    summary = r.summary;
     if (a.verbose) std::printf("%s\n", r.summary.full_report.c_str());
     if (workspace && fs::exists(input / "odometry.txt") && fs::exists(input / "keyframes.txt")) {
       io::WriteTumTrajectory(out / "trajectory.txt", FrameTrajectory(r.graph, input));
@@ -126,6 +123,7 @@ void Run(OptimizeArgs& a) {
     io::WritePoseGraph2(out / "optimized.g2o", r.graph);
     report =
         Report(r.summary, r.graph.vertices.size(), r.graph.edges.size(), file.composed_vertices);
+    summary = r.summary;
     if (a.verbose) std::printf("%s\n", r.summary.full_report.c_str());
   }
   io::WriteAtomically(out / "optimize_summary.txt", [&](std::ostream& o) { o << report; });
@@ -137,6 +135,11 @@ void Run(OptimizeArgs& a) {
     io::RecordStage(input, "optimize", options, {graph_file}, outputs);
   }
   if (!a.quiet) std::printf("%s", report.c_str());
+  if (!summary.converged) {
+    throw NotConverged("the optimisation did not converge (" + summary.termination + ", " +
+                       std::to_string(summary.iterations) +
+                       " iterations); its outputs are written; raise --max-iterations");
+  }
 }
 
 }  // namespace
@@ -150,7 +153,14 @@ void AddOptimizeCommand(CLI::App& root) {
   cmd->add_option("INPUT", a->input, "Workspace (loops.g2o, else graph.g2o) or a g2o file");
   cmd->add_option("--out", a->out, "Output folder (default: the workspace)");
   cmd->add_option("--graph", a->graph, "Graph file to optimise in a workspace");
-  cmd->add_option("--config", a->config, "YAML options (section optimize)");
+  AddConfigOption(
+      cmd, a->config,
+      [a](const std::string& file) {
+        io::ConfigReader reader(file);
+        backend::Fields(reader, a->options, a->weights, a->init, a->loss);
+        reader.Finish();
+      },
+      "YAML options (section optimize)");
   cmd->add_option("--weights", a->weights, "full (information matrices) or isotropic (SE-Sync)")
       ->capture_default_str();
   cmd->add_option("--init", a->init, "chordal or file (the file's own vertices)")

@@ -75,7 +75,6 @@ core::OccupancyGrid StaticMap(const core::CostGrid& costs) {
 }
 
 void Run(PlanArgs& a) {
-  LoadOptions(a.config, a.options);
   if (a.dump_config) return DumpOptions(a.options);
   if (a.costmap.empty()) throw CLI::RequiredError("COSTMAP.yaml");
   if (a.out.empty()) throw CLI::RequiredError("--out");
@@ -225,7 +224,7 @@ void AddPlanCommand(CLI::App& root) {
   cmd->add_option("--obstacles", a->obstacles, "obstacles.yaml: appear and move during the run");
   cmd->add_option("--footprint", a->footprint, "Body-frame polygon x1,y1;x2,y2;...");
   cmd->add_flag("--astar", a->options.global.astar, "A* instead of Dijkstra (same optimal cost)");
-  cmd->add_option("--config", a->config, "YAML options (section plan; see --dump-config)");
+  AddConfigOption(cmd, a->config, a->options, "YAML options (section plan; see --dump-config)");
   cmd->add_flag("--dump-config", a->dump_config, "Print the options and exit");
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
   cmd->callback([a]() { Run(*a); });

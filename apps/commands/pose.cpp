@@ -54,7 +54,11 @@ void Run(const PoseArgs& a) {
       map.push_back(p.map);
       mine.push_back(p.mine);
     }
-    fit = backend::FitControlPoints(map, mine);
+    try {
+      fit = backend::FitControlPoints(map, mine);
+    } catch (const std::invalid_argument& e) {
+      throw io::DataError(a.control, "", e.what());
+    }
   }
   std::vector<io::BodyPoseRow> rows, mine_rows;
   for (std::size_t i : chosen) {

@@ -5,6 +5,7 @@
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -315,12 +316,40 @@ void Run(const RunArgs& a) {
   if (from == kStages.end() || to == kStages.end() || from > to) {
     throw CLI::ValidationError("--from/--to", "stages in order: extract ... evaluate");
   }
-  const fs::path seq = fs::absolute(a.sequence), ws = a.out;
-  if (!fs::is_directory(seq)) throw io::DataError(seq, "", "not a sequence folder");
-  fs::create_directories(ws);
+  // Resolved paths (symlinks, `.`, `..` and trailing separators gone): the stages' command lines,
+  // and so the up-to-date hashes, do not depend on how SEQ and --out were spelt.
+  if (!fs::is_directory(a.sequence)) throw io::DataError(a.sequence, "", "not a sequence folder");
+  const fs::path seq = fs::canonical(a.sequence);
+  fs::create_directories(a.out);
+  const fs::path ws = fs::canonical(a.out);
+  // Temporaries of an earlier run killed hard (SIGKILL, power loss) are removed before resuming.
+  io::SweepStaleTemporaries(ws);
   std::map<std::string, std::string> sections;
   if (!a.config.empty()) sections = io::SplitConfigSections(a.config, kSections);
   const fs::path config_dir = ws / "run_config";
+  // The whole config is checked before the first stage runs: each section is loaded by its
+  // stage (unknown keys, wrong types), so that a bad `plan` section fails now, not after nine
+  // stages, and the error names the user's file.
+  for (const auto& [stage, text] : sections) {
+    fs::create_directories(config_dir);
+    const fs::path file = config_dir / (stage + ".yaml");
+    io::WriteAtomically(file, [&](std::ostream& o) { o << text; });
+    std::fflush(stdout);
+    const int saved = ::dup(1);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, 1);
+    std::string error;
+    try {
+      Invoke({stage, "--config", file.string(), "--dump-config"});
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    std::fflush(stdout);
+    ::dup2(saved, 1);
+    ::close(saved);
+    if (null >= 0) ::close(null);
+    if (!error.empty()) throw io::DataError(a.config, "", "section '" + stage + "': " + error);
+  }
   const auto t_start = std::chrono::steady_clock::now();
   std::vector<StageResult> results;
   bool failed = false;
@@ -393,22 +422,26 @@ void Run(const RunArgs& a) {
           // Keep the text report for report.html.
           std::fflush(stdout);
           const int saved = ::dup(1);
-          const fs::path txt = ws / "evaluation.txt";
-          FILE* f = std::fopen(txt.c_str(), "w");
-          if (f) ::dup2(::fileno(f), 1);
-          try {
-            Invoke(args);
-          } catch (...) {
+          // Through a temporary file, renamed only when evaluate succeeded: a failed rerun
+          // leaves the previous evaluation.txt as it was.
+          io::AtomicFile txt(ws / "evaluation.txt");
+          FILE* f = std::fopen(txt.temp_path().c_str(), "w");
+          if (!f) throw io::DataError(txt.temp_path(), "", "cannot write");
+          ::dup2(::fileno(f), 1);
+          auto restore = [&]() {
             std::fflush(stdout);
             ::dup2(saved, 1);
             ::close(saved);
-            if (f) std::fclose(f);
+            return std::fclose(f) == 0;
+          };
+          try {
+            Invoke(args);
+          } catch (...) {
+            restore();
             throw;
           }
-          std::fflush(stdout);
-          ::dup2(saved, 1);
-          ::close(saved);
-          if (f) std::fclose(f);
+          if (!restore()) throw io::DataError(txt.temp_path(), "", "write failed");
+          txt.Commit();
         } else {
           Invoke(args);
         }
@@ -417,6 +450,11 @@ void Run(const RunArgs& a) {
       } catch (const CLI::ParseError& e) {
         r.status = "failed";
         r.message = e.what();
+      } catch (const NotConverged& e) {
+        // Written, and usable by the later stages; the report says so.
+        r.status = "ran";
+        r.message = e.what();
+        if (fs::exists(io::ManifestPath(ws))) StoreRunHash(ws, stage, hash);
       } catch (const std::exception& e) {
         r.message = e.what();
         // No route for the machine's footprint is a planning result, not a failed run.

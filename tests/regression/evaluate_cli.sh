@@ -67,5 +67,30 @@ expect_exit 1 "/dev/urandom:[0-9]+: binary data" timeout 30 "$HEADWAY" evaluate 
 expect_exit 1 "/dev/zero:1: binary data" timeout 30 "$HEADWAY" optimize /dev/zero --out "$WORK/o0"
 expect_exit 1 "/dev/zero:1: binary data" timeout 30 "$HEADWAY" grid /dev/zero --out "$WORK/g0"
 expect_exit 1 "/dev/zero: binary data" timeout 30 "$HEADWAY" costmap /dev/zero --out "$WORK/c0"
-ls -A "$WORK" | grep -q '\.tmp' && fail "temporary files left behind"
+# Issue 12, cases 8 and 9: a UTF-8 byte order mark is accepted; a finite but absurd number, a
+# negative delta are refused.
+printf '\xEF\xBB\xBF' >"$WORK/bom.txt"
+cat "$GT1" >>"$WORK/bom.txt"
+"$HEADWAY" evaluate --gt "$GT1" --est "$WORK/bom.txt" >"$WORK/bom.out" ||
+  fail "a byte order mark at the start of a trajectory was refused"
+grep -v '^#' "$GT1" | awk 'NR == 1 { $2 = "1e300" } { print }' >"$WORK/huge.txt"
+expect_exit 1 "huge.txt:1: a position beyond 1e7 m" "$HEADWAY" evaluate --gt "$GT1" --est "$WORK/huge.txt"
+expect_exit 2 "delta" "$HEADWAY" evaluate --gt "$GT1" --est "$GT1" --delta -1
+# Case 6: an output that exists and is not a regular file is never replaced.
+mkfifo "$WORK/fifo"
+ln -s "$WORK/target.json" "$WORK/link.json"
+echo keep >"$WORK/target.json"
+expect_exit 1 "refusing to replace .*fifo" "$HEADWAY" evaluate --gt "$GT1" --est "$GT1" --json "$WORK/fifo"
+expect_exit 1 "refusing to replace .*link.json" "$HEADWAY" evaluate --gt "$GT1" --est "$GT1" \
+  --json "$WORK/link.json"
+[ -p "$WORK/fifo" ] || fail "the FIFO was replaced"
+[ -L "$WORK/link.json" ] && [ "$(cat "$WORK/target.json")" = keep ] || fail "the symlink was replaced"
+# Case 2: an optimisation that runs out of iterations writes its outputs and exits 3.
+if [ -e "$DATA/g2o/intel.g2o" ]; then
+  expect_exit 3 "did not converge" "$HEADWAY" optimize "$DATA/g2o/intel.g2o" --out "$WORK/o1" \
+    --max-iterations 1 -q
+  [ -s "$WORK/o1/optimized.g2o" ] || fail "a non-converged optimisation wrote no optimized.g2o"
+  "$HEADWAY" optimize "$DATA/g2o/intel.g2o" --out "$WORK/o2" -q || fail "intel did not converge"
+fi
+ls -A "$WORK" "$WORK"/o1 | grep -q '\.tmp' && fail "temporary files left behind"
 finish

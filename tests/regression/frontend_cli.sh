@@ -75,4 +75,19 @@ expect_exit 1 "^headway extract: .*depth.txt:[0-9]+: image depth/.* does not exi
 printf 'HWFEAT\0\1\7\0\0\0\0\0\0\0\0\0\0\0' >"$WORK/tum/features.hwf"
 expect_exit 1 "features.hwf:byte 12: format version 7" "$HEADWAY" match "$WORK/tum"
 expect_exit 1 "manifest.yaml: missing: run .headway extract" "$HEADWAY" odometry "$WORK/none"
+# Issue 12, case 9: matches of an earlier extract are refused, not read as the new one's.
+"$HEADWAY" extract "$TUM" --out "$WORK/stale" -q
+"$HEADWAY" match "$WORK/stale" -q
+"$HEADWAY" extract "$TUM" --out "$WORK/stale" --features 600 -q
+expect_exit 1 "matches.hwm: was made from an earlier features.hwf" "$HEADWAY" odometry "$WORK/stale"
+# Case 9: images whose size differs from camera.yaml's width and height.
+mkdir -p "$WORK/resized"
+cp -r "$TUM"/rgb "$TUM"/depth "$TUM"/rgb.txt "$TUM"/depth.txt "$WORK/resized/"
+printf 'fx: 517.3\nfy: 516.5\ncx: 318.6\ncy: 255.3\nwidth: 320\nheight: 240\n' >"$WORK/resized/camera.yaml"
+expect_exit 1 "is 640x480 pixels, camera.yaml says 320x240" "$HEADWAY" extract "$WORK/resized" \
+  --out "$WORK/ws_resized"
+# Case 8: a width no camera has is refused with its line, not an allocation error.
+printf 'fx: 517.3\nfy: 516.5\ncx: 318.6\ncy: 255.3\nwidth: 99999999999\nheight: 480\n' >"$WORK/resized/camera.yaml"
+expect_exit 1 "camera.yaml:5: 'width' must be 1..32768" "$HEADWAY" extract "$WORK/resized" \
+  --out "$WORK/ws_resized"
 finish

@@ -36,6 +36,11 @@ printf 'octre:\n  band_min: 0\n' >"$WORK/bad.yaml"
 expect_exit 1 "bad.yaml:line 1: unknown section 'octre'" "$HEADWAY" run "$SEQ" --out "$WORK/ws2" \
   --config "$WORK/bad.yaml"
 expect_exit 2 "from" "$HEADWAY" run "$SEQ" --out "$WORK/ws2" --from plan --to extract
+# A bad section of the last stage fails before the first stage runs, naming the user's file.
+printf 'octree:\n  band_min: -1.5\nplan:\n  local:\n    max_velocityy: 1\n' >"$WORK/bad_plan.yaml"
+expect_exit 1 "bad_plan.yaml: section 'plan': .*max_velocityy" "$HEADWAY" run "$SEQ" \
+  --out "$WORK/ws4" --config "$WORK/bad_plan.yaml"
+[ ! -e "$WORK/ws4/features.hwf" ] || fail "stages ran before the config was checked"
 
 # batch: the same workspace (up to date) from a list, one process.
 printf '# sequences\n%s %s\n' "$SEQ" "$WORK/ws" >"$WORK/list.txt"
@@ -54,6 +59,23 @@ done
 small_ate=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/small_ws/evaluation.txt")
 echo "small simulated roadway through run: ATE $small_ate m"
 metric small_run.ate_rmse_m "$small_ate"
+# Resume keys on the resolved paths: a trailing slash or a relative spelling skips every stage.
+(cd "$WORK" && "$HEADWAY" run small/ --out ./small_ws/ --config small.yaml >"$WORK/small2.out") ||
+  { cat "$WORK/small2.out"; fail "rerun with other spellings failed"; }
+! grep -v -E 'evaluate|pose' "$WORK/small2.out" | grep -q ': ran ' ||
+  { cat "$WORK/small2.out"; fail "a path spelt differently reran a stage"; }
+# A failed evaluate (a ground truth line that is not a number) leaves evaluation.txt as it was.
+cp "$WORK/small_ws/evaluation.txt" "$WORK/evaluation_before.txt"
+cp "$WORK/small/groundtruth.txt" "$WORK/groundtruth_good.txt"
+printf 'not a pose line\n' >>"$WORK/small/groundtruth.txt"
+"$HEADWAY" run "$WORK/small" --out "$WORK/small_ws" --config "$WORK/small.yaml" --from evaluate \
+  >"$WORK/small3.out" 2>&1 || true
+grep -q '"name": "evaluate", "status": "failed"' "$WORK/small_ws/report.json" ||
+  fail "evaluate on a bad ground truth did not fail"
+cmp -s "$WORK/evaluation_before.txt" "$WORK/small_ws/evaluation.txt" ||
+  fail "a failed evaluate changed evaluation.txt"
+! ls -A "$WORK/small_ws" | grep -q 'evaluation.txt.*tmp' || fail "a failed evaluate left a temporary file"
+cp "$WORK/groundtruth_good.txt" "$WORK/small/groundtruth.txt"
 metric small_run.octree_occupied_leaves \
   "$(awk '$1 == "occupied_leaves:" { print $2 }' "$WORK/small_ws/octree_summary.txt")"
 

@@ -87,6 +87,12 @@ class FrameExtractor {
     if (depth.size() != gray.size()) {
       throw io::DataError(frame.depth, "", "depth and colour images differ in size");
     }
+    if (k_.size_given && (gray.cols != k_.width || gray.rows != k_.height)) {
+      throw io::DataError(frame.rgb, "",
+                          "the image is " + std::to_string(gray.cols) + "x" +
+                              std::to_string(gray.rows) + " pixels, camera.yaml says " +
+                              std::to_string(k_.width) + "x" + std::to_string(k_.height));
+    }
     std::vector<cv::KeyPoint> kps;
     orb_->detect(gray, kps);
     if (kps.size() < static_cast<std::size_t>(o_.features) * 2 &&

@@ -1,5 +1,7 @@
 #include "camera_yaml.hpp"
 
+#include <string>
+
 namespace headway::io::internal {
 
 CameraConfig CameraFromYaml(const YamlMap& map) {
@@ -10,8 +12,15 @@ CameraConfig CameraFromYaml(const YamlMap& map) {
   k.cx = map.Double("cx");
   k.cy = map.Double("cy");
   k.depth_scale = map.Double("depth_scale", k.depth_scale);
+  // No camera has rows or columns of more than 32768 pixels; past int they would wrap.
+  for (const char* key : {"width", "height"}) {
+    if (!map.Has(key)) continue;
+    const long long v = map.Int(key);
+    if (v < 1 || v > 32768) map.Fail(map.Get(key), std::string("'") + key + "' must be 1..32768 pixels");
+  }
   k.width = static_cast<int>(map.Int("width", k.width));
   k.height = static_cast<int>(map.Int("height", k.height));
+  k.size_given = map.Has("width") && map.Has("height");
   if (map.Has("distortion")) {
     const auto d = map.Doubles("distortion");
     if (d.size() != 5 && d.size() != 4) {

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
@@ -205,7 +206,12 @@ void PutNumber(std::ostream& out, double v) {
 
 void WritePoseGraph3(const std::filesystem::path& file, const core::PoseGraph3& graph) {
   WriteAtomically(file, [&](std::ostream& out) {
-    auto put = [&](double v) { PutNumber(out, v); };
+    auto put = [&](double v) {
+      if (!std::isfinite(v)) {
+        throw std::runtime_error("refusing to write " + file.string() + ": a non-finite number");
+      }
+      PutNumber(out, v);
+    };
     for (const auto& [id, T] : graph.vertices) {
       out << "VERTEX_SE3:QUAT " << id;
       const auto& t = T.translation();
@@ -229,7 +235,12 @@ void WritePoseGraph3(const std::filesystem::path& file, const core::PoseGraph3& 
 
 void WritePoseGraph2(const std::filesystem::path& file, const core::PoseGraph2& graph) {
   WriteAtomically(file, [&](std::ostream& out) {
-    auto put = [&](double v) { PutNumber(out, v); };
+    auto put = [&](double v) {
+      if (!std::isfinite(v)) {
+        throw std::runtime_error("refusing to write " + file.string() + ": a non-finite number");
+      }
+      PutNumber(out, v);
+    };
     for (const auto& [id, T] : graph.vertices) {
       out << "VERTEX_SE2 " << id;
       for (double v : {T.x(), T.y(), T.theta()}) put(v);

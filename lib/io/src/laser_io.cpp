@@ -129,6 +129,9 @@ std::vector<core::LaserScan> ReadLaserTxt(const std::filesystem::path& file) {
     scan.stamp = p.Double(0);
     scan.angle_min = p.Double(1);
     scan.angle_increment = p.Double(2);
+    if (scan.angle_increment == 0.0 && n > 1) p.Fail("angle_increment is 0: beams at one angle");
+    if (std::abs(scan.angle_increment) * static_cast<double>(n > 0 ? n - 1 : 0) > 2.0 * M_PI + 1e-6)
+      p.Fail("angle_increment x (n - 1) exceeds a full turn");
     scan.range_min = p.Double(3);
     scan.range_max = p.Double(4);
     if (scan.range_max <= scan.range_min) p.Fail("range_max must exceed range_min");

@@ -155,4 +155,19 @@ void RecordStage(const fs::path& workspace, const std::string& stage,
   WriteManifest(workspace, m);
 }
 
+void RequireCurrent(const fs::path& workspace, const Manifest& manifest, const std::string& stage,
+                    const std::string& output) {
+  const auto it = manifest.stages.find(stage);
+  if (it == manifest.stages.end()) return;
+  for (const auto& [name, checksum] : it->second.inputs) {
+    const fs::path p = fs::path(name).is_absolute() ? fs::path(name) : workspace / name;
+    if (fs::path(name).is_absolute() || !fs::exists(p)) continue;  // only the workspace's own
+    if (FileChecksum(p) != checksum) {
+      throw DataError(workspace / output, "",
+                      "was made from an earlier " + name + " (its checksum changed since): run `headway " +
+                          stage + "` again");
+    }
+  }
+}
+
 }  // namespace headway::io

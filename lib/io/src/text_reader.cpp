@@ -99,6 +99,8 @@ void ForEachLine(const std::filesystem::path& file, const std::string& data, Vis
   }
   const char* p = data.data();
   const char* const stop = p + data.size();
+  // A UTF-8 byte order mark (as Windows editors write) is not part of the first line.
+  if (data.size() >= 3 && data.compare(0, 3, "\xEF\xBB\xBF") == 0) p += 3;
   std::size_t number = 0;
   while (p < stop) {
     const char* eol =

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <set>
+#include <stdexcept>
 
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
@@ -20,6 +21,10 @@ core::Trajectory ReadTumTrajectory(const std::filesystem::path& file) {
     for (int i = 0; i < 8; ++i) v[i] = p.Double(i);
     const Eigen::Quaterniond q(v[7], v[4], v[5], v[6]);
     if (q.norm() < 1e-9) p.Fail("zero quaternion");
+    // Finite but absurd (1e300 makes every error infinite): no pose lies 10,000 km away.
+    for (int i = 1; i <= 3; ++i) {
+      if (std::abs(v[i]) > 1e7) p.Fail("a position beyond 1e7 m (10,000 km) is not a pose");
+    }
     if (!seen.insert(v[0]).second) p.Fail("timestamp repeats an earlier line");
     trajectory.Add(v[0], core::Pose3(q, Eigen::Vector3d(v[1], v[2], v[3])));
   }
@@ -34,6 +39,10 @@ void WriteTumTrajectory(const std::filesystem::path& file, const core::Trajector
     for (const auto& p : trajectory) {
       const auto& t = p.pose.translation();
       const auto& q = p.pose.rotation();
+      if (!std::isfinite(p.stamp) || !t.allFinite() || !q.coeffs().allFinite()) {
+        throw std::runtime_error("refusing to write " + file.string() +
+                                 ": a non-finite pose at stamp " + std::to_string(p.stamp));
+      }
       std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", p.stamp, t.x(),
                     t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
       out << buf;

@@ -43,6 +43,7 @@ YAML::Node LoadYamlFile(const std::filesystem::path& file) {
     if (text.size() > kMaxYaml) throw DataError(file, "", "more than 64 MiB: not a YAML input");
   }
   if (text.find('\0') != std::string::npos) throw DataError(file, "", "binary data in a YAML file");
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // a UTF-8 byte order mark
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -198,10 +198,12 @@ LocalRun RunLocalPlanner(const core::OccupancyGrid& map,
     if (backup_left > 0.0) {
       run.steps.push_back(step);
       const auto [vr, wr] = planner.Toward(-o.max_velocity_backwards, 0.0, v, w);
-      // Backing keeps min_clearance (or what is left of it): it must not end against the rock.
+      // Backing keeps min_clearance (or what is left of it) with room to brake from its speed
+      // (v^2 / 2a): it must not end against the rock.
       const bool keeps = clear(vr, wr, &next) &&
                          checker.Clearance(next, ahead) >=
-                             std::min(o.min_clearance, step.clearance);
+                             std::min(o.min_clearance, step.clearance) +
+                                 vr * vr / (2.0 * o.max_acceleration);
       if (keeps) {
         pose = next, v = vr, w = wr;
         backup_left -= std::abs(vr) * T;

@@ -113,6 +113,20 @@ TEST(LaserTxt, RoundTripAndBadInput) {
   EXPECT_THROW(ReadLaserTxt(dir / "bad.txt"), DataError);
   WriteText(dir / "bad.txt", "1 0 0.1 0 30 1 nan\n");
   EXPECT_THROW(ReadLaserTxt(dir / "bad.txt"), DataError);
+  // angle_increment 0 puts every beam at one angle; more than a full turn is no scan either.
+  WriteText(dir / "bad.txt", "1 0 0 0 30 3 1 2 3\n");
+  try {
+    ReadLaserTxt(dir / "bad.txt");
+    ADD_FAILURE() << "angle_increment 0 accepted";
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.txt:1: angle_increment is 0"), std::string::npos)
+        << e.what();
+  }
+  WriteText(dir / "bad.txt", "1 0 4 0 30 3 1 2 3\n");
+  EXPECT_THROW(ReadLaserTxt(dir / "bad.txt"), DataError);
+  // A UTF-8 byte order mark before the first line is accepted.
+  WriteText(dir / "bom.txt", "\xEF\xBB\xBF" "1 0 0.1 0 30 1 1\n");
+  EXPECT_EQ(ReadLaserTxt(dir / "bom.txt").size(), 1u);
 }
 
 TEST(Carmen, WrittenLogReadsBack) {

@@ -16,6 +16,9 @@ struct CameraIntrinsics {
   double fx = 0.0, fy = 0.0;  // pixels
   double cx = 0.0, cy = 0.0;  // pixels
   int width = 640, height = 480;
+  // True when the sequence's camera.yaml states width and height: its images must then have
+  // that size (without them 640 x 480 is assumed, and not checked against the images).
+  bool size_given = false;
   std::array<double, 5> distortion{0, 0, 0, 0, 0};  // k1, k2, p1, p2, k3 (OpenCV order)
   double depth_scale = 5000.0;                      // depth image value per metre
   // The colour camera's own pinhole when depth is not registered to colour (raw Kinect frames,

@@ -10,7 +10,10 @@
 
 namespace headway::io {
 
-// A temporary file beside `target`, renamed onto it by Commit() and removed otherwise.
+// A temporary file beside `target`, renamed onto it by Commit() and removed otherwise: by the
+// destructor, and by a SIGINT/SIGTERM/SIGHUP handler (installed on first use) that removes every
+// live temporary and then dies of the signal. Throws std::runtime_error when the target exists
+// and is not a regular file (a device, a FIFO, a folder, a symbolic link): never replaced.
 class AtomicFile {
  public:
   explicit AtomicFile(std::filesystem::path target);
@@ -28,7 +31,12 @@ class AtomicFile {
   std::filesystem::path target_;
   std::filesystem::path temp_;
   bool committed_ = false;
+  int slot_ = -1;  // in the signal handler's list
 };
+
+// Removes the temporaries (`.NAME.tmp.PID.N`) in `dir` whose writing process is gone (a run
+// killed hard, SIGKILL or power loss); returns how many.
+int SweepStaleTemporaries(const std::filesystem::path& dir);
 
 // Writes `target` through a stream, atomically; throws std::runtime_error naming the file on an
 // I/O failure (the target is left as it was).

@@ -46,4 +46,10 @@ void RecordStage(const std::filesystem::path& workspace, const std::string& stag
                  const std::vector<std::filesystem::path>& inputs,
                  const std::vector<std::string>& outputs);
 
+// Throws DataError naming `output` when the stage that wrote it recorded a workspace input whose
+// contents changed since (e.g. matches.hwm after extract ran again): a stale output is never
+// read as if it belonged to the new input. Outputs of a stage the manifest does not record pass.
+void RequireCurrent(const std::filesystem::path& workspace, const Manifest& manifest,
+                    const std::string& stage, const std::string& output);
+
 }  // namespace headway::io
