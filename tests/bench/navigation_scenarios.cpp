@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
   const navigation::GlobalPlannerOptions go;
   navigation::LocalPlannerOptions lo;
   lo.max_time = 600.0;
-  int reached = 0, blocked = 0, blocked_with_way = 0, no_path = 0, collided = 0;
+  int reached = 0, blocked = 0, blocked_with_way = 0, blocked_with_rect = 0, no_path = 0,
+      collided = 0;
   double ratio_sum = 0.0, ms_sum = 0.0, ms_max = 0.0, min_clear = 1e9;
   long cycles = 0;
   std::printf("%-42s %-8s %8s %8s %8s %7s %7s %5s %5s %5s\n", "scenario", "outcome", "time_s",
@@ -71,9 +72,22 @@ int main(int argc, char** argv) {
     for (auto ob : s.obstacles) {
       if (ob.velocity.squaredNorm() == 0.0 && ob.vanish > 1e8) ob.appear = 0.0, staying.push_back(ob);
     }
-    const bool way = navigation::PlanCells(navigation::BuildCostmap(s.map, staying, 0.0, padded), *cs,
-                                           *cg, go)
-                         .has_value();
+    const core::CostGrid padded_costs = navigation::BuildCostmap(s.map, staying, 0.0, padded);
+    const auto way_cells = navigation::PlanCells(padded_costs, *cs, *cg, go);
+    // ... and does the machine's own rectangle, headed along that path, keep min_clearance
+    // everywhere on it? (Sufficient for a machine that follows the path exactly.)
+    bool rectangle_way = false;
+    if (way_cells) {
+      const auto way_path = navigation::PathPoses(padded_costs, *way_cells, s.start, s.goal, go);
+      std::vector<navigation::Polygon> outlines;
+      for (const auto& ob : staying) outlines.push_back(navigation::ObstacleOutline(ob, 0.0));
+      const core::CostGrid walls0 = navigation::StaticLayer(s.map, cm);
+      const navigation::CollisionChecker fit(walls0, cm.footprint);
+      rectangle_way = true;
+      for (std::size_t i = 1; i + 1 < way_path.size() && rectangle_way; ++i)
+        rectangle_way = fit.Clearance(way_path[i], outlines) >= lo.min_clearance;
+    }
+    const bool way = way_cells.has_value();
     double length = 0.0;
     for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).head<2>().norm();
     const navigation::LocalRun run = navigation::RunLocalPlanner(s.map, s.obstacles, path, cm, lo, go);
@@ -90,7 +104,7 @@ int main(int argc, char** argv) {
     const double ideal = length / lo.max_velocity;
     const char* outcome = hit ? "COLLIDED" : navigation::OutcomeName(run.outcome);
     if (!hit && run.reached) ++reached, ratio_sum += st.seconds / ideal;
-    if (!hit && !run.reached) ++blocked, blocked_with_way += way;
+    if (!hit && !run.reached) ++blocked, blocked_with_way += way, blocked_with_rect += rectangle_way;
     for (const auto& step : run.steps) ms_sum += step.band_ms;
     cycles += static_cast<long>(run.steps.size());
     ms_max = std::max(ms_max, st.band_ms_max);
@@ -100,7 +114,10 @@ int main(int argc, char** argv) {
                 run.emergency_stops, run.backups);
     if (!run.reached)
       std::printf("  blocked at %.1f s (%.2f, %.2f)%s", run.blocked_time, run.blocked_pose.x(),
-                  run.blocked_pose.y(), way ? " though a way existed" : ", no way past");
+                  run.blocked_pose.y(),
+                  rectangle_way ? ", though the machine fits past along a path"
+                  : way         ? ", a disc fits past, the machine not along its path"
+                                : ", no way past");
     std::printf("\n");
     if (!pictures.empty()) {
       render::CostImageLayers layers;
@@ -121,8 +138,9 @@ int main(int argc, char** argv) {
                                render::RenderCostmap(costs, layers));
     }
   }
-  std::printf("\nscenarios %d: reached %d, blocked %d (%d of them with a way past), no path %d, "
-              "collided %d\n", count, reached, blocked, blocked_with_way, no_path, collided);
+  std::printf("\nscenarios %d: reached %d, blocked %d (a disc fits past in %d of them, the machine "
+              "along that path in %d), no path %d, collided %d\n",
+              count, reached, blocked, blocked_with_way, blocked_with_rect, no_path, collided);
   std::printf("time to goal / (global path length / max_velocity): mean %.2f over %d reached\n",
               reached ? ratio_sum / reached : 0.0, reached);
   std::printf("band ms per cycle: mean %.2f, max %.2f over %ld cycles; min clearance %.3f m\n",

@@ -32,7 +32,9 @@ bool SegmentsCross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eig
          (d3 == 0 && PointSegment(a, c, d) == 0) || (d4 == 0 && PointSegment(b, c, d) == 0);
 }
 
-bool Inside(const Polygon& poly, const Eigen::Vector2d& p) {
+}  // namespace
+
+bool PointInPolygon(const Polygon& poly, const Eigen::Vector2d& p) {
   bool in = false;
   for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
     if ((poly[i].y() > p.y()) != (poly[j].y() > p.y()) &&
@@ -44,24 +46,22 @@ bool Inside(const Polygon& poly, const Eigen::Vector2d& p) {
   return in;
 }
 
-double OutlineDistance(const Polygon& poly, const Eigen::Vector2d& p) {
+double DistanceToOutline(const Polygon& poly, const Eigen::Vector2d& p) {
   double best = 1e300;
   for (std::size_t i = 0; i < poly.size(); ++i)
     best = std::min(best, PointSegment(p, poly[i], poly[(i + 1) % poly.size()]));
   return best;
 }
 
-}  // namespace
-
 double PolygonDistance(const Polygon& a, const Polygon& b) {
   if (a.size() < 3 || b.size() < 3) throw std::invalid_argument("a polygon needs 3 vertices");
   double depth = 0.0;
   bool overlap = false;
   for (const auto& p : a) {
-    if (Inside(b, p)) overlap = true, depth = std::max(depth, OutlineDistance(b, p));
+    if (PointInPolygon(b, p)) overlap = true, depth = std::max(depth, DistanceToOutline(b, p));
   }
   for (const auto& p : b) {
-    if (Inside(a, p)) overlap = true, depth = std::max(depth, OutlineDistance(a, p));
+    if (PointInPolygon(a, p)) overlap = true, depth = std::max(depth, DistanceToOutline(a, p));
   }
   double apart = 1e300;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -143,8 +143,8 @@ double CollisionChecker::Clearance(const Eigen::Vector3d& pose,
         const Eigen::Vector2d lo(o.x() + c.x() * r, o.y() + c.y() * r);
         const Eigen::Vector2d centre = lo + Eigen::Vector2d(0.5 * r, 0.5 * r);
         if ((centre - pose.head<2>()).norm() > radius_ + best + r) continue;
-        const bool inside = Inside(fp, centre);
-        if (!inside && OutlineDistance(fp, centre) - half_diagonal >= best) continue;
+        const bool inside = PointInPolygon(fp, centre);
+        if (!inside && DistanceToOutline(fp, centre) - half_diagonal >= best) continue;
         const Polygon cell{lo, lo + Eigen::Vector2d(r, 0), lo + Eigen::Vector2d(r, r),
                            lo + Eigen::Vector2d(0, r)};
         best = std::min(best, PolygonDistance(fp, cell));

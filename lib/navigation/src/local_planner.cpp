@@ -13,6 +13,7 @@
 #include <tuple>
 
 #include "headway/core/pose.hpp"
+#include "headway/navigation/collision.hpp"
 #include "headway/navigation/global_planner.hpp"
 
 namespace headway::navigation {
@@ -29,28 +30,6 @@ std::vector<Eigen::Vector2d> Outline(const std::vector<Eigen::Vector2d>& polygon
     for (int k = 0; k < n; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / n));
   }
   return out;
-}
-
-bool Inside(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    if ((poly[i].y() > p.y()) != (poly[j].y() > p.y()) &&
-        p.x() < (poly[j].x() - poly[i].x()) * (p.y() - poly[i].y()) / (poly[j].y() - poly[i].y()) +
-                    poly[i].x()) {
-      in = !in;
-    }
-  }
-  return in;
-}
-
-double DistanceToOutline(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
-  double best = 1e18;
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Eigen::Vector2d a = poly[i], ab = poly[(i + 1) % poly.size()] - a;
-    const double t = std::clamp((p - a).dot(ab) / std::max(1e-12, ab.squaredNorm()), 0.0, 1.0);
-    best = std::min(best, (a + t * ab - p).norm());
-  }
-  return best;
 }
 
 // Points of the footprint with their depth inside it: the outline every `step` (depth 0) and an
@@ -71,7 +50,7 @@ std::vector<Sample> FootprintSamples(const std::vector<Eigen::Vector2d>& fp, dou
   for (double y = lo.y() + step; y < hi.y(); y += step) {
     for (double x = lo.x() + step; x < hi.x(); x += step) {
       const Eigen::Vector2d p(x, y);
-      if (Inside(fp, p)) out.push_back({p, DistanceToOutline(fp, p)});
+      if (PointInPolygon(fp, p)) out.push_back({p, DistanceToOutline(fp, p)});
     }
   }
   return out;

@@ -16,6 +16,11 @@ namespace headway::navigation {
 
 using Polygon = std::vector<Eigen::Vector2d>;
 
+// Whether p lies inside a simple polygon (even-odd rule; a point on the outline may go either
+// way), and its distance to the outline.
+bool PointInPolygon(const Polygon& polygon, const Eigen::Vector2d& p);
+double DistanceToOutline(const Polygon& polygon, const Eigen::Vector2d& p);
+
 // Signed distance between two simple polygons: the smallest distance between their outlines when
 // they are apart (>= 0), and when they overlap minus the depth of the deepest vertex of one
 // inside the other (at least 1 mm, so that an overlap is always < 0).
