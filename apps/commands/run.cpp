@@ -264,7 +264,9 @@ void WriteReports(const fs::path& ws, const fs::path& seq, const std::vector<Sta
     }
   }
   figure("global path length (m)", summary_value("plan_summary.txt", "path_length_m"));
-  figure("local planner reached the goal", summary_value("plan_summary.txt", "local_reached_goal"));
+  figure("local planner outcome", summary_value("plan_summary.txt", "local_outcome"));
+  figure("local planner minimum clearance (m)",
+         summary_value("plan_summary.txt", "local_min_clearance_m"));
   if (!figures.empty()) {
     html << "<h2>Key figures</h2><table>";
     for (const auto& [k, v] : figures) html << "<tr><td>" << k << "</td><td>" << v << "</td></tr>";

@@ -62,5 +62,9 @@ expect_exit 1 "bad.g2o:2: expected 12 fields" "$HEADWAY" optimize "$WORK/bad.g2o
 expect_exit 2 "out" "$HEADWAY" optimize "$WORK/bad.g2o"
 printf '1 2 3 4 5 6\n' >"$WORK/few.txt"
 expect_exit 1 "at least 3 control points" "$HEADWAY" pose "$WORK/ws" --control "$WORK/few.txt"
+# Issue 12, case 8: control points on one line fail naming their file.
+printf '0 0 0 10 10 0\n1 1 0 11 11 0\n2 2 0 12 12 0\n' >"$WORK/line.txt"
+expect_exit 1 "line.txt: control points lie on one line" "$HEADWAY" pose "$WORK/ws" \
+  --control "$WORK/line.txt" --out "$WORK/pose3"
 compare_baseline
 finish

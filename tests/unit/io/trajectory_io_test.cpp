@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
 #include <string>
 
 #include "headway/io/error.hpp"
@@ -24,6 +26,20 @@ TEST(TumTrajectory, RoundTrip) {
     EXPECT_NEAR(back[i].stamp, t[i].stamp, 1e-6);
     testing::ExpectPoseNear(back[i].pose, t[i].pose, 1e-8, 1e-8);
   }
+}
+
+// Issue 12, case 2: a non-finite pose is never written; the target stays as it was.
+TEST(TumTrajectory, NeverWritesANonFinitePose) {
+  TempDir dir;
+  WriteText(dir / "t.txt", "kept\n");
+  core::Trajectory t = testing::MakeTrajectory(3);
+  t.Add(10.0, core::Pose3(Eigen::Quaterniond::Identity(),
+                          Eigen::Vector3d(std::nan(""), 0.0, 0.0)));
+  EXPECT_THROW(WriteTumTrajectory(dir / "t.txt", t), std::runtime_error);
+  std::ifstream in(dir / "t.txt");
+  std::string text;
+  in >> text;
+  EXPECT_EQ(text, "kept");
 }
 
 TEST(TumTrajectory, AcceptsCommentsCommasTabsAndSortsLines) {
