@@ -123,7 +123,10 @@ LocalRun RunLocalPlanner(const core::OccupancyGrid& map,
   double t = 0.0;
   std::vector<bool> present_before(agents.size(), false);
   double backup_left = 0.0, last_backup = -1e9;
-  for (int tick = 0; t <= o.max_time; ++tick, t = tick * T) {
+  // Past max_time only to brake to rest (at most max_velocity / max_acceleration seconds).
+  const double t_end = o.max_time + o.max_velocity / o.max_acceleration +
+                       o.max_angular_velocity / o.max_angular_acceleration + T;
+  for (int tick = 0; t <= t_end; ++tick, t = tick * T) {
     update_agents(t, pose, v);
     const std::vector<Polygon> now = outlines(0.0);
     LocalStep step;
@@ -138,9 +141,10 @@ LocalRun RunLocalPlanner(const core::OccupancyGrid& map,
     const bool stopped = std::abs(v) < 1e-9 && std::abs(w) < 1e-9;
     // Arrived, or no progress for stall_time: brake to a stop within the limits (each braking
     // step gated as any other), then end the run.
-    const bool giving_up = !run.reached && t - best_time > o.stall_time;
-    if (run.reached || to_goal < o.goal_tolerance || giving_up) {
-      run.reached = !giving_up;
+    const bool arrived = run.reached || to_goal < o.goal_tolerance;
+    const bool giving_up = !arrived && (t - best_time > o.stall_time || t >= o.max_time);
+    if (arrived || giving_up) {
+      run.reached = arrived;
       run.steps.push_back(step);
       if (stopped) {
         if (giving_up) run.blocked_time = t, run.blocked_pose = pose;

@@ -35,7 +35,8 @@ class AtomicFile {
 };
 
 // Removes the temporaries (`.NAME.tmp.PID.N`) in `dir` whose writing process is gone (a run
-// killed hard, SIGKILL or power loss); returns how many.
+// killed hard, SIGKILL or power loss); returns how many. Process ids are this machine's: a
+// workspace written from two machines at once (a shared network folder) is not supported.
 int SweepStaleTemporaries(const std::filesystem::path& dir);
 
 // Writes `target` through a stream, atomically; throws std::runtime_error naming the file on an
