@@ -3,7 +3,8 @@
 # headway_baseline (table printed, failure on regression).
 # Seconds each script may take: 300 in a release build; the sanitizer build runs about ten times
 # slower and scripts/sanitize.sh raises it.
-set(HEADWAY_REGRESSION_TIMEOUT 300 CACHE STRING "Timeout of each regression script, seconds")
+# A guard against hangs, not a benchmark: run_cli takes about 4 min on 2 busy cores.
+set(HEADWAY_REGRESSION_TIMEOUT 600 CACHE STRING "Timeout of each regression script, seconds")
 add_executable(headway_baseline baseline_compare.cpp)
 target_link_libraries(headway_baseline PRIVATE yaml-cpp headway_settings)
 foreach(script evaluate_cli options_cli simulate_cli frontend_cli backend_cli maps_cli grid_cli navigation_cli run_cli)

@@ -60,7 +60,8 @@ small_ate=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/
 echo "small simulated roadway through run: ATE $small_ate m"
 metric small_run.ate_rmse_m "$small_ate"
 # Resume keys on the resolved paths: a trailing slash or a relative spelling skips every stage.
-(cd "$WORK" && "$HEADWAY" run small/ --out ./small_ws/ --config small.yaml >"$WORK/small2.out") ||
+headway_abs=$(realpath "$HEADWAY")
+(cd "$WORK" && "$headway_abs" run small/ --out ./small_ws/ --config small.yaml >"$WORK/small2.out") ||
   { cat "$WORK/small2.out"; fail "rerun with other spellings failed"; }
 ! grep -v -E 'evaluate|pose' "$WORK/small2.out" | grep -q ': ran ' ||
   { cat "$WORK/small2.out"; fail "a path spelt differently reran a stage"; }
