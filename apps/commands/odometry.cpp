@@ -82,7 +82,8 @@ void Run(OdometryArgs& a) {
     if (m.frame_b >= frames.size() || m.frame_a >= m.frame_b) {
       throw io::DataError(ws / "matches.hwm", "record " + std::to_string(i),
                           "names frames " + std::to_string(m.frame_a) + " and " +
-                              std::to_string(m.frame_b) + " that " + (ws / "features.hwf").string() +
+                              std::to_string(m.frame_b) + " that " +
+                              (ws / "features.hwf").string() +
                               " does not have in that order: run `headway match` again");
     }
     for (std::size_t k = 0; k < m.matches.size(); ++k) {

@@ -16,8 +16,8 @@
 #include "headway/io/map_server.hpp"
 #include "headway/io/roadway_io.hpp"
 #include "headway/io/trajectory_io.hpp"
-#include "headway/navigation/global_planner.hpp"
 #include "headway/navigation/closed_loop.hpp"
+#include "headway/navigation/global_planner.hpp"
 #include "headway/render/map_images.hpp"
 
 namespace headway::apps {
@@ -173,12 +173,13 @@ void Run(PlanArgs& a) {
                   "local_emergency_stops: %d\nlocal_deferred_obstacles: %d\n",
                   navigation::OutcomeName(local.outcome), local.reached ? "yes" : "no",
                   local.steps.size(), st.seconds, st.min_clearance, st.max_velocity,
-                  st.max_acceleration, st.band_ms_mean, st.band_ms_max,
-                  obstacles.size(), local.replans, local.vetoed_steps, local.emergency_stops,
+                  st.max_acceleration, st.band_ms_mean, st.band_ms_max, obstacles.size(),
+                  local.replans, local.vetoed_steps, local.emergency_stops,
                   local.deferred_obstacles);
     summary += buf;
     if (!local.reached) {
-      std::snprintf(buf, sizeof(buf), "local_blocked_at_s: %.1f\nlocal_blocked_pose: %.3f %.3f %.4f\n",
+      std::snprintf(buf, sizeof(buf),
+                    "local_blocked_at_s: %.1f\nlocal_blocked_pose: %.3f %.3f %.4f\n",
                     local.blocked_time, local.blocked_pose.x(), local.blocked_pose.y(),
                     local.blocked_pose.z());
       summary += buf;

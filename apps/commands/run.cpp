@@ -2,10 +2,10 @@
 // options have not changed, then report.json and a self-contained report.html.
 // headway batch LIST: many sequences, one `headway run` process each, bounded by cores.
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <chrono>

@@ -151,8 +151,8 @@ int SweepStaleTemporaries(const std::filesystem::path& dir) {
     const auto dot = rest.find('.');
     if (dot == std::string::npos || dot == 0) continue;
     const std::string pid_text = rest.substr(0, dot), n_text = rest.substr(dot + 1);
-    if (pid_text.find_first_not_of("0123456789") != std::string::npos ||
-        n_text.empty() || n_text.find_first_not_of("0123456789") != std::string::npos)
+    if (pid_text.find_first_not_of("0123456789") != std::string::npos || n_text.empty() ||
+        n_text.find_first_not_of("0123456789") != std::string::npos)
       continue;
     const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
     if (pid <= 0 || pid == ::getpid()) continue;

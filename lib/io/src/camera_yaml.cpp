@@ -16,7 +16,8 @@ CameraConfig CameraFromYaml(const YamlMap& map) {
   for (const char* key : {"width", "height"}) {
     if (!map.Has(key)) continue;
     const long long v = map.Int(key);
-    if (v < 1 || v > 32768) map.Fail(map.Get(key), std::string("'") + key + "' must be 1..32768 pixels");
+    if (v < 1 || v > 32768)
+      map.Fail(map.Get(key), std::string("'") + key + "' must be 1..32768 pixels");
   }
   k.width = static_cast<int>(map.Int("width", k.width));
   k.height = static_cast<int>(map.Int("height", k.height));

@@ -164,8 +164,8 @@ void RequireCurrent(const fs::path& workspace, const Manifest& manifest, const s
     if (fs::path(name).is_absolute() || !fs::exists(p)) continue;  // only the workspace's own
     if (FileChecksum(p) != checksum) {
       throw DataError(workspace / output, "",
-                      "was made from an earlier " + name + " (its checksum changed since): run `headway " +
-                          stage + "` again");
+                      "was made from an earlier " + name +
+                          " (its checksum changed since): run `headway " + stage + "` again");
     }
   }
 }

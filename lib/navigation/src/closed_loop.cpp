@@ -204,10 +204,9 @@ LocalRun RunLocalPlanner(const core::OccupancyGrid& map,
       const auto [vr, wr] = planner.Toward(-o.max_velocity_backwards, 0.0, v, w);
       // Backing keeps min_clearance (or what is left of it) with room to brake from its speed
       // (v^2 / 2a): it must not end against the rock.
-      const bool keeps = clear(vr, wr, &next) &&
-                         checker.Clearance(next, ahead) >=
-                             std::min(o.min_clearance, step.clearance) +
-                                 vr * vr / (2.0 * o.max_acceleration);
+      const bool keeps = clear(vr, wr, &next) && checker.Clearance(next, ahead) >=
+                                                     std::min(o.min_clearance, step.clearance) +
+                                                         vr * vr / (2.0 * o.max_acceleration);
       if (keeps) {
         pose = next, v = vr, w = wr;
         backup_left -= std::abs(vr) * T;
@@ -215,8 +214,10 @@ LocalRun RunLocalPlanner(const core::OccupancyGrid& map,
       } else {
         backup_left = 0.0;
         const auto [vb, wb] = planner.Brake(v, w);
-        if (clear(vb, wb, &next)) pose = next, v = vb, w = wb;
-        else v = w = 0.0, ++run.emergency_stops;
+        if (clear(vb, wb, &next))
+          pose = next, v = vb, w = wb;
+        else
+          v = w = 0.0, ++run.emergency_stops;
       }
       continue;
     }

@@ -124,8 +124,8 @@ double CollisionChecker::Clearance(const Eigen::Vector3d& pose,
     if (!c || costs_.at(c->x(), c->y()) == kLethal) return std::min(best, -1e-3);
     // The map's edge is a wall too: its distance counts (a polygon's nearest point to a
     // rectangle's side is one of its vertices).
-    best = std::min({best, p.x() - lo_map.x(), hi_map.x() - p.x(), p.y() - lo_map.y(),
-                     hi_map.y() - p.y()});
+    best = std::min(
+        {best, p.x() - lo_map.x(), hi_map.x() - p.x(), p.y() - lo_map.y(), hi_map.y() - p.y()});
   }
   // Boundary lethal cells near the footprint, each as its square. A cell whose centre is farther
   // than best + half its diagonal from the footprint cannot lower the minimum.

@@ -47,13 +47,13 @@ struct LocalRun {
   std::vector<LocalStep> steps;
   LocalOutcome outcome = LocalOutcome::kBlocked;
   bool reached = false;
-  double blocked_time = 0.0;      // seconds, when blocked: the time it gave up
+  double blocked_time = 0.0;              // seconds, when blocked: the time it gave up
   Eigen::Vector3d blocked_pose{0, 0, 0};  // ... and where it stood
-  int replans = 0;                // global paths planned again (scene changed, or no progress)
-  int backups = 0;                // recoveries: reversed backup_distance to try again
-  int vetoed_steps = 0;           // planner commands the executor refused (overlap)
-  int emergency_stops = 0;        // ... of which even braking overlapped: stopped in place
-  int deferred_obstacles = 0;     // obstacles kept from appearing for a while (the machine was there)
+  int replans = 0;             // global paths planned again (scene changed, or no progress)
+  int backups = 0;             // recoveries: reversed backup_distance to try again
+  int vetoed_steps = 0;        // planner commands the executor refused (overlap)
+  int emergency_stops = 0;     // ... of which even braking overlapped: stopped in place
+  int deferred_obstacles = 0;  // obstacles kept from appearing for a while (the machine was there)
   std::vector<Eigen::Vector3d> last_band;  // x, y, yaw of the final band (for pictures)
   // Outlines of the obstacles present at each step (map frame), for pictures and audits.
   std::vector<std::vector<Polygon>> obstacle_outlines;

@@ -19,8 +19,8 @@
 namespace headway::navigation {
 
 struct LocalPlannerOptions {
-  double max_velocity = 0.5;              // m/s forward
-  double max_velocity_backwards = 0.1;    // m/s
+  double max_velocity = 0.5;            // m/s forward
+  double max_velocity_backwards = 0.1;  // m/s
   // rad/s: the default roadheader's ends lie 4.7 m from its centre, so 0.1 rad/s moves them at
   // 0.47 m/s, no faster than max_velocity (a tracked machine turns on the spot slowly).
   double max_angular_velocity = 0.1;
