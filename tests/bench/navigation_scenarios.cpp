@@ -30,12 +30,17 @@ int main(int argc, char** argv) {
   std::string pictures;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--count") count = std::atoi(v.c_str());
-    else if (k == "--seed") seed = std::strtoull(v.c_str(), nullptr, 10);
-    else if (k == "--first") first = std::atoi(v.c_str());
-    else if (k == "--pictures") pictures = v;
+    if (k == "--count")
+      count = std::atoi(v.c_str());
+    else if (k == "--seed")
+      seed = std::strtoull(v.c_str(), nullptr, 10);
+    else if (k == "--first")
+      first = std::atoi(v.c_str());
+    else if (k == "--pictures")
+      pictures = v;
     else {
-      std::fprintf(stderr, "usage: %s [--count N] [--seed S] [--first K] [--pictures DIR]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--count N] [--seed S] [--first K] [--pictures DIR]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -70,7 +75,8 @@ int main(int argc, char** argv) {
       q += lo.min_clearance * Eigen::Vector2d(q.x() > 0 ? 1 : -1, q.y() > 0 ? 1 : -1);
     std::vector<core::Obstacle> staying;
     for (auto ob : s.obstacles) {
-      if (ob.velocity.squaredNorm() == 0.0 && ob.vanish > 1e8) ob.appear = 0.0, staying.push_back(ob);
+      if (ob.velocity.squaredNorm() == 0.0 && ob.vanish > 1e8)
+        ob.appear = 0.0, staying.push_back(ob);
     }
     const core::CostGrid padded_costs = navigation::BuildCostmap(s.map, staying, 0.0, padded);
     const auto way_cells = navigation::PlanCells(padded_costs, *cs, *cg, go);
@@ -89,8 +95,10 @@ int main(int argc, char** argv) {
     }
     const bool way = way_cells.has_value();
     double length = 0.0;
-    for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).head<2>().norm();
-    const navigation::LocalRun run = navigation::RunLocalPlanner(s.map, s.obstacles, path, cm, lo, go);
+    for (std::size_t i = 1; i < path.size(); ++i)
+      length += (path[i] - path[i - 1]).head<2>().norm();
+    const navigation::LocalRun run =
+        navigation::RunLocalPlanner(s.map, s.obstacles, path, cm, lo, go);
     const navigation::LocalRunStats st = navigation::Stats(run, lo.control_period);
     // The audit: every executed pose against the walls (each lethal cell a square) and the
     // obstacles present at that step, from the recorded outlines.
@@ -104,7 +112,8 @@ int main(int argc, char** argv) {
     const double ideal = length / lo.max_velocity;
     const char* outcome = hit ? "COLLIDED" : navigation::OutcomeName(run.outcome);
     if (!hit && run.reached) ++reached, ratio_sum += st.seconds / ideal;
-    if (!hit && !run.reached) ++blocked, blocked_with_way += way, blocked_with_rect += rectangle_way;
+    if (!hit && !run.reached)
+      ++blocked, blocked_with_way += way, blocked_with_rect += rectangle_way;
     for (const auto& step : run.steps) ms_sum += step.band_ms;
     cycles += static_cast<long>(run.steps.size());
     ms_max = std::max(ms_max, st.band_ms_max);
@@ -138,9 +147,10 @@ int main(int argc, char** argv) {
                                render::RenderCostmap(costs, layers));
     }
   }
-  std::printf("\nscenarios %d: reached %d, blocked %d (a disc fits past in %d of them, the machine "
-              "along that path in %d), no path %d, collided %d\n",
-              count, reached, blocked, blocked_with_way, blocked_with_rect, no_path, collided);
+  std::printf(
+      "\nscenarios %d: reached %d, blocked %d (a disc fits past in %d of them, the machine "
+      "along that path in %d), no path %d, collided %d\n",
+      count, reached, blocked, blocked_with_way, blocked_with_rect, no_path, collided);
   std::printf("time to goal / (global path length / max_velocity): mean %.2f over %d reached\n",
               reached ? ratio_sum / reached : 0.0, reached);
   std::printf("band ms per cycle: mean %.2f, max %.2f over %ld cycles; min clearance %.3f m\n",

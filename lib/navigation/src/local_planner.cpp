@@ -413,8 +413,7 @@ Band LocalPlanner::InitialBand(const Eigen::Vector3d& pose) {
     carried = len - (s - ds);
   }
   if (ends_at_goal) {
-    if ((band.poses.back().head<2>() - goal.head<2>()).norm() < 0.5 * ds &&
-        band.poses.size() > 1) {
+    if ((band.poses.back().head<2>() - goal.head<2>()).norm() < 0.5 * ds && band.poses.size() > 1) {
       band.poses.pop_back();
     }
     band.poses.push_back({goal.x(), goal.y(), HeadingOfYaw(goal.z())});
@@ -443,8 +442,8 @@ LocalPlanner::Command LocalPlanner::Plan(const Eigen::Vector3d& pose, double v, 
     const Eigen::Vector3d& b = band.poses[1];
     const Eigen::Vector2d d = b.head<2>() - a.head<2>();
     const double dist = d.norm();
-    v_cmd = (d.dot(Eigen::Vector2d(std::cos(a.z()), std::sin(a.z()))) >= 0 ? dist : -dist) /
-            band.dt[0];
+    v_cmd =
+        (d.dot(Eigen::Vector2d(std::cos(a.z()), std::sin(a.z()))) >= 0 ? dist : -dist) / band.dt[0];
     w_cmd = core::NormalizeAngle(b.z() - a.z()) / band.dt[0];
   }
   double v_new = Limit(v_cmd, v, -o_.max_velocity_backwards, o_.max_velocity, o_.max_acceleration);
@@ -467,8 +466,7 @@ LocalPlanner::Command LocalPlanner::Plan(const Eigen::Vector3d& pose, double v, 
     return true;
   };
   for (int k = 0; k < 6 && !safe(v_new, w_new); ++k) {
-    v_new = Limit(0.5 * v_new, v, -o_.max_velocity_backwards, o_.max_velocity,
-                  o_.max_acceleration);
+    v_new = Limit(0.5 * v_new, v, -o_.max_velocity_backwards, o_.max_velocity, o_.max_acceleration);
     w_new = Limit(0.5 * w_new, w, -o_.max_angular_velocity, o_.max_angular_velocity,
                   o_.max_angular_acceleration);
   }

@@ -20,12 +20,13 @@ core::Obstacle Box(const std::string& id, double half_x, double half_y, Eigen::V
 NavigationScenario MakeNavigationScenario(const NavigationScenarioOptions& o, std::uint64_t seed,
                                           int index) {
   if (!(o.length_min >= 20.0 && o.length_max >= o.length_min && o.width_min > 0 &&
-        o.width_max >= o.width_min && o.bend_max >= 0 && o.machine_speed > 0 &&
-        o.resolution > 0)) {
+        o.width_max >= o.width_min && o.bend_max >= 0 && o.machine_speed > 0 && o.resolution > 0)) {
     throw std::invalid_argument("navigation scenario: invalid options");
   }
   std::mt19937_64 rng(seed * 1000003ull + static_cast<std::uint64_t>(index));
-  auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  auto uniform = [&](double a, double b) {
+    return std::uniform_real_distribution<double>(a, b)(rng);
+  };
   NavigationScenario s;
   s.length = uniform(o.length_min, o.length_max);
   s.width = uniform(o.width_min, o.width_max);
@@ -78,8 +79,8 @@ NavigationScenario MakeNavigationScenario(const NavigationScenarioOptions& o, st
     const double yp = uniform(0.6, 0.8) * L;
     // Mostly against a wall (the machine can pass), one time in three in the middle (it may not).
     const double wall = uniform(0, 1) < 0.5 ? -1.0 : 1.0;
-    const double lateral = uniform(0, 1) < 2.0 / 3.0 ? wall * (W / 2 - 0.5 - uniform(0.05, 0.4))
-                                                     : uniform(-0.5, 0.5);
+    const double lateral =
+        uniform(0, 1) < 2.0 / 3.0 ? wall * (W / 2 - 0.5 - uniform(0.05, 0.4)) : uniform(-0.5, 0.5);
     core::Obstacle pallet = Box("pallet", 0.5, 0.5, at(yp, lateral));
     pallet.appear = when(yp - 0.5, uniform(3.0, 10.0));  // 3-10 m ahead
     add(pallet);

@@ -2,6 +2,8 @@
 // temporaries of a dying process, a later run sweeps those of a process killed hard, and a
 // target that is not a regular file is never replaced.
 
+#include "headway/io/atomic_file.hpp"
+
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -11,15 +13,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include "headway/io/atomic_file.hpp"
-
 namespace headway::io {
 namespace {
 namespace fs = std::filesystem;
 
 fs::path Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("headway_atomic_" + name + "_" +
-                                                     std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("headway_atomic_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -125,7 +125,9 @@ TEST(LaserTxt, RoundTripAndBadInput) {
   WriteText(dir / "bad.txt", "1 0 4 0 30 3 1 2 3\n");
   EXPECT_THROW(ReadLaserTxt(dir / "bad.txt"), DataError);
   // A UTF-8 byte order mark before the first line is accepted.
-  WriteText(dir / "bom.txt", "\xEF\xBB\xBF" "1 0 0.1 0 30 1 1\n");
+  WriteText(dir / "bom.txt",
+            "\xEF\xBB\xBF"
+            "1 0 0.1 0 30 1 1\n");
   EXPECT_EQ(ReadLaserTxt(dir / "bom.txt").size(), 1u);
 }
 

@@ -33,8 +33,7 @@ TEST(TumTrajectory, NeverWritesANonFinitePose) {
   TempDir dir;
   WriteText(dir / "t.txt", "kept\n");
   core::Trajectory t = testing::MakeTrajectory(3);
-  t.Add(10.0, core::Pose3(Eigen::Quaterniond::Identity(),
-                          Eigen::Vector3d(std::nan(""), 0.0, 0.0)));
+  t.Add(10.0, core::Pose3(Eigen::Quaterniond::Identity(), Eigen::Vector3d(std::nan(""), 0.0, 0.0)));
   EXPECT_THROW(WriteTumTrajectory(dir / "t.txt", t), std::runtime_error);
   std::ifstream in(dir / "t.txt");
   std::string text;

@@ -3,10 +3,11 @@
 // rather than walk into it, the executor never runs an overlapping step, and a closed roadway
 // ends `blocked` with the time and place.
 
+#include "headway/navigation/collision.hpp"
+
 #include <gtest/gtest.h>
 
 #include "headway/navigation/closed_loop.hpp"
-#include "headway/navigation/collision.hpp"
 #include "headway/navigation/costmap.hpp"
 #include "headway/navigation/global_planner.hpp"
 #include "headway/sim/navigation_scenario.hpp"
@@ -15,14 +16,16 @@ namespace headway::navigation {
 namespace {
 
 Polygon Square(double cx, double cy, double half) {
-  return {{cx - half, cy - half}, {cx + half, cy - half}, {cx + half, cy + half},
+  return {{cx - half, cy - half},
+          {cx + half, cy - half},
+          {cx + half, cy + half},
           {cx - half, cy + half}};
 }
 
 TEST(PolygonDistance, ApartTouchingOverlappingContained) {
   EXPECT_NEAR(PolygonDistance(Square(0, 0, 1), Square(3, 0, 1)), 1.0, 1e-12);
   EXPECT_NEAR(PolygonDistance(Square(0, 0, 1), Square(3, 3, 1)), std::sqrt(2.0), 1e-12);
-  EXPECT_LT(PolygonDistance(Square(0, 0, 1), Square(2, 0, 1)), 0.0);    // edges touch
+  EXPECT_LT(PolygonDistance(Square(0, 0, 1), Square(2, 0, 1)), 0.0);  // edges touch
   EXPECT_LT(PolygonDistance(Square(0, 0, 1), Square(1.5, 0, 1)), 0.0);
   EXPECT_NEAR(PolygonDistance(Square(0, 0, 1), Square(0.5, 0.5, 0.25)), -0.75, 1e-12);
   EXPECT_NEAR(PolygonDistance(Square(0, 0, 2), Square(0, 0, 0.5)), -1.5, 1e-12);  // inside
@@ -70,9 +73,9 @@ struct Roadway {
       for (int x = 20; x < 120; ++x) map.at(x, y) = 0;
     const core::CostGrid costs = BuildCostmap(map, {}, 0.0, cm);
     const Eigen::Vector3d start(0, 6, 0), goal(0, 33, 0);
-    path = PathPoses(costs, *PlanCells(costs, *costs.CellOf(start.head<2>()),
-                                       *costs.CellOf(goal.head<2>()), {}),
-                     start, goal, {});
+    path = PathPoses(
+        costs, *PlanCells(costs, *costs.CellOf(start.head<2>()), *costs.CellOf(goal.head<2>()), {}),
+        start, goal, {});
   }
 };
 
@@ -140,8 +143,8 @@ TEST(ClosedLoop, SeededScenariosNeverCollide) {
   for (int k = 0; k < 4; ++k) {
     const sim::NavigationScenario s = sim::MakeNavigationScenario(so, 1, k);
     const core::CostGrid costs = BuildCostmap(s.map, {}, 0.0, cm);
-    const auto cells = PlanCells(costs, *costs.CellOf(s.start.head<2>()),
-                                 *costs.CellOf(s.goal.head<2>()), {});
+    const auto cells =
+        PlanCells(costs, *costs.CellOf(s.start.head<2>()), *costs.CellOf(s.goal.head<2>()), {});
     ASSERT_TRUE(cells.has_value()) << s.name;
     const auto path = PathPoses(costs, *cells, s.start, s.goal, {});
     const LocalRun run = RunLocalPlanner(s.map, s.obstacles, path, cm, o);

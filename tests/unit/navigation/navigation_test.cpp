@@ -3,9 +3,9 @@
 #include <cmath>
 #include <random>
 
+#include "headway/navigation/closed_loop.hpp"
 #include "headway/navigation/costmap.hpp"
 #include "headway/navigation/global_planner.hpp"
-#include "headway/navigation/closed_loop.hpp"
 #include "test_helpers.hpp"
 
 namespace headway::navigation {
