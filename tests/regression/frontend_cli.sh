@@ -39,11 +39,12 @@ if [ -d "$SEVEN" ]; then
   rpe=$(value translational_error.rmse "$WORK/seven.txt")
   echo "7-Scenes 0-599: ATE $ate m, RPE per frame $rpe m"
   # camera.yaml gives the depth pinhole only: extract estimates the unregistered colour
-  # camera's focal length from the frames (measured 523.8 px; ATE 0.0254 m: the aim is
-  # 0.03 m; 0.0431 m with the depth pinhole).
+  # camera's focal length from the frames (measured 528.9 px; ATE 0.0248 m: the aim is
+  # 0.03 m; 0.0431 m with the depth pinhole). The literature's 525 px within 1 %.
   fx=$(awk '$1 == "color_fx:" { print $2; exit }' "$WORK/seven/manifest.yaml")
   [ -n "$fx" ] || fail "extract did not find 7-Scenes colour unregistered"
-  below 515 "$fx" && below "$fx" 545 || fail "estimated colour focal $fx px outside [515, 545]"
+  below 519.75 "$fx" && below "$fx" 530.25 ||
+    fail "estimated colour focal $fx px outside 525 px +- 1 % [519.75, 530.25]"
   below "$ate" 0.03 || fail "7-Scenes ATE $ate m above 0.03 m"
   below "$rpe" 0.006 || fail "7-Scenes RPE $rpe m above the regression bound 0.006"
 

@@ -166,8 +166,8 @@ bool ExtractOptions::IsValid(std::string* why) const {
     return fail("extract: 0 <= min_depth < max_depth");
   if (threads < 0) return fail("extract.threads >= 0");
   const ColorCalibrationOptions& c = color_calibration;
-  if (c.pairs < 1 || c.gap < 1 || c.min_pairs < 1) {
-    return fail("extract.color_calibration: pairs, gap, min_pairs >= 1");
+  if (c.pairs < 1 || c.min_pairs < 1 || !(c.gap_seconds > 0)) {
+    return fail("extract.color_calibration: pairs, min_pairs >= 1, gap_seconds > 0");
   }
   if (!(c.min_ratio > 0 && c.max_ratio > c.min_ratio && c.truncation > 0 && c.min_change >= 0 &&
         c.significance >= 0 && c.max_sigma > 0 && c.max_translation_sigma > 0)) {

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -85,33 +87,66 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
     out.summary = "too few frames to estimate the colour focal length";
     return out;
   }
-  const std::size_t gap = std::min<std::size_t>(static_cast<std::size_t>(o.gap), n - 1);
+  // The gap in frames, from the median step between colour stamps.
+  std::vector<double> steps;
+  for (std::size_t i = 1; i < n; ++i) {
+    steps.push_back(seq.frames[i].rgb_stamp - seq.frames[i - 1].rgb_stamp);
+  }
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2),
+                   steps.end());
+  const double step_s = steps[steps.size() / 2];
+  const std::size_t gap_frames =
+      step_s > 0 ? static_cast<std::size_t>(std::max(1.0, std::round(o.gap_seconds / step_s))) : 1;
+  const std::size_t gap = std::min<std::size_t>(gap_frames, n - 1);
   const std::size_t count = std::min<std::size_t>(static_cast<std::size_t>(o.pairs), n - gap);
   std::vector<std::size_t> first;
   for (std::size_t p = 0; p < count; ++p) {
     const std::size_t i = count == 1 ? 0 : (p * (n - 1 - gap) + (count - 1) / 2) / (count - 1);
     if (first.empty() || first.back() != i) first.push_back(i);
   }
-  // Features of the sampled frames only.
-  io::Sequence sample = seq;
-  sample.frames.clear();
-  std::vector<std::size_t> position(n, n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool used = std::any_of(first.begin(), first.end(),
-                                  [&](std::size_t f) { return i == f || i == f + gap; });
-    if (!used) continue;
-    position[i] = sample.frames.size();
-    sample.frames.push_back(seq.frames[i]);
-  }
+  // Features of the sampled frames only, by frame index: the pairs' first frames and their
+  // second frames at the full gap up front (in parallel), a pair's shorter fallback gaps when
+  // it needs them. std::map: references stay valid while other pairs insert.
   features::ExtractOptions extract = options;
   extract.color_calibration.enabled = false;
-  std::vector<core::FrameFeatures> frames = features::ExtractFeatures(sample, extract).frames;
+  std::map<std::size_t, core::FrameFeatures> features_of;
+  {
+    io::Sequence sample = seq;
+    sample.frames.clear();
+    std::vector<std::size_t> index;
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool used = std::any_of(first.begin(), first.end(),
+                                    [&](std::size_t f) { return i == f || i == f + gap; });
+      if (!used) continue;
+      index.push_back(i);
+      sample.frames.push_back(seq.frames[i]);
+    }
+    std::vector<core::FrameFeatures> bulk = features::ExtractFeatures(sample, extract).frames;
+    for (std::size_t j = 0; j < index.size(); ++j) {
+      bulk[j].frame = static_cast<std::uint32_t>(index[j]);
+      features_of.emplace(index[j], std::move(bulk[j]));
+    }
+  }
+  std::mutex features_mutex;
+  features::ExtractOptions extract_one = extract;
+  extract_one.threads = 1;  // inside a pair's own thread
+  auto features_at = [&](std::size_t i) -> const core::FrameFeatures& {
+    {
+      const std::lock_guard<std::mutex> lock(features_mutex);
+      const auto it = features_of.find(i);
+      if (it != features_of.end()) return it->second;
+    }
+    io::Sequence one = seq;
+    one.frames = {seq.frames[i]};
+    core::FrameFeatures f = std::move(features::ExtractFeatures(one, extract_one).frames.front());
+    f.frame = static_cast<std::uint32_t>(i);
+    const std::lock_guard<std::mutex> lock(features_mutex);
+    return features_of.emplace(i, std::move(f)).first->second;
+  };
   // Hands the sampled features back, numbered as in the sequence (after the pairs are done).
   auto hand_over = [&]() {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (position[i] < n) frames[position[i]].frame = static_cast<std::uint32_t>(i);
-    }
-    out.sampled = std::move(frames);
+    out.sampled.clear();
+    for (auto& [i, f] : features_of) out.sampled.push_back(std::move(f));
   };
 
   // A step of a quarter per cent: the parabola refines within it.
@@ -134,15 +169,13 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
   std::vector<std::vector<double>> curves(first.size());
   std::vector<int> terms(first.size(), 0);
 
-  // One pair's cost curve over the trials.
-  auto run_pair = [&](std::size_t p) {
-    const std::size_t ia = first[p], ib = first[p] + gap;
-    const core::FrameFeatures& a = frames[position[ia]];
-    const core::FrameFeatures& b = frames[position[ib]];
+  // One span's cost curve over the trials, into curves[p]; false when depth alone cannot
+  // register frames ia and ib.
+  auto run_span = [&](std::size_t p, std::size_t ia, std::size_t ib, const core::FrameFeatures& a,
+                      const cv::Mat& depth_a, const internal::DepthMaps& maps_a) {
+    const core::FrameFeatures& b = features_at(ib);
     const core::FrameMatches m = features::MatchPair(a, b, odo.keyframe_match);
-    const cv::Mat depth_a = internal::ReadDepthImage(seq.frames[ia].depth);
     const cv::Mat depth_b = internal::ReadDepthImage(seq.frames[ib].depth);
-    const internal::DepthMaps maps_a = loader.Build(depth_a);
     const internal::DepthMaps maps_b = loader.Build(depth_b);
     // The motion by depth alone, started from the features' RANSAC motion with the keypoints
     // lifted through `init`. None where depth does not fix every direction (a corridor's axis):
@@ -179,15 +212,28 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
     // Round 1 from the depth pinhole, on a coarse grid; round 2 from the pair's own round-1
     // ratio: ICP from a biased start lands slightly biased.
     const std::optional<core::Pose3> first_motion = register_from(nearest_trial(1.0));
-    if (!first_motion) return;
+    if (!first_motion) return false;
     constexpr std::size_t kCoarse = 4;
     const double own = CurveMinimum(curve_for(*first_motion, kCoarse), o.min_ratio, kCoarse * step);
     std::optional<core::Pose3> motion = first_motion;
-    if (std::isfinite(own) && std::abs(own - 1.0) > step)
+    if (std::isfinite(own) && std::abs(own - 1.0) > step) {
       motion = register_from(nearest_trial(own));
-    if (!motion) return;
+    }
+    if (!motion) return false;
     curves[p] = curve_for(*motion, 1);
     terms[p] = 2 * static_cast<int>(m.matches.size());
+    return true;
+  };
+  // One pair: its first frame and the frame `gap` later, or half of that, or a quarter, when
+  // depth cannot register the longer span (a fast turn, too little overlap).
+  auto run_pair = [&](std::size_t p) {
+    const std::size_t ia = first[p];
+    const core::FrameFeatures& a = features_at(ia);
+    const cv::Mat depth_a = internal::ReadDepthImage(seq.frames[ia].depth);
+    const internal::DepthMaps maps_a = loader.Build(depth_a);
+    for (std::size_t g = gap, attempt = 0; g >= 1 && attempt < 3; g /= 2, ++attempt) {
+      if (run_span(p, ia, ia + g, a, depth_a, maps_a)) return;
+    }
   };
   // Pairs split over the cores by index; a pair's curve depends on that pair alone.
   const int threads = std::max(1, std::min(static_cast<int>(std::thread::hardware_concurrency()),

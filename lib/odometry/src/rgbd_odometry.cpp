@@ -71,8 +71,10 @@ bool OdometryOptions::IsValid(std::string* why) const {
   }
   if (!keyframe_match.IsValid(why)) return false;
   if (!(keyframes.threshold > 0) || keyframes.weight_translation < 0 ||
-      keyframes.weight_rotation < 0 || !(keyframes.max_angle >= 0)) {
-    return fail("odometry.keyframes: threshold > 0, weights >= 0, max_angle >= 0");
+      keyframes.weight_rotation < 0 || !(keyframes.max_angle >= 0) ||
+      !(keyframes.min_shared >= 0 && keyframes.min_shared < 1)) {
+    return fail(
+        "odometry.keyframes: threshold > 0, weights >= 0, max_angle >= 0, 0 <= min_shared < 1");
   }
   return true;
 }
@@ -198,6 +200,7 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
   std::vector<core::Pose3> T_c0(n);  // camera k in camera 0's frame
   std::vector<core::Matrix6d> cov_since_kf(n, core::Matrix6d::Zero());
   std::size_t kf = 0;
+  int kf_inliers = 0;  // RANSAC inliers of the frame after the keyframe, against it
   result.keyframes.push_back({0, seq.frames[0].rgb_stamp});
   result.status[0].reference = 0;
   core::Pose3 velocity;  // last frame-to-frame motion
@@ -230,7 +233,11 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
                          o.keyframes.weight_rotation * since.Angle();
     const bool turned =
         o.keyframes.max_angle > 0 && since.Angle() >= o.keyframes.max_angle * M_PI / 180.0;
-    if (index >= o.keyframes.threshold || turned) {
+    if (k == kf + 1) kf_inliers = reg.status.reference == kf ? reg.status.inliers : 0;
+    const bool moved_on =
+        o.keyframes.min_shared > 0 && kf_inliers > 0 &&
+        (reg.status.reference != kf || reg.status.inliers < o.keyframes.min_shared * kf_inliers);
+    if (index >= o.keyframes.threshold || turned || moved_on) {
       core::Edge3 e;
       e.from = static_cast<int>(kf);
       e.to = static_cast<int>(k);

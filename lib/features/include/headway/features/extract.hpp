@@ -16,15 +16,22 @@ namespace headway::features {
 // which `headway extract` runs after extracting.
 struct ColorCalibrationOptions {
   bool enabled = true;
-  int pairs = 30;           // frame pairs sampled evenly over the sequence
-  int gap = 5;              // frames from a pair's first to its second
+  int pairs = 30;  // frame pairs sampled evenly over the sequence
+  // Seconds from a pair's first frame to its second (frames from the median stamp step, at
+  // least 1). Half a second of hand-held or machine motion moves keypoints by tens of pixels, so
+  // the flow that scales with the focal length outweighs the keypoints' own pixel of noise;
+  // at 5 frames (0.17 s) the estimate was biased 1-2 % high on 7-Scenes (docs/odometry.md).
+  double gap_seconds = 0.5;
   double min_ratio = 0.75;  // search range of colour focal / depth focal
   double max_ratio = 1.25;
   double truncation = 3.0;    // pixels: a larger reprojection residual counts as this much
   double min_change = 0.02;   // the estimate replaces 1 when it differs from it by more than this,
   double significance = 4.0;  // ... by more than this many standard errors,
-  double max_sigma = 0.01;    // ... and its standard error is at most this
-  int min_pairs = 10;         // frame pairs registered by depth alone, at least, ...
+  // ... and its standard error is at most this. Not a precision target (significance decides):
+  // above 3 % the pairs disagree far more than keypoint noise explains (0.3-0.6 % on 7-Scenes),
+  // so one focal ratio does not describe the data and the given pinhole is kept.
+  double max_sigma = 0.03;
+  int min_pairs = 10;                    // frame pairs registered by depth alone, at least, ...
   double max_translation_sigma = 0.015;  // ... each in all directions to this (metres, 1 sigma)
 };
 
@@ -82,7 +89,7 @@ void Fields(Io& io, ExtractOptions& o) {
   io.Section("color_calibration");
   io.Field("enabled", o.color_calibration.enabled);
   io.Field("pairs", o.color_calibration.pairs);
-  io.Field("gap", o.color_calibration.gap);
+  io.Field("gap_seconds", o.color_calibration.gap_seconds);
   io.Field("min_ratio", o.color_calibration.min_ratio);
   io.Field("max_ratio", o.color_calibration.max_ratio);
   io.Field("truncation", o.color_calibration.truncation);

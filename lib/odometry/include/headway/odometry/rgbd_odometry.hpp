@@ -49,6 +49,10 @@ struct KeyframeOptions {
   // Degrees: a turn this large makes a new keyframe whatever the index (0 = off). Registering
   // across a turn is less precise than across the same index of travel (a hand-held camera).
   double max_angle = 0.6;
+  // Share of the keyframe's view still seen (0 = off): a frame whose RANSAC inliers against the
+  // keyframe fall below this share of the inliers the keyframe's next frame had makes a new
+  // keyframe (ORB-SLAM's covisibility idea: a keyframe when the view has moved on).
+  double min_shared = 0.0;
 };
 
 struct OdometryOptions {
@@ -146,6 +150,7 @@ void Fields(Io& io, OdometryOptions& o) {
   io.Field("weight_rotation", o.keyframes.weight_rotation);
   io.Field("threshold", o.keyframes.threshold);
   io.Field("max_angle", o.keyframes.max_angle);
+  io.Field("min_shared", o.keyframes.min_shared);
   io.EndSection();
   io.EndSection();
 }
