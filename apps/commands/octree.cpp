@@ -30,17 +30,17 @@ struct OctreeArgs {
   bool ply = false, dump_config = false, quiet = false, progress = false;
 };
 
-std::string Summary(const octree::OctreeStats& s, const fs::path& poses) {
+std::string Summary(const octree::OctreeStats& s, const fs::path& poses, std::size_t repeating) {
   char buf[1024];
-  std::snprintf(buf, sizeof(buf),
-                "poses: %s\nframes: %zu\npoints_inserted: %zu\ncloud_points_raw: %zu\n"
-                "cloud_points: %zu\noccupied_leaves: %zu\nfree_leaves: %zu\n"
-                "seconds_loading: %.3f\nseconds_octree: %.3f\nseconds_cloud: %.3f\n"
-                "seconds_total: %.3f\nframes_per_second: %.2f\n",
-                poses.string().c_str(), s.frames, s.points_inserted, s.cloud_points_raw,
-                s.cloud_points, s.occupied_leaves, s.free_leaves, s.seconds_loading,
-                s.seconds_octree, s.seconds_cloud, s.seconds_total,
-                s.frames / std::max(1e-9, s.seconds_total));
+  std::snprintf(
+      buf, sizeof(buf),
+      "poses: %s\nframes: %zu\nframes_repeating: %zu\npoints_inserted: %zu\ncloud_points_raw: %zu\n"
+      "cloud_points: %zu\noccupied_leaves: %zu\nfree_leaves: %zu\n"
+      "seconds_loading: %.3f\nseconds_octree: %.3f\nseconds_cloud: %.3f\n"
+      "seconds_total: %.3f\nframes_per_second: %.2f\n",
+      poses.string().c_str(), s.frames, repeating, s.points_inserted, s.cloud_points_raw,
+      s.cloud_points, s.occupied_leaves, s.free_leaves, s.seconds_loading, s.seconds_octree,
+      s.seconds_cloud, s.seconds_total, s.frames / std::max(1e-9, s.seconds_total));
   return buf;
 }
 
@@ -74,6 +74,14 @@ void Run(OctreeArgs& a) {
   if (frames.empty()) {
     throw io::DataError(poses, "", "no pose within max_pose_gap of any frame of the sequence");
   }
+  // Frames left out because they would repeat the last inserted frame's rays (min_shift).
+  octree::OctreeOptions every = a.options;
+  every.min_shift = 0;
+  const std::size_t repeating =
+      octree::SelectMapFrames(seq, T_map_camera, a.options.keyframes_only ? &keyframes : nullptr,
+                              every)
+          .size() -
+      frames.size();
   ProgressBar bar("octree", "frames", !a.quiet || a.progress);
   const octree::OctreeResult r =
       octree::BuildMaps(frames, seq.camera.intrinsics, a.options, bar.Callback());
@@ -94,7 +102,7 @@ void Run(OctreeArgs& a) {
   render::TopViewOptions view;
   view.z_max = a.options.band_max;
   io::WriteBytesAtomically(ws / "octree_top.png", render::RenderCloudTopView(r.cloud, &grid, view));
-  const std::string summary = Summary(r.stats, poses);
+  const std::string summary = Summary(r.stats, poses, repeating);
   io::WriteAtomically(ws / "octree_summary.txt", [&](std::ostream& o) { o << summary; });
   io::RecordStage(ws, "octree", FlattenOptions(a.options), {poses}, outputs);
   if (!a.quiet) {

@@ -184,6 +184,7 @@ void Validate(const OctreeOptions& o) {
   need(o.resolution > 0.001 && o.resolution <= 10.0, "resolution must be in (0.001, 10] m");
   need(o.max_range > o.min_range && o.min_range >= 0.0, "max_range must exceed min_range >= 0");
   need(o.pixel_step >= 1, "pixel_step must be >= 1");
+  need(o.min_shift >= 0.0, "min_shift must be >= 0");
   need(o.prob_hit > 0.5 && o.prob_hit < 1.0, "prob_hit must be in (0.5, 1)");
   need(o.prob_miss > 0.0 && o.prob_miss < 0.5, "prob_miss must be in (0, 0.5)");
   need(o.clamp_min > 0.0 && o.clamp_min < 0.5 && o.clamp_max > 0.5 && o.clamp_max < 1.0,
@@ -222,6 +223,11 @@ std::vector<MapFrame> SelectMapFrames(const io::Sequence& sequence,
     m.T_map_camera = sp.pose;
     if (std::abs(sp.stamp - f.rgb_stamp) > 1e-6) {
       if (auto p = T_map_camera.At(f.rgb_stamp)) m.T_map_camera = *p;
+    }
+    if (!out.empty() && options.min_shift > 0) {
+      const core::Pose3 d = out.back().T_map_camera.Inverse() * m.T_map_camera;
+      const double shift = d.translation().norm() + d.Angle() * options.max_range;
+      if (shift < options.min_shift * options.resolution) continue;
     }
     out.push_back(m);
   }

@@ -201,5 +201,36 @@ TEST(Odometry, TurnsMakeKeyframes) {
   }
 }
 
+// keyframes.min_shared: a new keyframe once the view has moved on. Every frame registered against
+// a keyframe (other than the one just after it) shares at least that share of the inliers the
+// keyframe's next frame had; a frame that shares less, or could not be registered against the
+// keyframe, is itself a keyframe.
+TEST(Odometry, CovisibilityMakesKeyframes) {
+  testing::TempDir dir;
+  const io::Sequence seq = RenderRoom(dir / "slow", 0.2);
+  const auto frames = features::ExtractFeatures(seq).frames;
+  const auto matches = features::MatchSequence(frames);
+  OdometryOptions o;
+  o.keyframes.max_angle = 0.0;
+  o.keyframes.threshold = 100.0;  // the motion index never decides
+  o.keyframes.min_shared = 0.9;
+  const OdometryResult r = RunOdometry(seq, frames, matches, o);
+  ASSERT_GT(r.keyframes.size(), 3u);
+  std::vector<bool> is_keyframe(seq.frames.size(), false);
+  for (const auto& k : r.keyframes) is_keyframe[k.frame] = true;
+  std::size_t kf = 0;
+  int kf_inliers = 0;
+  for (std::size_t k = 1; k < seq.frames.size(); ++k) {
+    const FrameStatus& s = r.status[k];
+    if (k == kf + 1) kf_inliers = s.inliers;
+    const bool shares = s.reference == kf && s.inliers >= 0.9 * kf_inliers;
+    EXPECT_EQ(is_keyframe[k], !shares) << "frame " << k;
+    if (is_keyframe[k]) kf = k;
+  }
+  // Without the rule the motion index alone (here never) decides: only frame 0.
+  o.keyframes.min_shared = 0.0;
+  EXPECT_EQ(RunOdometry(seq, frames, matches, o).keyframes.size(), 1u);
+}
+
 }  // namespace
 }  // namespace headway::odometry

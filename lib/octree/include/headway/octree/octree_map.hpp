@@ -28,6 +28,11 @@ struct OctreeOptions {
   double min_range = 0.1;  // metres; nearer readings are dropped
   int pixel_step = 2;      // back-project every n-th pixel along u and v
   bool keyframes_only = false;
+  // Voxels (0 = every frame): a frame is inserted only when some reading within max_range could
+  // land this many voxels from where it would from the last inserted frame's pose, bounded by
+  // |t| + angle * max_range. Nearer than half a voxel, its rays cross the same voxels as the last
+  // inserted frame's and add only the same hits and misses again.
+  double min_shift = 0.5;
   // OctoMap's sensor model (its defaults): log-odds update with these hit/miss probabilities,
   // clamped to [clamp_min, clamp_max].
   double prob_hit = 0.7;
@@ -55,6 +60,7 @@ void Fields(Io& io, OctreeOptions& o) {
   io.Field("min_range", o.min_range);
   io.Field("pixel_step", o.pixel_step);
   io.Field("keyframes_only", o.keyframes_only);
+  io.Field("min_shift", o.min_shift);
   io.Field("prob_hit", o.prob_hit);
   io.Field("prob_miss", o.prob_miss);
   io.Field("clamp_min", o.clamp_min);
