@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <future>
 #include <limits>
 #include <opencv2/calib3d.hpp>
 #include <stdexcept>
@@ -254,38 +255,16 @@ OctreeResult BuildMaps(const std::vector<MapFrame>& frames, const core::CameraIn
   OctreeStats& s = result.stats;
   s.frames = frames.size();
 
-  // Chunks of frames loaded in parallel, then inserted in frame order.
+  // Chunks of frames loaded in parallel; each chunk is inserted in frame order on its own
+  // thread while the next chunk loads (loading only reads the tree's key arithmetic, which
+  // inserting does not change), so the serial insertion overlaps the parallel loading.
   const std::size_t chunk = static_cast<std::size_t>(4 * threads);
-  std::vector<FramePoints> loaded;
+  std::vector<FramePoints> loading, inserting;
   std::size_t inserted = 0;
-  for (std::size_t begin = 0; begin < frames.size(); begin += chunk) {
-    const std::size_t end = std::min(frames.size(), begin + chunk);
-    loaded.clear();
-    loaded.resize(end - begin);
-    const auto t_load = Clock::now();
-    std::atomic<std::size_t> next{begin};
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-    std::vector<std::thread> pool;
-    for (int w = 0; w < threads; ++w) {
-      pool.emplace_back([&, w]() {
-        try {
-          for (std::size_t i = next++; i < end; i = next++) {
-            loaded[i - begin] = LoadFrame(frames[i], camera, rays, tree, o);
-          }
-        } catch (...) {
-          errors[static_cast<std::size_t>(w)] = std::current_exception();
-          next = end;
-        }
-      });
-    }
-    for (auto& t : pool) t.join();
-    for (auto& e : errors) {
-      if (e) std::rethrow_exception(e);
-    }
-    s.seconds_loading += Seconds(t_load);
-
+  std::future<void> insertion;
+  auto insert_chunk = [&]() {
     const auto t_insert = Clock::now();
-    for (const FramePoints& f : loaded) {
+    for (const FramePoints& f : inserting) {
       InsertFrame(f, o, tree);
       if (progress) progress(++inserted, frames.size());
       s.points_inserted += o.discretize ? f.endpoints : f.scan.size();
@@ -293,6 +272,41 @@ OctreeResult BuildMaps(const std::vector<MapFrame>& frames, const core::CameraIn
       *accumulated += f.cloud;
     }
     s.seconds_octree += Seconds(t_insert);
+  };
+  try {
+    for (std::size_t begin = 0; begin < frames.size(); begin += chunk) {
+      const std::size_t end = std::min(frames.size(), begin + chunk);
+      loading.clear();
+      loading.resize(end - begin);
+      const auto t_load = Clock::now();
+      std::atomic<std::size_t> next{begin};
+      std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+      std::vector<std::thread> pool;
+      for (int w = 0; w < threads; ++w) {
+        pool.emplace_back([&, w]() {
+          try {
+            for (std::size_t i = next++; i < end; i = next++) {
+              loading[i - begin] = LoadFrame(frames[i], camera, rays, tree, o);
+            }
+          } catch (...) {
+            errors[static_cast<std::size_t>(w)] = std::current_exception();
+            next = end;
+          }
+        });
+      }
+      for (auto& t : pool) t.join();
+      for (auto& e : errors) {
+        if (e) std::rethrow_exception(e);
+      }
+      s.seconds_loading += Seconds(t_load);
+      if (insertion.valid()) insertion.get();
+      std::swap(loading, inserting);
+      insertion = std::async(std::launch::async, insert_chunk);
+    }
+    if (insertion.valid()) insertion.get();
+  } catch (...) {
+    if (insertion.valid()) insertion.wait();  // it uses this frame's locals
+    throw;
   }
   const auto t_prune = Clock::now();
   tree.updateInnerOccupancy();
