@@ -131,7 +131,9 @@ void AddOctreeCommand(CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--max-range", a->options.max_range, "Sensor range inserted, metres")
       ->capture_default_str();
-  cmd->add_option("--frames", a->frames, "all or keyframes")
+  cmd->add_option("--frames", a->frames,
+                  "all or keyframes (each less those repeating the last inserted frame's rays: "
+                  "octree.min_shift)")
       ->check(CLI::IsMember({"all", "keyframes"}))
       ->capture_default_str();
   cmd->add_option("--band", a->band,

@@ -15,7 +15,10 @@ for f in cloud.pcd map.bt octree_grid.pgm octree_grid.yaml octree_summary.txt; d
 done
 head -c 200 "$WS/cloud.pcd" | grep -q "DATA binary_compressed" || fail "cloud.pcd not binary compressed"
 grep -q "FIELDS x y z rgb" "$WS/cloud.pcd" || fail "cloud.pcd has no colour"
-awk '$1 == "frames:" { exit !($2 == 600) }' "$WS/octree_summary.txt" || fail "not 600 frames"
+# Every frame is considered: inserted, or left out as repeating the last one's rays (min_shift).
+awk '$1 == "frames:" { n += $2 } $1 == "frames_repeating:" { n += $2; r = $2 }
+     END { exit !(n == 600 && r < 300) }' "$WS/octree_summary.txt" ||
+  fail "not 600 frames inserted or repeating, or half of them repeating"
 awk '$1 == "occupied_leaves:" { exit !($2 > 5000) }' "$WS/octree_summary.txt" ||
   fail "too few occupied leaves"
 if command -v bt2vrml >/dev/null; then
@@ -36,7 +39,8 @@ cmp -s "$WS/map.bt" "$WORK/first.bt" || fail "map.bt differs between runs"
 "$HEADWAY" octree "$WS" --frames keyframes --band -1.0 0.5 --ply -q
 [ -s "$WS/cloud.ply" ] || fail "--ply wrote no cloud.ply"
 keyframes=$(grep -vc '^#' "$WS/keyframes.txt")
-awk -v k="$keyframes" '$1 == "frames:" { exit !($2 == k) }' "$WS/octree_summary.txt" ||
+awk -v k="$keyframes" '$1 == "frames:" || $1 == "frames_repeating:" { n += $2 }
+     END { exit !(n == k) }' "$WS/octree_summary.txt" ||
   fail "--frames keyframes did not use the $keyframes keyframes"
 expect_exit 1 "band_max must exceed band_min" "$HEADWAY" octree "$WS" --band 1 0
 expect_exit 2 "frames" "$HEADWAY" octree "$WS" --frames some

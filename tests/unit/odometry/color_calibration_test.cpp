@@ -178,12 +178,25 @@ TEST(ColorCalibration, FindsAnUnregisteredColourFocalAndKeepsARegisteredOne) {
 
 // keyframes.max_angle: a hand-held camera's turn makes keyframes that the motion index alone
 // would not; none is more than the limit plus one frame's turn from the one before.
+// The room at a fifth of the motion (about half a degree a frame, 0.03 of motion index), with
+// its features and matches.
+struct SlowRoom {
+  io::Sequence seq;
+  std::vector<core::FrameFeatures> frames;
+  std::vector<core::FrameMatches> matches;
+};
+
+SlowRoom RenderSlowRoom(const std::filesystem::path& dir) {
+  SlowRoom r;
+  r.seq = RenderRoom(dir, 0.2);
+  r.frames = features::ExtractFeatures(r.seq).frames;
+  r.matches = features::MatchSequence(r.frames);
+  return r;
+}
+
 TEST(Odometry, TurnsMakeKeyframes) {
   testing::TempDir dir;
-  // A fifth of the motion: about half a degree a frame, 0.03 of motion index.
-  const io::Sequence seq = RenderRoom(dir / "slow", 0.2);
-  const auto frames = features::ExtractFeatures(seq).frames;
-  const auto matches = features::MatchSequence(frames);
+  const auto [seq, frames, matches] = RenderSlowRoom(dir / "slow");
   OdometryOptions index_only;
   index_only.keyframes.max_angle = 0.0;
   const OdometryResult a = RunOdometry(seq, frames, matches, index_only);
@@ -207,9 +220,7 @@ TEST(Odometry, TurnsMakeKeyframes) {
 // keyframe, is itself a keyframe.
 TEST(Odometry, CovisibilityMakesKeyframes) {
   testing::TempDir dir;
-  const io::Sequence seq = RenderRoom(dir / "slow", 0.2);
-  const auto frames = features::ExtractFeatures(seq).frames;
-  const auto matches = features::MatchSequence(frames);
+  const auto [seq, frames, matches] = RenderSlowRoom(dir / "slow");
   OdometryOptions o;
   o.keyframes.max_angle = 0.0;
   o.keyframes.threshold = 100.0;  // the motion index never decides
