@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -104,45 +103,31 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
     const std::size_t i = count == 1 ? 0 : (p * (n - 1 - gap) + (count - 1) / 2) / (count - 1);
     if (first.empty() || first.back() != i) first.push_back(i);
   }
-  // Features of the sampled frames only, by frame index: the pairs' first frames and their
-  // second frames at the full gap up front (in parallel), a pair's shorter fallback gaps when
-  // it needs them. std::map: references stay valid while other pairs insert.
+  // Features of the sampled frames only, by frame index, extracted in bulk on this thread
+  // before each round of pairs (ExtractFeatures sets OpenCV's global thread count, so it must
+  // not run beside the pairs' threads).
   features::ExtractOptions extract = options;
   extract.color_calibration.enabled = false;
   std::map<std::size_t, core::FrameFeatures> features_of;
-  {
+  auto extract_frames = [&](const std::vector<std::size_t>& wanted) {
     io::Sequence sample = seq;
     sample.frames.clear();
     std::vector<std::size_t> index;
-    for (std::size_t i = 0; i < n; ++i) {
-      const bool used = std::any_of(first.begin(), first.end(),
-                                    [&](std::size_t f) { return i == f || i == f + gap; });
-      if (!used) continue;
+    for (std::size_t i : wanted) {
+      if (features_of.count(i) || std::find(index.begin(), index.end(), i) != index.end()) {
+        continue;
+      }
       index.push_back(i);
       sample.frames.push_back(seq.frames[i]);
     }
+    if (index.empty()) return;
     std::vector<core::FrameFeatures> bulk = features::ExtractFeatures(sample, extract).frames;
     for (std::size_t j = 0; j < index.size(); ++j) {
       bulk[j].frame = static_cast<std::uint32_t>(index[j]);
       features_of.emplace(index[j], std::move(bulk[j]));
     }
-  }
-  std::mutex features_mutex;
-  features::ExtractOptions extract_one = extract;
-  extract_one.threads = 1;  // inside a pair's own thread
-  auto features_at = [&](std::size_t i) -> const core::FrameFeatures& {
-    {
-      const std::lock_guard<std::mutex> lock(features_mutex);
-      const auto it = features_of.find(i);
-      if (it != features_of.end()) return it->second;
-    }
-    io::Sequence one = seq;
-    one.frames = {seq.frames[i]};
-    core::FrameFeatures f = std::move(features::ExtractFeatures(one, extract_one).frames.front());
-    f.frame = static_cast<std::uint32_t>(i);
-    const std::lock_guard<std::mutex> lock(features_mutex);
-    return features_of.emplace(i, std::move(f)).first->second;
   };
+  auto features_at = [&](std::size_t i) -> const core::FrameFeatures& { return features_of.at(i); };
   // Hands the sampled features back, numbered as in the sequence (after the pairs are done).
   auto hand_over = [&]() {
     out.sampled.clear();
@@ -224,36 +209,46 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
     terms[p] = 2 * static_cast<int>(m.matches.size());
     return true;
   };
-  // One pair: its first frame and the frame `gap` later, or half of that, or a quarter, when
-  // depth cannot register the longer span (a fast turn, too little overlap).
-  auto run_pair = [&](std::size_t p) {
-    const std::size_t ia = first[p];
-    const core::FrameFeatures& a = features_at(ia);
-    const cv::Mat depth_a = internal::ReadDepthImage(seq.frames[ia].depth);
-    const internal::DepthMaps maps_a = loader.Build(depth_a);
-    for (std::size_t g = gap, attempt = 0; g >= 1 && attempt < 3; g /= 2, ++attempt) {
-      if (run_span(p, ia, ia + g, a, depth_a, maps_a)) return;
+  // Rounds of pairs: each pair spans `gap` frames, or half of that, or a quarter, when depth
+  // cannot register the longer span (a fast turn, too little overlap). In a round the pairs
+  // are split over the cores by index; a pair's curve depends on that pair alone.
+  std::vector<std::size_t> pending(first.size());
+  for (std::size_t p = 0; p < first.size(); ++p) pending[p] = p;
+  for (std::size_t g = gap, round = 0; g >= 1 && round < 3 && !pending.empty(); g /= 2, ++round) {
+    std::vector<std::size_t> wanted;
+    for (std::size_t p : pending) {
+      wanted.push_back(first[p]);
+      wanted.push_back(first[p] + g);
     }
-  };
-  // Pairs split over the cores by index; a pair's curve depends on that pair alone.
-  const int threads = std::max(1, std::min(static_cast<int>(std::thread::hardware_concurrency()),
-                                           static_cast<int>(first.size())));
-  std::vector<std::thread> pool;
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-  for (int t = 0; t < threads; ++t) {
-    pool.emplace_back([&, t]() {
-      try {
-        for (std::size_t p = static_cast<std::size_t>(t); p < first.size(); p += threads) {
-          run_pair(p);
+    extract_frames(wanted);
+    std::vector<char> done(pending.size(), 0);
+    const int threads = std::max(1, std::min(static_cast<int>(std::thread::hardware_concurrency()),
+                                             static_cast<int>(pending.size())));
+    std::vector<std::thread> pool;
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+    for (int t = 0; t < threads; ++t) {
+      pool.emplace_back([&, t]() {
+        try {
+          for (std::size_t j = static_cast<std::size_t>(t); j < pending.size(); j += threads) {
+            const std::size_t p = pending[j], ia = first[p];
+            const cv::Mat depth_a = internal::ReadDepthImage(seq.frames[ia].depth);
+            const internal::DepthMaps maps_a = loader.Build(depth_a);
+            done[j] = run_span(p, ia, ia + g, features_at(ia), depth_a, maps_a);
+          }
+        } catch (...) {
+          errors[static_cast<std::size_t>(t)] = std::current_exception();
         }
-      } catch (...) {
-        errors[static_cast<std::size_t>(t)] = std::current_exception();
-      }
-    });
-  }
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors) {
-    if (e) std::rethrow_exception(e);
+      });
+    }
+    for (auto& t : pool) t.join();
+    for (const auto& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
+    std::vector<std::size_t> left;
+    for (std::size_t j = 0; j < pending.size(); ++j) {
+      if (!done[j]) left.push_back(pending[j]);
+    }
+    pending = std::move(left);
   }
   // Pairs whose own best ratio lies far from the others' (a wrong motion, a repeated texture)
   // are left out: more than 3 robust standard deviations (MAD, at least 1 %) from the median.
