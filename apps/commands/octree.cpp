@@ -69,19 +69,12 @@ void Run(OctreeArgs& a) {
     }
     for (const auto& k : io::ReadKeyframes(ws / "keyframes.txt")) keyframes.push_back(k.frame);
   }
+  std::size_t repeating = 0;  // frames left out as repeating the last one's rays (min_shift)
   const auto frames = octree::SelectMapFrames(
-      seq, T_map_camera, a.options.keyframes_only ? &keyframes : nullptr, a.options);
+      seq, T_map_camera, a.options.keyframes_only ? &keyframes : nullptr, a.options, &repeating);
   if (frames.empty()) {
     throw io::DataError(poses, "", "no pose within max_pose_gap of any frame of the sequence");
   }
-  // Frames left out because they would repeat the last inserted frame's rays (min_shift).
-  octree::OctreeOptions every = a.options;
-  every.min_shift = 0;
-  const std::size_t repeating =
-      octree::SelectMapFrames(seq, T_map_camera, a.options.keyframes_only ? &keyframes : nullptr,
-                              every)
-          .size() -
-      frames.size();
   ProgressBar bar("octree", "frames", !a.quiet || a.progress);
   const octree::OctreeResult r =
       octree::BuildMaps(frames, seq.camera.intrinsics, a.options, bar.Callback());

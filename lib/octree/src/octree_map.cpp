@@ -264,7 +264,8 @@ void Validate(const OctreeOptions& o) {
 std::vector<MapFrame> SelectMapFrames(const io::Sequence& sequence,
                                       const core::Trajectory& T_map_camera,
                                       const std::vector<std::size_t>* keyframes,
-                                      const OctreeOptions& options) {
+                                      const OctreeOptions& options, std::size_t* repeating) {
+  if (repeating) *repeating = 0;
   std::vector<bool> wanted(sequence.frames.size(), keyframes == nullptr);
   if (keyframes) {
     for (std::size_t k : *keyframes) {
@@ -291,7 +292,10 @@ std::vector<MapFrame> SelectMapFrames(const io::Sequence& sequence,
     if (!out.empty() && options.min_shift > 0) {
       const core::Pose3 d = out.back().T_map_camera.Inverse() * m.T_map_camera;
       const double shift = d.translation().norm() + d.Angle() * options.max_range;
-      if (shift < options.min_shift * options.resolution) continue;
+      if (shift < options.min_shift * options.resolution) {
+        if (repeating) ++*repeating;
+        continue;
+      }
     }
     out.push_back(m);
   }

@@ -88,11 +88,13 @@ struct MapFrame {
 };
 
 // The sequence's frames that have a pose within max_pose_gap (interpolated), optionally only the
-// listed keyframe indices. `T_map_camera` must be sorted by stamp.
+// listed keyframe indices, less those that would repeat the last one's rays (min_shift; counted
+// in `repeating` when given). `T_map_camera` must be sorted by stamp.
 std::vector<MapFrame> SelectMapFrames(const io::Sequence& sequence,
                                       const core::Trajectory& T_map_camera,
                                       const std::vector<std::size_t>* keyframes,
-                                      const OctreeOptions& options);
+                                      const OctreeOptions& options,
+                                      std::size_t* repeating = nullptr);
 
 struct OctreeStats {
   std::size_t frames = 0;
