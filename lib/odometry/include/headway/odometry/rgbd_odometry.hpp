@@ -51,7 +51,9 @@ struct KeyframeOptions {
   double max_angle = 0.6;
   // Share of the keyframe's view still seen (0 = off): a frame whose RANSAC inliers against the
   // keyframe fall below this share of the inliers the keyframe's next frame had makes a new
-  // keyframe (ORB-SLAM's covisibility idea: a keyframe when the view has moved on).
+  // keyframe (ORB-SLAM's covisibility idea: a keyframe when the view has moved on). Off by
+  // default: 0.85 was best on 7-Scenes 0-299 and still cost 0.1-0.7 cm of ATE against the turn
+  // rule on the other half and on faster motion (docs/odometry.md).
   double min_shared = 0.0;
 };
 
