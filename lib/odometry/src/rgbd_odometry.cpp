@@ -9,6 +9,7 @@
 #include "depth_maps.hpp"
 #include "feature_pairs.hpp"
 #include "icp.hpp"
+#include "keyframe_window.hpp"
 #include "ransac.hpp"
 
 namespace headway::odometry {
@@ -76,6 +77,9 @@ bool OdometryOptions::IsValid(std::string* why) const {
     return fail(
         "odometry.keyframes: threshold > 0, weights >= 0, max_angle >= 0, 0 <= min_shared < 1");
   }
+  if (window.keyframes < 0 || !(window.gate > 0) || window.iterations < 1) {
+    return fail("odometry.window: keyframes >= 0, gate > 0, iterations >= 1");
+  }
   return true;
 }
 
@@ -132,7 +136,10 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
     return m;
   };
 
-  auto register_pair = [&](std::size_t ref, std::size_t cur, const core::Pose3& guess) {
+  // `depth`: refine with ICP on the depth maps (the consecutive and keyframe pairs), else with
+  // the features alone.
+  auto register_pair = [&](std::size_t ref, std::size_t cur, const core::Pose3& guess,
+                           bool depth = true) {
     Registration r;
     r.status.reference = ref;
     const auto it = by_pair.find({ref, cur});
@@ -161,7 +168,8 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
     }
     // Refinement: the inlier features (whitened by their noise) and, with ICP, the depth.
     const internal::FeaturePairs pairs = internal::Subset(all, ransac.inliers);
-    if ((o.icp.enabled && ref + 1 == cur) || ransac.ok) {
+    const bool use_depth = o.icp.enabled && depth;
+    if ((use_depth && ref + 1 == cur) || ransac.ok) {
       t0 = Clock::now();
       // Without features, the constant-velocity guess holds what the depth leaves free.
       internal::MotionPrior prior;
@@ -173,9 +181,8 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
             1.0 / (0.017 * 0.017);
       }
       const internal::IcpResult icp =
-          o.icp.enabled
-              ? internal::RefineIcp(&get_maps(ref), &get_maps(cur), init, pairs, o.icp, prior)
-              : internal::RefineIcp(nullptr, nullptr, init, pairs, o.icp);
+          use_depth ? internal::RefineIcp(&get_maps(ref), &get_maps(cur), init, pairs, o.icp, prior)
+                    : internal::RefineIcp(nullptr, nullptr, init, pairs, o.icp);
       result.times.icp += Since(t0);
       if (icp.ok) {
         // ICP may slide along a corridor's symmetry: it must stay near the features' answer.
@@ -197,10 +204,17 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
     return r;
   };
 
-  std::vector<core::Pose3> T_c0(n);  // camera k in camera 0's frame
+  std::vector<core::Pose3> T_c0(n);   // camera k in camera 0's frame
+  std::vector<core::Pose3> T_ref(n);  // camera k in its reference's frame (as registered)
+  internal::KeyframeWindow window(o.window);
   std::vector<core::Matrix6d> cov_since_kf(n, core::Matrix6d::Zero());
   std::size_t kf = 0;
   int kf_inliers = 0;  // RANSAC inliers of the frame after the keyframe, against it
+  // A frame's depth stays loaded while it is the keyframe, or while the window registers it
+  // again with ICP.
+  auto release = [&](std::size_t i) {
+    if (i != kf && !(o.window.icp && window.Holds(i))) maps[i] = {};
+  };
   result.keyframes.push_back({0, seq.frames[0].rgb_stamp});
   result.status[0].reference = 0;
   core::Pose3 velocity;  // last frame-to-frame motion
@@ -220,13 +234,14 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
       ++result.lost_frames;
     }
     const std::size_t ref = reg.status.reference;
+    T_ref[k] = reg.T_ref_cur;
     T_c0[k] = T_c0[ref] * reg.T_ref_cur;
     cov_since_kf[k] = (ref == kf ? core::Matrix6d::Zero() : cov_since_kf[ref]) + reg.covariance;
     result.status[k] = reg.status;
     if (progress) progress(k + 1, n);
     velocity = T_c0[k - 1].Inverse() * T_c0[k];
     // Release depth maps no longer needed (neither the keyframe nor the previous frame).
-    if (k >= 2 && k - 2 != kf) maps[k - 2] = {};
+    if (k >= 2) release(k - 2);
 
     const core::Pose3 since = T_c0[kf].Inverse() * T_c0[k];
     const double index = o.keyframes.weight_translation * since.translation().norm() +
@@ -244,10 +259,42 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
       e.T_from_to = since;
       e.information = cov_since_kf[k].inverse();
       result.graph.edges.push_back(e);
-      if (kf + 1 < k) maps[kf] = {};
+      const std::size_t previous = kf;
       kf = k;
+      if (window.enabled()) {
+        const auto t0 = Clock::now();
+        const std::vector<std::size_t> dropped = window.Add(e, cov_since_kf[k]);
+        for (const std::size_t j : window.Partners()) {
+          const Registration w = register_pair(j, k, T_c0[j].Inverse() * T_c0[k], o.window.icp);
+          ++result.window_pairs;
+          if (!w.ok || w.status.inliers < o.ransac.min_inliers) continue;
+          core::Edge3 extra;
+          extra.from = static_cast<int>(j);
+          extra.to = static_cast<int>(k);
+          extra.T_from_to = w.T_ref_cur;
+          extra.information = w.covariance.inverse();
+          if (window.Offer(extra, w.covariance, T_c0)) ++result.window_edges;
+        }
+        window.Refine(&T_c0);
+        result.times.window += Since(t0);
+        for (const std::size_t i : dropped) release(i);
+      }
+      if (previous + 1 < k) release(previous);
       cov_since_kf[k].setZero();
       result.keyframes.push_back({k, seq.frames[k].rgb_stamp});
+    }
+  }
+  if (window.enabled()) {
+    // Every frame but a keyframe follows its reference's refined pose, in frame order; the
+    // keyframes' edges carry the refined relative poses.
+    std::vector<bool> is_keyframe(n, false);
+    for (const auto& kfe : result.keyframes) is_keyframe[kfe.frame] = true;
+    for (std::size_t k = 1; k < n; ++k) {
+      if (!is_keyframe[k]) T_c0[k] = T_c0[result.status[k].reference] * T_ref[k];
+    }
+    for (core::Edge3& e : result.graph.edges) {
+      e.T_from_to =
+          T_c0[static_cast<std::size_t>(e.from)].Inverse() * T_c0[static_cast<std::size_t>(e.to)];
     }
   }
   const core::Pose3& T_body_camera = seq.camera.mounting.T_body_camera;

@@ -57,7 +57,11 @@ TEST(Loopclose, TrueLoopsOnTheWayBackAndABetterTrajectory) {
   sim::Simulate(sim::Preset("small"), dir / "seq");
   const io::Sequence seq = io::ReadSequence(dir / "seq");
   const auto frames = features::ExtractFeatures(seq).frames;
-  const auto odo = odometry::RunOdometry(seq, frames, features::MatchSequence(frames));
+  // The chain of keyframes alone (no window refinement): what the loops must mend is the drift
+  // of registration from keyframe to keyframe (the window's own gain is odometry_test's).
+  odometry::OdometryOptions chain;
+  chain.window.keyframes = 0;
+  const auto odo = odometry::RunOdometry(seq, frames, features::MatchSequence(frames), chain);
   const LoopResult loops = DetectLoops(seq, frames, odo.keyframes, odo.graph, ShippedVocabulary());
   ASSERT_GE(loops.loops.size(), 5u);
   const auto& gt = *seq.groundtruth;

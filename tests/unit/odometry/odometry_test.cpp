@@ -53,8 +53,10 @@ TEST(Kabsch, WeightedAndReflectionFree) {
   EXPECT_GT(R.RotationMatrix().determinant(), 0.0);
 }
 
-// The whole front end on a simulated sequence; drift per distance as a regression bound.
-void RunSimulated(const std::string& preset, double max_drift_pct, std::size_t* lost) {
+// The whole front end on a simulated sequence; drift per distance as a regression bound. With
+// `without_window`, also the ATE with the window refinement off and with it on.
+void RunSimulated(const std::string& preset, double max_drift_pct, std::size_t* lost,
+                  double* without_window = nullptr, double* with_window = nullptr) {
   testing::TempDir dir;
   sim::SimOptions s = sim::Preset(preset);
   sim::Simulate(s, dir / "seq");
@@ -62,6 +64,22 @@ void RunSimulated(const std::string& preset, double max_drift_pct, std::size_t* 
   const auto frames = features::ExtractFeatures(seq).frames;
   const auto matches = features::MatchSequence(frames);
   const OdometryResult r = RunOdometry(seq, frames, matches);
+  if (without_window) {
+    OdometryOptions chain;
+    chain.window.keyframes = 0;
+    const OdometryResult c = RunOdometry(seq, frames, matches, chain);
+    *without_window = eval::ComputeAte(*seq.groundtruth, c.trajectory).error.rmse;
+    *with_window = eval::ComputeAte(*seq.groundtruth, r.trajectory).error.rmse;
+    EXPECT_EQ(c.window_pairs, 0u);
+    EXPECT_GT(r.window_edges, r.keyframes.size() / 2) << "most keyframes get an extra edge";
+    EXPECT_LE(r.window_edges, r.window_pairs);
+    // The graph's edges carry the refined relative poses of its vertices.
+    for (const core::Edge3& e : r.graph.edges) {
+      testing::ExpectPoseNear(e.T_from_to,
+                              r.graph.vertices.at(e.from).Inverse() * r.graph.vertices.at(e.to),
+                              1e-9, 1e-9);
+    }
+  }
   ASSERT_EQ(r.trajectory.size(), seq.frames.size());
   EXPECT_GT(r.keyframes.size(), 10u);
   EXPECT_EQ(r.graph.edges.size() + 1, r.keyframes.size());
@@ -76,10 +94,14 @@ void RunSimulated(const std::string& preset, double max_drift_pct, std::size_t* 
 
 // small: the target, 1 % of the distance (measured 0.91 % over 5 m); dark: a regression
 // bound (measured 4.3 %).
+// odometry.window: on the same roadway the window of keyframes is closer to the truth than the
+// chain alone (measured: ATE 3.2 -> 1.9 cm, seed 1 of the preset's noise).
 TEST(Odometry, SimulatedSmallRoadway) {
   std::size_t lost = 0;
-  RunSimulated("small", 1.0, &lost);
+  double chain = 0.0, window = 0.0;
+  RunSimulated("small", 1.0, &lost, &chain, &window);
   EXPECT_EQ(lost, 0u);
+  EXPECT_LT(window, 0.8 * chain) << "chain " << chain << " m, window " << window << " m";
 }
 
 TEST(Odometry, SimulatedDarkRoadwayCompletes) {

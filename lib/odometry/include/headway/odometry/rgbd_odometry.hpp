@@ -57,10 +57,26 @@ struct KeyframeOptions {
   double min_shared = 0.0;
 };
 
+// Sliding-window refinement (0 keyframes = off): each new keyframe is also registered against
+// up to `keyframes` earlier keyframes besides its predecessor, and the window's poses are
+// optimised on the paper's pose-graph terms, the oldest fixed. The odometry's graph then carries
+// the refined relative poses on its edges (loopclose and optimize start from them).
+struct WindowOptions {
+  int keyframes = 2;
+  // Register the extra pairs with the depth (ICP) as well as the features: about 10 ms a pair at
+  // 640x480 on this machine, against about 2 ms for the features alone.
+  bool icp = false;
+  // Chi-square, 6 degrees of freedom, 99.9 %: an extra edge's difference from the chain, on the
+  // sum of both covariances, above this is refused (one good edge in a thousand).
+  double gate = 22.46;
+  int iterations = 10;  // Levenberg-Marquardt iterations per window
+};
+
 struct OdometryOptions {
   RansacOptions ransac;
   IcpOptions icp;
   KeyframeOptions keyframes;
+  WindowOptions window;
   // Register each frame against the latest keyframe when that has at least ransac.min_inliers
   // RANSAC inliers, else against the previous frame: drift then grows per keyframe, not per
   // frame. The pair's matches come from matches.hwm when its window holds them, else they are
@@ -82,7 +98,7 @@ struct FrameStatus {
 };
 
 struct StageTimes {
-  double depth = 0.0, match = 0.0, ransac = 0.0, icp = 0.0, total = 0.0;  // seconds
+  double depth = 0.0, match = 0.0, ransac = 0.0, icp = 0.0, window = 0.0, total = 0.0;  // s
 };
 
 struct OdometryResult {
@@ -91,6 +107,8 @@ struct OdometryResult {
   core::PoseGraph3 graph;           // keyframe vertices (T_map_camera), odometry edges
   std::vector<FrameStatus> status;  // per frame (frame 0: reference 0, not lost)
   std::size_t lost_frames = 0;
+  std::size_t window_pairs = 0;  // extra keyframe pairs registered for the window
+  std::size_t window_edges = 0;  // of them, kept by the gate
   StageTimes times;
 };
 
@@ -153,6 +171,12 @@ void Fields(Io& io, OdometryOptions& o) {
   io.Field("threshold", o.keyframes.threshold);
   io.Field("max_angle", o.keyframes.max_angle);
   io.Field("min_shared", o.keyframes.min_shared);
+  io.EndSection();
+  io.Section("window");
+  io.Field("keyframes", o.window.keyframes);
+  io.Field("icp", o.window.icp);
+  io.Field("gate", o.window.gate);
+  io.Field("iterations", o.window.iterations);
   io.EndSection();
   io.EndSection();
 }
