@@ -5,7 +5,10 @@ SEQ=$WORK/small
 "$HEADWAY" simulate --preset small --out "$SEQ" -q
 "$HEADWAY" extract "$SEQ" --out "$WORK/ws" -q
 "$HEADWAY" match "$WORK/ws" -q
-"$HEADWAY" odometry "$WORK/ws" -q
+# The chain of keyframes alone (no window refinement): the loops must mend its drift by
+# themselves (the window's gain is measured in run_cli and odometry_test).
+printf 'odometry:\n  window:\n    keyframes: 0\n' >"$WORK/chain.yaml"
+"$HEADWAY" odometry "$WORK/ws" -q --config "$WORK/chain.yaml"
 "$HEADWAY" loopclose "$WORK/ws" >"$WORK/loops.out"
 cat "$WORK/loops.out"
 [ "$(grep -vc '^#' "$WORK/ws/loops.txt")" -ge 5 ] || fail "fewer than 5 loops on the way back"
@@ -15,7 +18,7 @@ cat "$WORK/loops.out"
 before=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/odo.txt")
 after=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/opt.txt")
 echo "ATE odometry $before m, after loopclose + optimize $after m"
-# The keyframe-tracking odometry already holds `small` to ~3 cm; the loops must still halve it
+# The keyframe chain already holds `small` to ~3 cm; the loops must still halve it
 # and end under 2 cm (on the 120 m `roadway` they cut it 13.6-fold: docs/backend.md).
 awk -v a="$after" -v b="$before" 'BEGIN { exit !(2 * a < b && a < 0.02) }' ||
   fail "optimize with loops did not halve the ATE to under 2 cm ($before -> $after)"

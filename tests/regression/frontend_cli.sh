@@ -39,8 +39,9 @@ if [ -d "$SEVEN" ]; then
   rpe=$(value translational_error.rmse "$WORK/seven.txt")
   echo "7-Scenes 0-599: ATE $ate m, RPE per frame $rpe m"
   # camera.yaml gives the depth pinhole only: extract estimates the unregistered colour
-  # camera's focal length from the frames (measured 528.9 px; ATE 0.0248 m: the aim is
-  # 0.03 m; 0.0431 m with the depth pinhole). The literature's 525 px within 1 %.
+  # camera's focal length from the frames (measured 528.9 px; ATE 0.0264 m with the window
+  # refinement, 0.0248 m without: the aim is 0.03 m; 0.0431 m with the depth pinhole).
+  # The literature's 525 px within 1 %.
   fx=$(awk '$1 == "color_fx:" { print $2; exit }' "$WORK/seven/manifest.yaml")
   [ -n "$fx" ] || fail "extract did not find 7-Scenes colour unregistered"
   below 519.75 "$fx" && below "$fx" 530.25 ||

@@ -59,6 +59,11 @@ done
 small_ate=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/small_ws/evaluation.txt")
 echo "small simulated roadway through run: ATE $small_ate m"
 metric small_run.ate_rmse_m "$small_ate"
+# The odometry alone, with the window refinement (measured 0.0185 m; 0.0315 m for the chain).
+small_odometry_ate=$("$HEADWAY" evaluate --gt "$WORK/small/groundtruth.txt" \
+  --est "$WORK/small_ws/odometry.txt" | awk '$1 == "absolute_translational_error.rmse" { print $2 }')
+echo "small simulated roadway, odometry alone: ATE $small_odometry_ate m"
+metric small_run_odometry.ate_rmse_m "$small_odometry_ate"
 # Resume keys on the resolved paths: a trailing slash or a relative spelling skips every stage.
 headway_abs=$(realpath "$HEADWAY")
 (cd "$WORK" && "$headway_abs" run small/ --out ./small_ws/ --config small.yaml >"$WORK/small2.out") ||
