@@ -47,8 +47,10 @@ std::string Summary(const odometry::OdometryResult& r, double read_seconds) {
                 icp_frames ? icp_rms / icp_frames : 0.0, read_seconds, r.times.depth, r.times.match,
                 r.times.ransac, r.times.icp, r.times.total, n / std::max(1e-9, r.times.total));
   std::string text = buf;
-  std::snprintf(buf, sizeof(buf), "window_pairs: %zu\nwindow_edges: %zu\nseconds_window: %.3f\n",
-                r.window_pairs, r.window_edges, r.times.window);
+  std::snprintf(buf, sizeof(buf),
+                "window_pairs: %zu\nwindow_edges: %zu\nwindow_variance_factor: %.3f\n"
+                "seconds_window: %.3f\n",
+                r.window_pairs, r.window_edges, r.window_variance_factor, r.times.window);
   text += buf;
   if (!lost.empty()) text += "lost:" + lost + "\n";
   return text;

@@ -51,7 +51,7 @@ if [ -d "$SEVEN" ]; then
 
   # The same frames with the colour camera's own pinhole given (Kinect v1 colour focal 525 px):
   # a copy of the sequence whose camera.yaml says so, and nothing is estimated.
-  # Measured 0.0233 m ATE.
+  # Measured 0.0283 m ATE with the window refinement (0.0233 m without: docs/odometry.md).
   mkdir -p "$WORK/seven_color"
   for f in rgb depth rgb.txt depth.txt groundtruth.txt; do
     ln -s "$SEVEN/$f" "$WORK/seven_color/$f"

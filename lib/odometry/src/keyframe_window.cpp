@@ -56,6 +56,8 @@ bool KeyframeWindow::Offer(const core::Edge3& edge, const core::Matrix6d& covari
   if (ldlt.info() != Eigen::Success) return false;
   const double m = d.dot(ldlt.solve(d));
   if (!(m <= options_.gate)) return false;
+  chi2_ += m;
+  dof_ += 6.0;
   edges_.push_back(edge);
   return true;
 }

@@ -36,6 +36,9 @@ class KeyframeWindow {
   // Optimises the window's keyframe poses in `T` (indexed by frame), the oldest fixed. Returns
   // the number of extra edges the window held.
   std::size_t Refine(std::vector<core::Pose3>* T) const;
+  // Mean squared Mahalanobis distance of the kept extra edges from the chain, per degree of
+  // freedom: about 1 when the registrations' covariances describe their errors.
+  double VarianceFactor() const { return dof_ > 0 ? chi2_ / dof_ : 1.0; }
 
  private:
   struct Keyframe {
@@ -45,6 +48,7 @@ class KeyframeWindow {
   WindowOptions options_;
   std::deque<Keyframe> keyframes_;  // oldest first
   std::vector<core::Edge3> edges_;  // among the window's keyframes: odometry and extra
+  double chi2_ = 0.0, dof_ = 0.0;   // over the kept extra edges
 };
 
 }  // namespace headway::odometry::internal

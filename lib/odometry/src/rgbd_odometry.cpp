@@ -284,6 +284,7 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
       result.keyframes.push_back({k, seq.frames[k].rgb_stamp});
     }
   }
+  result.window_variance_factor = window.VarianceFactor();
   if (window.enabled()) {
     // Every frame but a keyframe follows its reference's refined pose, in frame order; the
     // keyframes' edges carry the refined relative poses.

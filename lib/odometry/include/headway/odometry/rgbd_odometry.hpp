@@ -107,8 +107,9 @@ struct OdometryResult {
   core::PoseGraph3 graph;           // keyframe vertices (T_map_camera), odometry edges
   std::vector<FrameStatus> status;  // per frame (frame 0: reference 0, not lost)
   std::size_t lost_frames = 0;
-  std::size_t window_pairs = 0;  // extra keyframe pairs registered for the window
-  std::size_t window_edges = 0;  // of them, kept by the gate
+  std::size_t window_pairs = 0;         // extra keyframe pairs registered for the window
+  std::size_t window_edges = 0;         // of them, kept by the gate
+  double window_variance_factor = 1.0;  // their chi-square from the chain per degree of freedom
   StageTimes times;
 };
 
