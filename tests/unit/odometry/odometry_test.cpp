@@ -92,8 +92,8 @@ void RunSimulated(const std::string& preset, double max_drift_pct, std::size_t* 
   *lost = r.lost_frames;
 }
 
-// small: the target, 1 % of the distance (measured 0.91 % over 5 m); dark: a regression
-// bound (measured 4.3 %).
+// small: the target, 1 % of the distance (measured 0.59 % over 5 m, 0.91 % without the
+// window); dark: a regression bound (measured 2.7 %, 4.3 % without the window).
 // odometry.window: on the same roadway the window of keyframes is closer to the truth than the
 // chain alone (measured: ATE 3.2 -> 1.9 cm, seed 1 of the preset's noise).
 TEST(Odometry, SimulatedSmallRoadway) {
