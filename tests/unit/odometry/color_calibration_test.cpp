@@ -243,5 +243,27 @@ TEST(Odometry, CovisibilityMakesKeyframes) {
   EXPECT_EQ(RunOdometry(seq, frames, matches, o).keyframes.size(), 1u);
 }
 
+// odometry.window.icp: the window's keyframes keep their depth loaded and the extra pairs are
+// registered with ICP as well; the same pairs are tried, and the trajectory stays within a
+// centimetre of the features-only window's (the room has depth everywhere).
+TEST(Odometry, WindowWithIcpRegistersTheSamePairs) {
+  testing::TempDir dir;
+  const auto [seq, frames, matches] = RenderSlowRoom(dir / "slow");
+  OdometryOptions features_only;
+  OdometryOptions with_icp;
+  with_icp.window.icp = true;
+  const OdometryResult a = RunOdometry(seq, frames, matches, features_only);
+  const OdometryResult b = RunOdometry(seq, frames, matches, with_icp);
+  ASSERT_GT(a.window_pairs, 0u);
+  EXPECT_EQ(b.window_pairs, a.window_pairs);
+  EXPECT_GT(b.window_edges, 0u);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t k = 0; k < a.trajectory.size(); ++k) {
+    EXPECT_LT((a.trajectory[k].pose.translation() - b.trajectory[k].pose.translation()).norm(),
+              0.01)
+        << "frame " << k;
+  }
+}
+
 }  // namespace
 }  // namespace headway::odometry
