@@ -62,20 +62,18 @@ bool KeyframeWindow::Offer(const core::Edge3& edge, const core::Matrix6d& covari
   return true;
 }
 
-std::size_t KeyframeWindow::Refine(std::vector<core::Pose3>* T) const {
-  if (keyframes_.size() < 3) return 0;
+void KeyframeWindow::Refine(std::vector<core::Pose3>* T) const {
+  // Only the odometry edges between consecutive keyframes: the chain is already their optimum.
+  if (keyframes_.size() < 3 || edges_.size() < keyframes_.size()) return;
   core::PoseGraph3 graph;
   for (const Keyframe& k : keyframes_) graph.vertices[static_cast<int>(k.frame)] = (*T)[k.frame];
   graph.edges = edges_;
   graph.fixed.insert(static_cast<int>(keyframes_.front().frame));
-  const std::size_t extra = edges_.size() - (keyframes_.size() - 1);
-  if (extra == 0) return 0;
   backend::OptimizeOptions o;
   o.init = backend::Init::kFile;  // the chain is the start: the window moves little
   o.max_iterations = options_.iterations;
   const auto result = backend::OptimizePoseGraph(graph, o);
   for (const auto& [id, pose] : result.graph.vertices) (*T)[static_cast<std::size_t>(id)] = pose;
-  return extra;
 }
 
 }  // namespace headway::odometry::internal

@@ -33,9 +33,9 @@ class KeyframeWindow {
   // chi-square gate on the sum of its covariance and the chain's between the two keyframes.
   bool Offer(const core::Edge3& edge, const core::Matrix6d& covariance,
              const std::vector<core::Pose3>& T);
-  // Optimises the window's keyframe poses in `T` (indexed by frame), the oldest fixed. Returns
-  // the number of extra edges the window held.
-  std::size_t Refine(std::vector<core::Pose3>* T) const;
+  // Optimises the window's keyframe poses in `T` (indexed by frame), the oldest fixed; nothing
+  // to do without an extra edge.
+  void Refine(std::vector<core::Pose3>* T) const;
   // Mean squared Mahalanobis distance of the kept extra edges from the chain, per degree of
   // freedom: about 1 when the registrations' covariances describe their errors.
   double VarianceFactor() const { return dof_ > 0 ? chi2_ / dof_ : 1.0; }

@@ -69,7 +69,10 @@ struct WindowOptions {
   // Chi-square, 6 degrees of freedom, 99.9 %: an extra edge's difference from the chain, on the
   // sum of both covariances, above this is refused (one good edge in a thousand).
   double gate = 22.46;
-  int iterations = 10;  // Levenberg-Marquardt iterations per window
+  // Levenberg-Marquardt iterations per window, at most. The window starts at the chain, a few
+  // millimetres from its optimum: 3, 10 and 50 gave the same ATE to the micrometre (sim `small`,
+  // 7-Scenes 0-299).
+  int iterations = 10;
 };
 
 struct OdometryOptions {
