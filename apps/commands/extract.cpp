@@ -10,6 +10,7 @@
 #include "commands/progress.hpp"
 #include "headway/io/feature_io.hpp"
 #include "headway/io/manifest.hpp"
+#include "headway/io/sequence_frames.hpp"
 #include "headway/odometry/color_calibration.hpp"
 
 namespace headway::apps {
@@ -31,7 +32,8 @@ void Run(ExtractArgs& a) {
   // When it finds one pinhole right, its sampled frames' features are already extract's.
   std::vector<core::FrameFeatures> known;
   if (!seq.camera.intrinsics.color && a.options.color_calibration.enabled) {
-    odometry::ColorFocalEstimate c = odometry::EstimateColorFocal(seq, a.options);
+    odometry::ColorFocalEstimate c =
+        odometry::EstimateColorFocal(io::SequenceFrames(seq), seq.camera.intrinsics, a.options);
     if (c.applied) {
       seq.camera.intrinsics.color = c.color;
     } else {
@@ -40,8 +42,8 @@ void Run(ExtractArgs& a) {
     if (!a.quiet) std::printf("extract: %s\n", c.summary.c_str());
   }
   ProgressBar bar("extract", "frames", !a.quiet || a.progress);
-  const features::ExtractResult r =
-      features::ExtractFeatures(seq, a.options, bar.Callback(), std::move(known));
+  const features::ExtractResult r = features::ExtractFeatures(
+      io::SequenceFrames(seq), seq.camera.intrinsics, a.options, bar.Callback(), std::move(known));
   bar.Finish();
   const std::filesystem::path ws = a.out;
   std::filesystem::create_directories(ws);

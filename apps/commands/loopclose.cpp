@@ -13,6 +13,8 @@
 #include "headway/io/feature_io.hpp"
 #include "headway/io/g2o.hpp"
 #include "headway/io/manifest.hpp"
+#include "headway/io/sequence_frames.hpp"
+#include "headway/io/trajectory_io.hpp"
 
 #ifndef HEADWAY_DATASETS_DIR
 #define HEADWAY_DATASETS_DIR "datasets"
@@ -60,8 +62,9 @@ void Run(LoopArgs& a) {
   const auto keyframes = io::ReadKeyframes(ws / "keyframes.txt");
   const core::Vocabulary vocabulary = io::ReadVocabulary(a.vocabulary);
   ProgressBar bar("loopclose", "keyframes", !a.quiet || a.progress);
-  const auto r = loopclose::DetectLoops(seq, frames, keyframes, graph, vocabulary, a.options, {},
-                                        bar.Callback());
+  const auto r =
+      loopclose::DetectLoops(io::SequenceFrames(seq), seq.camera.intrinsics, frames, keyframes,
+                             graph, vocabulary, a.options, {}, bar.Callback());
   bar.Finish();
   core::PoseGraph3 with_loops = graph;
   std::string table = "# from to score inliers\n";

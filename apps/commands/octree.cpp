@@ -15,6 +15,7 @@
 #include "headway/io/error.hpp"
 #include "headway/io/manifest.hpp"
 #include "headway/io/map_server.hpp"
+#include "headway/io/sequence_frames.hpp"
 #include "headway/io/trajectory_io.hpp"
 #include "headway/octree/octree_map.hpp"
 #include "headway/render/map_images.hpp"
@@ -70,14 +71,15 @@ void Run(OctreeArgs& a) {
     for (const auto& k : io::ReadKeyframes(ws / "keyframes.txt")) keyframes.push_back(k.frame);
   }
   std::size_t repeating = 0;  // frames left out as repeating the last one's rays (min_shift)
+  const io::SequenceFrames source(seq);
   const auto frames = octree::SelectMapFrames(
-      seq, T_map_camera, a.options.keyframes_only ? &keyframes : nullptr, a.options, &repeating);
+      source, T_map_camera, a.options.keyframes_only ? &keyframes : nullptr, a.options, &repeating);
   if (frames.empty()) {
     throw io::DataError(poses, "", "no pose within max_pose_gap of any frame of the sequence");
   }
   ProgressBar bar("octree", "frames", !a.quiet || a.progress);
   const octree::OctreeResult r =
-      octree::BuildMaps(frames, seq.camera.intrinsics, a.options, bar.Callback());
+      octree::BuildMaps(source, frames, seq.camera.intrinsics, a.options, bar.Callback());
   bar.Finish();
   const core::OccupancyGrid grid =
       octree::ProjectOctree(*r.tree, a.options.band_min, a.options.band_max);

@@ -11,6 +11,7 @@
 #include "headway/io/feature_io.hpp"
 #include "headway/io/g2o.hpp"
 #include "headway/io/manifest.hpp"
+#include "headway/io/sequence_frames.hpp"
 #include "headway/io/trajectory_io.hpp"
 #include "headway/odometry/rgbd_odometry.hpp"
 
@@ -104,8 +105,8 @@ void Run(OdometryArgs& a) {
   const double read_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ProgressBar bar("odometry", "frames", !a.quiet || a.progress);
-  const odometry::OdometryResult r =
-      odometry::RunOdometry(seq, frames, matches, a.options, bar.Callback());
+  const odometry::OdometryResult r = odometry::RunOdometry(
+      io::SequenceFrames(seq), seq.camera, frames, matches, a.options, bar.Callback());
   bar.Finish();
   io::WriteTumTrajectory(ws / "odometry.txt", r.trajectory);
   io::WriteKeyframes(ws / "keyframes.txt", r.keyframes);

@@ -1,4 +1,4 @@
 headway_add_library(features
   SOURCES src/extract.cpp src/lift.cpp src/match.cpp
-  DEPENDS headway::core headway::io
+  DEPENDS headway::core
   PRIVATE_DEPENDS ${HEADWAY_OPENCV_LIBS} Threads::Threads)

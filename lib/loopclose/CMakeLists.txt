@@ -1,3 +1,3 @@
 headway_add_library(loopclose
   SOURCES src/train.cpp src/detect.cpp
-  DEPENDS headway::core headway::io headway::odometry headway::features)
+  DEPENDS headway::core headway::odometry headway::features)

@@ -10,6 +10,7 @@
 #include "headway/core/frames.hpp"
 #include "headway/io/config.hpp"
 #include "headway/io/sequence.hpp"
+#include "headway/io/sequence_frames.hpp"
 #include "headway/io/trajectory_io.hpp"
 #include "headway/octree/octree_map.hpp"
 #include "map_truth.hpp"
@@ -36,9 +37,12 @@ int main(int argc, char** argv) {
     }
     const auto estimated = core::CameraTrajectoryInMapFrame(io::ReadTumTrajectory(poses),
                                                             seq.camera.mounting.T_body_camera);
-    const auto frames = octree::SelectMapFrames(seq, estimated, nullptr, options);
-    const auto maps = octree::BuildMaps(frames, seq.camera.intrinsics, options);
-    const auto true_frames = octree::SelectMapFrames(seq, *seq.groundtruth, nullptr, options);
+    const auto frames =
+        octree::SelectMapFrames(io::SequenceFrames(seq), estimated, nullptr, options);
+    const auto maps =
+        octree::BuildMaps(io::SequenceFrames(seq), frames, seq.camera.intrinsics, options);
+    const auto true_frames =
+        octree::SelectMapFrames(io::SequenceFrames(seq), *seq.groundtruth, nullptr, options);
     const auto scene = testing::ReadMapScene(seq_dir);
     const auto f = testing::CheckMapsAgainstScene(scene, true_frames, seq.camera.intrinsics,
                                                   options, *maps.tree, maps.cloud);

@@ -9,6 +9,7 @@
 
 #include "headway/core/frames.hpp"
 #include "headway/io/sequence.hpp"
+#include "headway/io/sequence_frames.hpp"
 #include "headway/io/trajectory_io.hpp"
 #include "headway/octree/octree_map.hpp"
 
@@ -24,13 +25,13 @@ int main(int argc, char** argv) {
     const auto poses = core::CameraTrajectoryInMapFrame(io::ReadTumTrajectory(argv[2]),
                                                         seq.camera.mounting.T_body_camera);
     octree::OctreeOptions o;
-    auto frames = octree::SelectMapFrames(seq, poses, nullptr, o);
+    auto frames = octree::SelectMapFrames(io::SequenceFrames(seq), poses, nullptr, o);
     const std::size_t n = argc > 3 ? std::stoul(argv[3]) : 100;
     if (frames.size() > n) frames.resize(n);
     double fps[2];
     for (int naive = 0; naive < 2; ++naive) {
       o.discretize = naive == 0;
-      const auto r = octree::BuildMaps(frames, seq.camera.intrinsics, o);
+      const auto r = octree::BuildMaps(io::SequenceFrames(seq), frames, seq.camera.intrinsics, o);
       fps[naive] = frames.size() / r.stats.seconds_total;
       std::printf(
           "%s: %zu frames, %.2f s (loading %.2f, octree %.2f, cloud %.2f), %.2f frames/s, "

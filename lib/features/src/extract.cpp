@@ -11,9 +11,8 @@
 #include <thread>
 
 #include "frame_pool.hpp"
+#include "headway/core/error.hpp"
 #include "headway/features/lift.hpp"
-#include "headway/io/error.hpp"
-#include "headway/io/image_io.hpp"
 
 namespace headway::features {
 namespace {
@@ -76,22 +75,17 @@ class FrameExtractor {
                                   cv::ORB::HARRIS_SCORE, 31, o.min_fast_threshold)),
         lifter_(k, o) {}
 
-  core::FrameFeatures Extract(const io::RgbdFrame& frame, std::uint32_t index) const {
-    const cv::Mat gray = io::ReadImage(frame.rgb, io::ImageMode::kGray);
-    if (gray.empty()) throw io::DataError(frame.rgb, "", "cannot read the colour image");
-    const cv::Mat depth = io::ReadImage(frame.depth, io::ImageMode::kUnchanged);
-    if (depth.empty()) throw io::DataError(frame.depth, "", "cannot read the depth image");
-    if (depth.type() != CV_16UC1) {
-      throw io::DataError(frame.depth, "", "depth must be a 16-bit single-channel image");
-    }
+  core::FrameFeatures Extract(const core::RgbdFrames& source, std::size_t i) const {
+    const cv::Mat gray = source.Gray(i);
+    const cv::Mat depth = source.Depth(i);
     if (depth.size() != gray.size()) {
-      throw io::DataError(frame.depth, "", "depth and colour images differ in size");
+      throw core::DataError(source.DepthName(i), "", "depth and colour images differ in size");
     }
     if (k_.size_given && (gray.cols != k_.width || gray.rows != k_.height)) {
-      throw io::DataError(frame.rgb, "",
-                          "the image is " + std::to_string(gray.cols) + "x" +
-                              std::to_string(gray.rows) + " pixels, camera.yaml says " +
-                              std::to_string(k_.width) + "x" + std::to_string(k_.height));
+      throw core::DataError(source.ColorName(i), "",
+                            "the image is " + std::to_string(gray.cols) + "x" +
+                                std::to_string(gray.rows) + " pixels, camera.yaml says " +
+                                std::to_string(k_.width) + "x" + std::to_string(k_.height));
     }
     std::vector<cv::KeyPoint> kps;
     orb_->detect(gray, kps);
@@ -112,8 +106,8 @@ class FrameExtractor {
     orb_->compute(gray, kps, descriptors);
 
     core::FrameFeatures out;
-    out.frame = index;
-    out.stamp = frame.rgb_stamp;
+    out.frame = static_cast<std::uint32_t>(i);
+    out.stamp = source.Stamp(i);
     if (kps.empty()) return out;
     std::vector<cv::Point2f> raw, undistorted;
     for (const auto& k : kps) raw.push_back(k.pt);
@@ -178,17 +172,17 @@ bool ExtractOptions::IsValid(std::string* why) const {
   return true;
 }
 
-ExtractResult ExtractFeatures(const io::Sequence& seq, const ExtractOptions& options,
-                              const core::ProgressFn& progress,
+ExtractResult ExtractFeatures(const core::RgbdFrames& source, const core::CameraIntrinsics& camera,
+                              const ExtractOptions& options, const core::ProgressFn& progress,
                               std::vector<core::FrameFeatures> known) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
   const auto start = std::chrono::steady_clock::now();
   ExtractResult result;
-  result.frames.resize(seq.frames.size());
-  std::vector<bool> have(seq.frames.size(), false);
+  result.frames.resize(source.size());
+  std::vector<bool> have(source.size(), false);
   for (auto& f : known) {
-    if (f.frame >= seq.frames.size() || have[f.frame]) {
+    if (f.frame >= source.size() || have[f.frame]) {
       throw std::invalid_argument("ExtractFeatures: known features name a frame twice or none");
     }
     have[f.frame] = true;
@@ -202,13 +196,13 @@ ExtractResult ExtractFeatures(const io::Sequence& seq, const ExtractOptions& opt
   std::atomic<std::size_t> done{
       static_cast<std::size_t>(std::count(have.begin(), have.end(), true))};
   try {
-    internal::ForEachFrame(seq.frames.size(), threads, [&]() {
+    internal::ForEachFrame(source.size(), threads, [&]() {
       // One ORB per thread.
-      return [&, extractor = FrameExtractor(seq.camera.intrinsics, options)](std::size_t i) {
+      return [&, extractor = FrameExtractor(camera, options)](std::size_t i) {
         if (!have[i]) {
-          result.frames[i] = extractor.Extract(seq.frames[i], static_cast<std::uint32_t>(i));
+          result.frames[i] = extractor.Extract(source, i);
         }
-        if (progress) progress(++done, seq.frames.size());
+        if (progress) progress(++done, source.size());
       };
     });
   } catch (...) {

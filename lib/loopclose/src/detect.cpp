@@ -23,8 +23,9 @@ bool LoopOptions::IsValid(std::string* why) const {
   return true;
 }
 
-LoopResult DetectLoops(const io::Sequence& seq, const std::vector<core::FrameFeatures>& frames,
-                       const std::vector<io::KeyframeEntry>& keyframes,
+LoopResult DetectLoops(const core::RgbdFrames& source, const core::CameraIntrinsics& camera,
+                       const std::vector<core::FrameFeatures>& frames,
+                       const std::vector<core::KeyframeEntry>& keyframes,
                        const core::PoseGraph3& graph, const core::Vocabulary& vocabulary,
                        const LoopOptions& o, const odometry::OdometryOptions& registration,
                        const core::ProgressFn& progress) {
@@ -94,7 +95,7 @@ LoopResult DetectLoops(const io::Sequence& seq, const std::vector<core::FrameFea
       const core::FrameMatches m = features::MatchPair(fa, fb, match);
       odometry::OdometryOptions reg = registration;
       reg.ransac.min_inliers = std::max(reg.ransac.min_inliers, o.min_inliers);
-      const auto r = odometry::RegisterFramePair(seq, fa, fb, m, reg);
+      const auto r = odometry::RegisterFramePair(source, camera, fa, fb, m, reg);
       if (!r.ok) continue;
       // The loop may correct the odometry only by a plausible amount.
       const core::Pose3 odo = pose(j).Inverse() * pose(i);

@@ -14,8 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "headway/io/error.hpp"
-#include "headway/io/image_io.hpp"
+#include "headway/core/error.hpp"
 #include "headway/pointcloud/pcl_ops.hpp"
 
 namespace headway::octree {
@@ -51,8 +50,8 @@ RayTable MakeRayTable(const core::CameraIntrinsics& k, int step) {
 // One frame back-projected into the map frame.
 struct FramePoints {
   octomap::point3d origin;
-  octomap::Pointcloud scan;  // every valid reading (the octree truncates beyond max range)
-  io::ColorCloud cloud;      // readings within range, voxel-filtered per frame
+  octomap::Pointcloud scan;      // every valid reading (the octree truncates beyond max range)
+  pointcloud::ColorCloud cloud;  // readings within range, voxel-filtered per frame
   std::size_t raw = 0;
   // With discretize: the frame's octree update, computed in the worker thread as OctoMap's
   // insertPointCloud does (one ray per occupied voxel, free = traversed minus occupied).
@@ -63,7 +62,8 @@ struct FramePoints {
 
 // Voxel-grid filter that never overflows PCL's 32-bit voxel index: a cloud too large for one
 // grid is split into slabs on voxel boundaries, so the result equals one big grid's.
-void VoxelFilter(const io::ColorCloud::ConstPtr& in, double leaf, io::ColorCloud& out) {
+void VoxelFilter(const pointcloud::ColorCloud::ConstPtr& in, double leaf,
+                 pointcloud::ColorCloud& out) {
   out.clear();
   if (in->empty()) return;
   Eigen::Vector4f lo, hi;
@@ -76,9 +76,10 @@ void VoxelFilter(const io::ColorCloud::ConstPtr& in, double leaf, io::ColorCloud
   int axis = 0;
   cells.maxCoeff(&axis);
   const double split = std::floor(0.5 * (lo[axis] + hi[axis]) / leaf) * leaf;
-  auto low = std::make_shared<io::ColorCloud>(), high = std::make_shared<io::ColorCloud>();
+  auto low = std::make_shared<pointcloud::ColorCloud>(),
+       high = std::make_shared<pointcloud::ColorCloud>();
   for (const auto& p : in->points) (p.getVector3fMap()[axis] < split ? low : high)->push_back(p);
-  io::ColorCloud a, b;
+  pointcloud::ColorCloud a, b;
   VoxelFilter(low, leaf, a);
   VoxelFilter(high, leaf, b);
   out = a;
@@ -168,26 +169,26 @@ void ComputeUpdate(const octomap::OcTree& tree, const OctreeOptions& o, FramePoi
   f.free_keys.insert(f.free_keys.end(), free.begin(), free.end());
 }
 
-FramePoints LoadFrame(const MapFrame& f, const core::CameraIntrinsics& k, const RayTable& rays,
+FramePoints LoadFrame(const core::RgbdFrames& source, const MapFrame& f,
+                      const core::CameraIntrinsics& k, const RayTable& rays,
                       const octomap::OcTree& tree, const OctreeOptions& o) {
-  const cv::Mat depth = io::ReadImage(f.depth, io::ImageMode::kUnchanged);
-  if (depth.empty()) throw io::DataError(f.depth, "", "missing or not an image");
-  if (depth.type() != CV_16UC1) throw io::DataError(f.depth, "", "depth must be 16-bit, 1 channel");
+  const cv::Mat depth = source.Depth(f.index);
   if (depth.cols != k.width || depth.rows != k.height) {
-    throw io::DataError(f.depth, "",
-                        "is " + std::to_string(depth.cols) + "x" + std::to_string(depth.rows) +
-                            ", the camera " + std::to_string(k.width) + "x" +
-                            std::to_string(k.height));
+    throw core::DataError(source.DepthName(f.index), "",
+                          "is " + std::to_string(depth.cols) + "x" + std::to_string(depth.rows) +
+                              ", the camera " + std::to_string(k.width) + "x" +
+                              std::to_string(k.height));
   }
-  const cv::Mat rgb = io::ReadImage(f.rgb, io::ImageMode::kColor);
-  if (rgb.empty()) throw io::DataError(f.rgb, "", "missing or not an image");
-  if (rgb.size() != depth.size()) throw io::DataError(f.rgb, "", "size differs from its depth");
+  const cv::Mat rgb = source.Color(f.index);
+  if (rgb.size() != depth.size()) {
+    throw core::DataError(source.ColorName(f.index), "", "size differs from its depth");
+  }
 
   const core::Pose3& T = f.T_map_camera;
   const Eigen::Vector3d c = T.translation();
   FramePoints out;
   out.origin = octomap::point3d(c.x(), c.y(), c.z());
-  auto cloud = std::make_shared<io::ColorCloud>();
+  auto cloud = std::make_shared<pointcloud::ColorCloud>();
   const double scale = 1.0 / k.depth_scale;
   for (int r = 0; r < rays.rows; ++r) {
     const int v = r * rays.step;
@@ -261,33 +262,31 @@ void Validate(const OctreeOptions& o) {
   need(o.threads >= 0, "threads must be >= 0");
 }
 
-std::vector<MapFrame> SelectMapFrames(const io::Sequence& sequence,
+std::vector<MapFrame> SelectMapFrames(const core::RgbdFrames& source,
                                       const core::Trajectory& T_map_camera,
                                       const std::vector<std::size_t>* keyframes,
                                       const OctreeOptions& options, std::size_t* repeating) {
   if (repeating) *repeating = 0;
-  std::vector<bool> wanted(sequence.frames.size(), keyframes == nullptr);
+  std::vector<bool> wanted(source.size(), keyframes == nullptr);
   if (keyframes) {
     for (std::size_t k : *keyframes) {
       if (k < wanted.size()) wanted[k] = true;
     }
   }
   std::vector<MapFrame> out;
-  for (std::size_t i = 0; i < sequence.frames.size(); ++i) {
+  for (std::size_t i = 0; i < source.size(); ++i) {
     if (!wanted[i]) continue;
-    const auto& f = sequence.frames[i];
-    const auto nearest = T_map_camera.Nearest(f.rgb_stamp);
+    const double stamp = source.Stamp(i);
+    const auto nearest = T_map_camera.Nearest(stamp);
     if (!nearest) break;
     const auto& sp = T_map_camera[*nearest];
-    if (std::abs(sp.stamp - f.rgb_stamp) > options.max_pose_gap) continue;
+    if (std::abs(sp.stamp - stamp) > options.max_pose_gap) continue;
     MapFrame m;
     m.index = i;
-    m.stamp = f.rgb_stamp;
-    m.rgb = f.rgb;
-    m.depth = f.depth;
+    m.stamp = stamp;
     m.T_map_camera = sp.pose;
-    if (std::abs(sp.stamp - f.rgb_stamp) > 1e-6) {
-      if (auto p = T_map_camera.At(f.rgb_stamp)) m.T_map_camera = *p;
+    if (std::abs(sp.stamp - stamp) > 1e-6) {
+      if (auto p = T_map_camera.At(stamp)) m.T_map_camera = *p;
     }
     if (!out.empty() && options.min_shift > 0) {
       const core::Pose3 d = out.back().T_map_camera.Inverse() * m.T_map_camera;
@@ -302,8 +301,9 @@ std::vector<MapFrame> SelectMapFrames(const io::Sequence& sequence,
   return out;
 }
 
-OctreeResult BuildMaps(const std::vector<MapFrame>& frames, const core::CameraIntrinsics& camera,
-                       const OctreeOptions& o, const core::ProgressFn& progress) {
+OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFrame>& frames,
+                       const core::CameraIntrinsics& camera, const OctreeOptions& o,
+                       const core::ProgressFn& progress) {
   Validate(o);
   const auto t_start = Clock::now();
   OctreeResult result;
@@ -318,7 +318,7 @@ OctreeResult BuildMaps(const std::vector<MapFrame>& frames, const core::CameraIn
   const int threads = o.threads > 0
                           ? o.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  auto accumulated = std::make_shared<io::ColorCloud>();
+  auto accumulated = std::make_shared<pointcloud::ColorCloud>();
   OctreeStats& s = result.stats;
   s.frames = frames.size();
 
@@ -353,7 +353,7 @@ OctreeResult BuildMaps(const std::vector<MapFrame>& frames, const core::CameraIn
         pool.emplace_back([&, w]() {
           try {
             for (std::size_t i = next++; i < end; i = next++) {
-              loading[i - begin] = LoadFrame(frames[i], camera, rays, tree, o);
+              loading[i - begin] = LoadFrame(source, frames[i], camera, rays, tree, o);
             }
           } catch (...) {
             errors[static_cast<std::size_t>(w)] = std::current_exception();
@@ -388,7 +388,7 @@ OctreeResult BuildMaps(const std::vector<MapFrame>& frames, const core::CameraIn
   }
 
   const auto t_cloud = Clock::now();
-  auto filtered = std::make_shared<io::ColorCloud>();
+  auto filtered = std::make_shared<pointcloud::ColorCloud>();
   VoxelFilter(accumulated, o.cloud_voxel, *filtered);
   accumulated.reset();
   if (o.outlier_neighbours > 0 &&

@@ -71,17 +71,17 @@ double CurveMinimum(const std::vector<double>& cost, double first, double step) 
 
 }  // namespace
 
-ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
+ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
+                                      const core::CameraIntrinsics& k,
                                       const features::ExtractOptions& options,
                                       const OdometryOptions& odo) {
   const auto start = std::chrono::steady_clock::now();
   std::string why;
   if (!options.IsValid(&why) || !odo.IsValid(&why)) throw std::invalid_argument(why);
   const features::ColorCalibrationOptions& o = options.color_calibration;
-  const core::CameraIntrinsics& k = seq.camera.intrinsics;
   ColorFocalEstimate out;
   out.color = {k.fx, k.fy, k.cx, k.cy};
-  const std::size_t n = seq.frames.size();
+  const std::size_t n = source.size();
   if (n < 2) {
     out.summary = "too few frames to estimate the colour focal length";
     return out;
@@ -89,7 +89,7 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
   // The gap in frames, from the median step between colour stamps.
   std::vector<double> steps;
   for (std::size_t i = 1; i < n; ++i) {
-    steps.push_back(seq.frames[i].rgb_stamp - seq.frames[i - 1].rgb_stamp);
+    steps.push_back(source.Stamp(i) - source.Stamp(i - 1));
   }
   std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2),
                    steps.end());
@@ -110,18 +110,16 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
   extract.color_calibration.enabled = false;
   std::map<std::size_t, core::FrameFeatures> features_of;
   auto extract_frames = [&](const std::vector<std::size_t>& wanted) {
-    io::Sequence sample = seq;
-    sample.frames.clear();
     std::vector<std::size_t> index;
     for (std::size_t i : wanted) {
       if (features_of.count(i) || std::find(index.begin(), index.end(), i) != index.end()) {
         continue;
       }
       index.push_back(i);
-      sample.frames.push_back(seq.frames[i]);
     }
     if (index.empty()) return;
-    std::vector<core::FrameFeatures> bulk = features::ExtractFeatures(sample, extract).frames;
+    std::vector<core::FrameFeatures> bulk =
+        features::ExtractFeatures(core::RgbdFrameSubset(source, index), k, extract).frames;
     for (std::size_t j = 0; j < index.size(); ++j) {
       bulk[j].frame = static_cast<std::uint32_t>(index[j]);
       features_of.emplace(index[j], std::move(bulk[j]));
@@ -160,7 +158,7 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
                       const cv::Mat& depth_a, const internal::DepthMaps& maps_a) {
     const core::FrameFeatures& b = features_at(ib);
     const core::FrameMatches m = features::MatchPair(a, b, odo.keyframe_match);
-    const cv::Mat depth_b = internal::ReadDepthImage(seq.frames[ib].depth);
+    const cv::Mat depth_b = source.Depth(ib);
     const internal::DepthMaps maps_b = loader.Build(depth_b);
     // The motion by depth alone, started from the features' RANSAC motion with the keypoints
     // lifted through `init`. None where depth does not fix every direction (a corridor's axis):
@@ -231,7 +229,7 @@ ColorFocalEstimate EstimateColorFocal(const io::Sequence& seq,
         try {
           for (std::size_t j = static_cast<std::size_t>(t); j < pending.size(); j += threads) {
             const std::size_t p = pending[j], ia = first[p];
-            const cv::Mat depth_a = internal::ReadDepthImage(seq.frames[ia].depth);
+            const cv::Mat depth_a = source.Depth(ia);
             const internal::DepthMaps maps_a = loader.Build(depth_a);
             done[j] = run_span(p, ia, ia + g, features_at(ia), depth_a, maps_a);
           }

@@ -6,9 +6,6 @@
 #include <opencv2/imgproc.hpp>
 #include <unordered_set>
 
-#include "headway/io/error.hpp"
-#include "headway/io/image_io.hpp"
-
 namespace headway::odometry::internal {
 
 DepthLoader::DepthLoader(const core::CameraIntrinsics& k, double voxel, double max_depth,
@@ -20,19 +17,6 @@ DepthLoader::DepthLoader(const core::CameraIntrinsics& k, double voxel, double m
     cv::initUndistortRectifyMap(K, dist, cv::noArray(), K, cv::Size(k.width, k.height), CV_32FC1,
                                 map_x_, map_y_);
   }
-}
-
-cv::Mat ReadDepthImage(const std::filesystem::path& file) {
-  cv::Mat raw = io::ReadImage(file, io::ImageMode::kUnchanged);
-  if (raw.empty()) throw io::DataError(file, "", "cannot read the depth image");
-  if (raw.type() != CV_16UC1) {
-    throw io::DataError(file, "", "depth must be a 16-bit single-channel image");
-  }
-  return raw;
-}
-
-DepthMaps DepthLoader::Load(const std::filesystem::path& file) const {
-  return Build(ReadDepthImage(file));
 }
 
 DepthMaps DepthLoader::Build(const cv::Mat& raw) const {

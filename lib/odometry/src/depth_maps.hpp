@@ -4,7 +4,6 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <filesystem>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -26,18 +25,12 @@ struct DepthMaps {
   std::vector<Eigen::Vector3f> cloud_normals;  // their normals
 };
 
-// The 16-bit depth image; throws io::DataError naming the file when missing, unreadable or of
-// another type.
-cv::Mat ReadDepthImage(const std::filesystem::path& file);
-
 class DepthLoader {
  public:
   // depth_noise: sigma = depth_noise * z^2 (metres), for judging plane fits.
   DepthLoader(const core::CameraIntrinsics& intrinsics, double voxel, double max_depth,
               double depth_noise);
-  // Throws io::DataError for a missing, unreadable or non-16-bit depth image.
-  DepthMaps Load(const std::filesystem::path& depth_image) const;
-  // The same from a depth image already read (CV_16UC1, as stored: distorted).
+  // From a depth image as stored (CV_16UC1, distorted).
   DepthMaps Build(const cv::Mat& depth_image) const;
 
  private:

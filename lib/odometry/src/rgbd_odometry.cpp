@@ -83,12 +83,13 @@ bool OdometryOptions::IsValid(std::string* why) const {
   return true;
 }
 
-OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::FrameFeatures>& frames,
+OdometryResult RunOdometry(const core::RgbdFrames& source, const core::CameraConfig& camera,
+                           const std::vector<core::FrameFeatures>& frames,
                            const std::vector<core::FrameMatches>& matches, const OdometryOptions& o,
                            const core::ProgressFn& progress) {
   std::string why;
   if (!o.IsValid(&why)) throw std::invalid_argument(why);
-  const std::size_t n = seq.frames.size();
+  const std::size_t n = source.size();
   if (frames.size() != n) {
     throw std::invalid_argument("the features hold " + std::to_string(frames.size()) +
                                 " frames, the sequence " + std::to_string(n) +
@@ -112,17 +113,17 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
   }
 
   const auto start = Clock::now();
-  const double focal = ColorFocal(seq.camera.intrinsics);
+  const double focal = ColorFocal(camera.intrinsics);
   OdometryResult result;
   result.status.resize(n);
-  const internal::DepthLoader loader(seq.camera.intrinsics, o.icp.voxel, o.icp.max_depth,
+  const internal::DepthLoader loader(camera.intrinsics, o.icp.voxel, o.icp.max_depth,
                                      o.icp.depth_noise);
   // Depth maps are prepared ahead on another thread while frames are registered.
   std::vector<std::shared_future<internal::DepthMaps>> maps(n);
   auto launch = [&](std::size_t i) {
     if (i < n && !maps[i].valid()) {
-      maps[i] = std::async(std::launch::async, [&loader, &seq, i] {
-                  return loader.Load(seq.frames[i].depth);
+      maps[i] = std::async(std::launch::async, [&loader, &source, i] {
+                  return loader.Build(source.Depth(i));
                 }).share();
     }
   };
@@ -215,7 +216,7 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
   auto release = [&](std::size_t i) {
     if (i != kf && !(o.window.icp && window.Holds(i))) maps[i] = {};
   };
-  result.keyframes.push_back({0, seq.frames[0].rgb_stamp});
+  result.keyframes.push_back({0, source.Stamp(0)});
   result.status[0].reference = 0;
   core::Pose3 velocity;  // last frame-to-frame motion
   for (std::size_t k = 1; k < n; ++k) {
@@ -281,7 +282,7 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
       }
       if (previous + 1 < k) release(previous);
       cov_since_kf[k].setZero();
-      result.keyframes.push_back({k, seq.frames[k].rgb_stamp});
+      result.keyframes.push_back({k, source.Stamp(k)});
     }
   }
   result.window_variance_factor = window.VarianceFactor();
@@ -298,9 +299,9 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
           T_c0[static_cast<std::size_t>(e.from)].Inverse() * T_c0[static_cast<std::size_t>(e.to)];
     }
   }
-  const core::Pose3& T_body_camera = seq.camera.mounting.T_body_camera;
+  const core::Pose3& T_body_camera = camera.mounting.T_body_camera;
   for (std::size_t k = 0; k < n; ++k) {
-    result.trajectory.Add(seq.frames[k].rgb_stamp, T_body_camera * T_c0[k]);
+    result.trajectory.Add(source.Stamp(k), T_body_camera * T_c0[k]);
   }
   for (const auto& kfe : result.keyframes) {
     result.graph.vertices[static_cast<int>(kfe.frame)] = T_body_camera * T_c0[kfe.frame];
@@ -310,11 +311,12 @@ OdometryResult RunOdometry(const io::Sequence& seq, const std::vector<core::Fram
   return result;
 }
 
-PairRegistration RegisterFramePair(const io::Sequence& seq, const core::FrameFeatures& a,
-                                   const core::FrameFeatures& b, const core::FrameMatches& m,
-                                   const OdometryOptions& o) {
+PairRegistration RegisterFramePair(const core::RgbdFrames& source,
+                                   const core::CameraIntrinsics& camera,
+                                   const core::FrameFeatures& a, const core::FrameFeatures& b,
+                                   const core::FrameMatches& m, const OdometryOptions& o) {
   PairRegistration out;
-  const double focal = ColorFocal(seq.camera.intrinsics);
+  const double focal = ColorFocal(camera);
   const internal::FeaturePairs all =
       internal::LiftMatches(a, b, m, o.icp.feature_pixel_sigma, focal);
   const auto ransac = internal::EstimateRigidRansac(all.ref, all.cur, o.ransac, focal,
@@ -322,11 +324,10 @@ PairRegistration RegisterFramePair(const io::Sequence& seq, const core::FrameFea
   if (!ransac.ok) return out;
   const internal::FeaturePairs pairs = internal::Subset(all, ransac.inliers);
   internal::IcpResult refined;
-  if (o.icp.enabled && a.frame < seq.frames.size() && b.frame < seq.frames.size()) {
-    const internal::DepthLoader loader(seq.camera.intrinsics, o.icp.voxel, o.icp.max_depth,
-                                       o.icp.depth_noise);
-    const auto ma = loader.Load(seq.frames[a.frame].depth);
-    const auto mb = loader.Load(seq.frames[b.frame].depth);
+  if (o.icp.enabled && a.frame < source.size() && b.frame < source.size()) {
+    const internal::DepthLoader loader(camera, o.icp.voxel, o.icp.max_depth, o.icp.depth_noise);
+    const auto ma = loader.Build(source.Depth(a.frame));
+    const auto mb = loader.Build(source.Depth(b.frame));
     refined = internal::RefineIcp(&ma, &mb, ransac.T_ref_cur, pairs, o.icp);
   }
   if (!refined.ok) refined = internal::RefineIcp(nullptr, nullptr, ransac.T_ref_cur, pairs, o.icp);

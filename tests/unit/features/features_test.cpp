@@ -12,6 +12,7 @@
 #include "headway/features/match.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/sequence.hpp"
+#include "headway/io/sequence_frames.hpp"
 #include "test_helpers.hpp"
 
 namespace headway::features {
@@ -78,10 +79,11 @@ TEST(Match, WindowPairsEachFrameWithItsPredecessors) {
 TEST(Extract, KnownFramesAreKept) {
   HEADWAY_REQUIRE_DATA(root, "tum/rgbd_dataset_freiburg1_desk_excerpt9");
   const io::Sequence seq = io::ReadSequence(root);
-  const ExtractResult all = ExtractFeatures(seq);
+  const ExtractResult all = ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics);
   core::FrameFeatures marked = all.frames[2];  // recognisable: only its first 10 keypoints
   marked.keypoints.resize(10);
-  const ExtractResult some = ExtractFeatures(seq, {}, {}, {marked, all.frames[5]});
+  const ExtractResult some = ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics, {}, {},
+                                             {marked, all.frames[5]});
   ASSERT_EQ(some.frames.size(), all.frames.size());
   EXPECT_EQ(some.frames[2].keypoints.size(), 10u);
   for (std::size_t i = 0; i < all.frames.size(); ++i) {
@@ -94,7 +96,8 @@ TEST(Extract, KnownFramesAreKept) {
   }
   core::FrameFeatures stray = all.frames[0];
   stray.frame = 99;
-  EXPECT_THROW(ExtractFeatures(seq, {}, {}, {stray}), std::invalid_argument);
+  EXPECT_THROW(ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics, {}, {}, {stray}),
+               std::invalid_argument);
 }
 
 TEST(Extract, RealTumFramesAreBucketedAndLifted) {
@@ -102,7 +105,7 @@ TEST(Extract, RealTumFramesAreBucketedAndLifted) {
   const io::Sequence seq = io::ReadSequence(root);
   ExtractOptions o;
   o.threads = 2;
-  const ExtractResult r = ExtractFeatures(seq, o);
+  const ExtractResult r = ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics, o);
   ASSERT_EQ(r.frames.size(), 9u);
   for (const auto& f : r.frames) {
     EXPECT_GE(f.keypoints.size(), 900u);
@@ -125,7 +128,7 @@ TEST(Extract, RealTumFramesAreBucketedAndLifted) {
   }
   // Same output whatever the thread count.
   o.threads = 1;
-  const ExtractResult one = ExtractFeatures(seq, o);
+  const ExtractResult one = ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics, o);
   for (std::size_t i = 0; i < 9; ++i) {
     ASSERT_EQ(one.frames[i].keypoints.size(), r.frames[i].keypoints.size());
     for (std::size_t j = 0; j < one.frames[i].keypoints.size(); ++j) {
@@ -139,7 +142,8 @@ TEST(Extract, RealTumFramesAreBucketedAndLifted) {
 // lowest index, two best for the ratio test) before the paper's filter.
 TEST(Match, SameMatchesAsOpenCvsBruteForceMatcherOnRealFrames) {
   HEADWAY_REQUIRE_DATA(root, "tum/rgbd_dataset_freiburg1_desk_excerpt9");
-  const ExtractResult r = ExtractFeatures(io::ReadSequence(root));
+  const io::Sequence seq = io::ReadSequence(root);
+  const ExtractResult r = ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics);
   auto descriptors = [](const core::FrameFeatures& f) {
     cv::Mat d(static_cast<int>(f.keypoints.size()), 32, CV_8U);
     for (std::size_t i = 0; i < f.keypoints.size(); ++i) {
@@ -189,12 +193,20 @@ TEST(Extract, UnreadableOrWrongTypeImagesAreClearErrors) {
   cv::imwrite((root / "depth/2.png").string(), cv::Mat(48, 64, CV_16UC1, cv::Scalar(9000)));
   testing::WriteText(root / "rgb.txt", "1.0 rgb/1.png\n");
   testing::WriteText(root / "depth.txt", "1.0 depth/1.png\n");
-  testing::ExpectErrorContaining<io::DataError>([&] { ExtractFeatures(io::ReadSequence(root)); },
-                                                "depth must be a 16-bit");
+  testing::ExpectErrorContaining<io::DataError>(
+      [&] {
+        const io::Sequence seq = io::ReadSequence(root);
+        ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics);
+      },
+      "depth must be a 16-bit");
   testing::WriteText(root / "rgb.txt", "2.0 rgb/2.png\n");
   testing::WriteText(root / "depth.txt", "2.0 depth/2.png\n");
-  testing::ExpectErrorContaining<io::DataError>([&] { ExtractFeatures(io::ReadSequence(root)); },
-                                                "rgb/2.png: cannot read the colour image");
+  testing::ExpectErrorContaining<io::DataError>(
+      [&] {
+        const io::Sequence seq = io::ReadSequence(root);
+        ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics);
+      },
+      "rgb/2.png: cannot read the colour image");
 }
 
 }  // namespace

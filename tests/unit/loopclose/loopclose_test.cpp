@@ -12,6 +12,7 @@
 #include "headway/features/extract.hpp"
 #include "headway/features/match.hpp"
 #include "headway/io/feature_io.hpp"
+#include "headway/io/sequence_frames.hpp"
 #include "headway/sim/simulate.hpp"
 #include "test_helpers.hpp"
 
@@ -56,13 +57,16 @@ TEST(Loopclose, TrueLoopsOnTheWayBackAndABetterTrajectory) {
   testing::TempDir dir;
   sim::Simulate(sim::Preset("small"), dir / "seq");
   const io::Sequence seq = io::ReadSequence(dir / "seq");
-  const auto frames = features::ExtractFeatures(seq).frames;
+  const auto frames =
+      features::ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics).frames;
   // The chain of keyframes alone (no window refinement): what the loops must mend is the drift
   // of registration from keyframe to keyframe (the window's own gain is odometry_test's).
   odometry::OdometryOptions chain;
   chain.window.keyframes = 0;
-  const auto odo = odometry::RunOdometry(seq, frames, features::MatchSequence(frames), chain);
-  const LoopResult loops = DetectLoops(seq, frames, odo.keyframes, odo.graph, ShippedVocabulary());
+  const auto odo = odometry::RunOdometry(io::SequenceFrames(seq), seq.camera, frames,
+                                         features::MatchSequence(frames), chain);
+  const LoopResult loops = DetectLoops(io::SequenceFrames(seq), seq.camera.intrinsics, frames,
+                                       odo.keyframes, odo.graph, ShippedVocabulary());
   ASSERT_GE(loops.loops.size(), 5u);
   const auto& gt = *seq.groundtruth;
   for (const auto& l : loops.loops) {

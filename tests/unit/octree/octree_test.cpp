@@ -6,6 +6,7 @@
 #include "headway/io/cloud_io.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/sequence.hpp"
+#include "headway/io/sequence_frames.hpp"
 #include "headway/octree/octree_map.hpp"
 #include "headway/sim/simulate.hpp"
 #include "map_truth.hpp"
@@ -72,12 +73,12 @@ TEST(BuildMaps, RejectsBadOptionsAndUnreadableDepth) {
   o.prob_hit = 0.4;
   EXPECT_THROW(Validate(o), std::invalid_argument);
   testing::TempDir dir;
+  io::Sequence seq;
+  seq.frames.push_back({0.0, dir / "missing_rgb.png", 0.0, dir / "missing.png"});
   MapFrame f;
-  f.depth = dir / "missing.png";
-  f.rgb = dir / "missing_rgb.png";
   core::CameraIntrinsics k = core::TumPreset(core::TumCamera::kFreiburg3);
-  testing::ExpectErrorContaining<io::DataError>([&] { BuildMaps({f}, k, OctreeOptions{}); },
-                                                "missing.png");
+  testing::ExpectErrorContaining<io::DataError>(
+      [&] { BuildMaps(io::SequenceFrames(seq), {f}, k, OctreeOptions{}); }, "missing.png");
 }
 
 std::string Bytes(const octomap::OcTree& tree) {
@@ -95,10 +96,10 @@ TEST(BuildMaps, SimulatedRoadwayAgainstTrueSurfaces) {
   sim::Simulate(s, dir / "seq");
   const io::Sequence seq = io::ReadSequence(dir / "seq");
   OctreeOptions o;
-  const auto frames = SelectMapFrames(seq, *seq.groundtruth, nullptr, o);
+  const auto frames = SelectMapFrames(io::SequenceFrames(seq), *seq.groundtruth, nullptr, o);
   ASSERT_EQ(frames.size(), seq.frames.size());
   o.threads = 2;
-  const OctreeResult r = BuildMaps(frames, seq.camera.intrinsics, o);
+  const OctreeResult r = BuildMaps(io::SequenceFrames(seq), frames, seq.camera.intrinsics, o);
   const auto f = testing::CheckMapsAgainstScene(testing::ReadMapScene(dir / "seq"), frames,
                                                 seq.camera.intrinsics, o, *r.tree, r.cloud);
   // Measured 96.5 %, 94.8 %, 1.4 cm at 15 Hz.
@@ -116,8 +117,8 @@ TEST(BuildMaps, SimulatedRoadwayAgainstTrueSurfaces) {
   OctreeOptions one = o;
   one.threads = 1;
   const std::vector<MapFrame> some(frames.begin(), frames.begin() + 20);
-  const OctreeResult r1 = BuildMaps(some, seq.camera.intrinsics, one);
-  const OctreeResult r2 = BuildMaps(some, seq.camera.intrinsics, o);
+  const OctreeResult r1 = BuildMaps(io::SequenceFrames(seq), some, seq.camera.intrinsics, one);
+  const OctreeResult r2 = BuildMaps(io::SequenceFrames(seq), some, seq.camera.intrinsics, o);
   EXPECT_EQ(Bytes(*r1.tree), Bytes(*r2.tree));
   ASSERT_EQ(r1.cloud.size(), r2.cloud.size());
   for (std::size_t i = 0; i < r1.cloud.size(); i += 97) {

@@ -13,6 +13,7 @@
 #include "headway/features/match.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/image_io.hpp"
+#include "headway/io/sequence_frames.hpp"
 #include "headway/sim/scene.hpp"
 #include "test_helpers.hpp"
 
@@ -132,17 +133,20 @@ TEST(ColorCalibration, FindsAnUnregisteredColourFocalAndKeepsARegisteredOne) {
   const io::Sequence& seq = Room();
   ASSERT_EQ(seq.frames.size(), 60u);
   const features::ExtractOptions options;
-  const auto registered = features::ExtractFeatures(seq, options).frames;
+  const auto registered =
+      features::ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics, options).frames;
 
   // Registered depth: the ratio comes out at 1 and one pinhole is kept.
-  const ColorFocalEstimate same = EstimateColorFocal(seq, options);
+  const ColorFocalEstimate same =
+      EstimateColorFocal(io::SequenceFrames(seq), seq.camera.intrinsics, options);
   EXPECT_NEAR(same.ratio, 1.0, 0.01) << same.summary;
   EXPECT_FALSE(same.applied) << same.summary;
   EXPECT_GE(same.pairs, options.color_calibration.min_pairs);
 
   // Depth with a 1/0.9 times longer focal length, as a Kinect v1's: colour focal 0.9 x depth's.
   io::Sequence narrow = WithNarrowerDepth(seq, 0.9, dir / "depth_narrow");
-  const ColorFocalEstimate est = EstimateColorFocal(narrow, options);
+  const ColorFocalEstimate est =
+      EstimateColorFocal(io::SequenceFrames(narrow), narrow.camera.intrinsics, options);
   EXPECT_NEAR(est.ratio, 0.9, 0.01) << est.summary;
   EXPECT_TRUE(est.applied) << est.summary;
   EXPECT_LT(est.sigma, options.color_calibration.max_sigma);
@@ -150,7 +154,9 @@ TEST(ColorCalibration, FindsAnUnregisteredColourFocalAndKeepsARegisteredOne) {
 
   // Lifted through the estimate, the keypoints land where registered depth put them.
   narrow.camera.intrinsics.color = est.color;
-  const auto frames = features::ExtractFeatures(narrow, options).frames;
+  const auto frames =
+      features::ExtractFeatures(io::SequenceFrames(narrow), narrow.camera.intrinsics, options)
+          .frames;
   std::vector<double> gaps;
   for (std::size_t f = 0; f < frames.size(); ++f) {
     ASSERT_EQ(frames[f].keypoints.size(), registered[f].keypoints.size());
@@ -167,13 +173,15 @@ TEST(ColorCalibration, FindsAnUnregisteredColourFocalAndKeepsARegisteredOne) {
   // Without frames to compare there is no estimate, and no error.
   io::Sequence one = seq;
   one.frames.resize(1);
-  const ColorFocalEstimate none = EstimateColorFocal(one, options);
+  const ColorFocalEstimate none =
+      EstimateColorFocal(io::SequenceFrames(one), one.camera.intrinsics, options);
   EXPECT_FALSE(none.applied);
   EXPECT_DOUBLE_EQ(none.ratio, 1.0);
   // Invalid options are an error, not a guess.
   features::ExtractOptions bad = options;
   bad.color_calibration.pairs = 0;
-  EXPECT_THROW(EstimateColorFocal(seq, bad), std::invalid_argument);
+  EXPECT_THROW(EstimateColorFocal(io::SequenceFrames(seq), seq.camera.intrinsics, bad),
+               std::invalid_argument);
 }
 
 // keyframes.max_angle: a hand-held camera's turn makes keyframes that the motion index alone
@@ -189,7 +197,7 @@ struct SlowRoom {
 SlowRoom RenderSlowRoom(const std::filesystem::path& dir) {
   SlowRoom r;
   r.seq = RenderRoom(dir, 0.2);
-  r.frames = features::ExtractFeatures(r.seq).frames;
+  r.frames = features::ExtractFeatures(io::SequenceFrames(r.seq), r.seq.camera.intrinsics).frames;
   r.matches = features::MatchSequence(r.frames);
   return r;
 }
@@ -199,8 +207,9 @@ TEST(Odometry, TurnsMakeKeyframes) {
   const auto [seq, frames, matches] = RenderSlowRoom(dir / "slow");
   OdometryOptions index_only;
   index_only.keyframes.max_angle = 0.0;
-  const OdometryResult a = RunOdometry(seq, frames, matches, index_only);
-  const OdometryResult b = RunOdometry(seq, frames, matches);
+  const OdometryResult a =
+      RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches, index_only);
+  const OdometryResult b = RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches);
   EXPECT_GT(b.keyframes.size(), a.keyframes.size() + 5);
   double step = 0.0;  // largest frame-to-frame turn, radians
   for (std::size_t k = 1; k < b.trajectory.size(); ++k) {
@@ -225,7 +234,7 @@ TEST(Odometry, CovisibilityMakesKeyframes) {
   o.keyframes.max_angle = 0.0;
   o.keyframes.threshold = 100.0;  // the motion index never decides
   o.keyframes.min_shared = 0.9;
-  const OdometryResult r = RunOdometry(seq, frames, matches, o);
+  const OdometryResult r = RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches, o);
   ASSERT_GT(r.keyframes.size(), 3u);
   std::vector<bool> is_keyframe(seq.frames.size(), false);
   for (const auto& k : r.keyframes) is_keyframe[k.frame] = true;
@@ -240,7 +249,8 @@ TEST(Odometry, CovisibilityMakesKeyframes) {
   }
   // Without the rule the motion index alone (here never) decides: only frame 0.
   o.keyframes.min_shared = 0.0;
-  EXPECT_EQ(RunOdometry(seq, frames, matches, o).keyframes.size(), 1u);
+  EXPECT_EQ(RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches, o).keyframes.size(),
+            1u);
 }
 
 // odometry.window.icp: the window's keyframes keep their depth loaded and the extra pairs are
@@ -252,8 +262,10 @@ TEST(Odometry, WindowWithIcpRegistersTheSamePairs) {
   OdometryOptions features_only;
   OdometryOptions with_icp;
   with_icp.window.icp = true;
-  const OdometryResult a = RunOdometry(seq, frames, matches, features_only);
-  const OdometryResult b = RunOdometry(seq, frames, matches, with_icp);
+  const OdometryResult a =
+      RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches, features_only);
+  const OdometryResult b =
+      RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches, with_icp);
   ASSERT_GT(a.window_pairs, 0u);
   EXPECT_EQ(b.window_pairs, a.window_pairs);
   EXPECT_GT(b.window_edges, 0u);

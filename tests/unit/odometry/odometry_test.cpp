@@ -7,6 +7,7 @@
 #include "headway/eval/drift.hpp"
 #include "headway/features/extract.hpp"
 #include "headway/features/match.hpp"
+#include "headway/io/sequence_frames.hpp"
 #include "headway/odometry/rgbd_odometry.hpp"
 #include "headway/sim/simulate.hpp"
 #include "test_helpers.hpp"
@@ -61,13 +62,15 @@ void RunSimulated(const std::string& preset, double max_drift_pct, std::size_t* 
   sim::SimOptions s = sim::Preset(preset);
   sim::Simulate(s, dir / "seq");
   const io::Sequence seq = io::ReadSequence(dir / "seq");
-  const auto frames = features::ExtractFeatures(seq).frames;
+  const auto frames =
+      features::ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics).frames;
   const auto matches = features::MatchSequence(frames);
-  const OdometryResult r = RunOdometry(seq, frames, matches);
+  const OdometryResult r = RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches);
   if (without_window) {
     OdometryOptions chain;
     chain.window.keyframes = 0;
-    const OdometryResult c = RunOdometry(seq, frames, matches, chain);
+    const OdometryResult c =
+        RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches, chain);
     *without_window = eval::ComputeAte(*seq.groundtruth, c.trajectory).error.rmse;
     *with_window = eval::ComputeAte(*seq.groundtruth, r.trajectory).error.rmse;
     EXPECT_EQ(c.window_pairs, 0u);

@@ -8,6 +8,7 @@
 // - Body angles: R_map_body = Rz(yaw) * Rx(pitch) * Ry(roll), active right-handed rotations:
 //   yaw > 0 turns left, pitch > 0 raises the front, roll > 0 lowers the right side.
 
+#include "headway/core/camera.hpp"
 #include "headway/core/pose.hpp"
 #include "headway/core/trajectory.hpp"
 
@@ -24,6 +25,12 @@ Pose3 DefaultBodyCamera();
 // Laser looking forward, level, at the body origin: x_laser = Y, y_laser = -X, z_laser = Z.
 Pose3 DefaultBodyLaser();
 Mounting DefaultMounting();
+
+// A sequence's camera: intrinsics and where it and the laser sit on the body.
+struct CameraConfig {
+  CameraIntrinsics intrinsics;
+  Mounting mounting = DefaultMounting();
+};
 
 // Body angles in radians.
 struct BodyAngles {

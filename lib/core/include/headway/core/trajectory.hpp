@@ -1,6 +1,7 @@
 #pragma once
 // A timestamped trajectory: poses T_frame_sensor at increasing timestamps (seconds).
 
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -47,6 +48,12 @@ class Trajectory {
 
  private:
   std::vector<StampedPose> poses_;
+};
+
+// A keyframe of a run: its index in the sequence's associated frame list and its stamp.
+struct KeyframeEntry {
+  std::size_t frame = 0;
+  double stamp = 0.0;  // seconds
 };
 
 }  // namespace headway::core

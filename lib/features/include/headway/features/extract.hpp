@@ -5,9 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "headway/core/camera.hpp"
 #include "headway/core/features.hpp"
 #include "headway/core/progress.hpp"
-#include "headway/io/sequence.hpp"
+#include "headway/core/rgbd_frames.hpp"
 
 namespace headway::features {
 
@@ -62,11 +63,12 @@ struct ExtractResult {
   int threads = 1;
 };
 
-// Throws io::DataError naming the image when one is unreadable or of the wrong type.
-// `progress` hears of each frame done (from the worker threads). `known`: frames already
-// extracted with these options and this camera (FrameFeatures::frame = index in `sequence`),
-// taken as they are.
-ExtractResult ExtractFeatures(const io::Sequence& sequence, const ExtractOptions& options = {},
+// The features of every frame of `source`, seen by `camera`. Throws core::DataError naming the
+// image when one is unreadable, of the wrong type or size. `progress` hears of each frame done
+// (from the worker threads). `known`: frames already extracted with these options and this
+// camera (FrameFeatures::frame = index in `source`), taken as they are.
+ExtractResult ExtractFeatures(const core::RgbdFrames& source, const core::CameraIntrinsics& camera,
+                              const ExtractOptions& options = {},
                               const core::ProgressFn& progress = {},
                               std::vector<core::FrameFeatures> known = {});
 

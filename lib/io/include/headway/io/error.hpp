@@ -1,23 +1,10 @@
 #pragma once
-// The error every reader throws on bad input: it names the file and the line (text files) or the
-// record (binary files), so a command can print `headway <cmd>: <file>:<where>: <what>`.
+// Readers throw core::DataError (headway/core/error.hpp), named here as io::DataError too.
 
-#include <filesystem>
-#include <stdexcept>
-#include <string>
+#include "headway/core/error.hpp"
 
 namespace headway::io {
 
-class DataError : public std::runtime_error {
- public:
-  // `where` is a line number (text) or "record N" / "byte N" (binary); empty for the whole file.
-  DataError(const std::filesystem::path& file, const std::string& where, const std::string& what);
-  DataError(const std::filesystem::path& file, std::size_t line, const std::string& what);
-
-  const std::filesystem::path& file() const { return file_; }
-
- private:
-  std::filesystem::path file_;
-};
+using core::DataError;
 
 }  // namespace headway::io

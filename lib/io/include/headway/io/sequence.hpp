@@ -24,10 +24,7 @@ struct RgbdFrame {
   std::filesystem::path depth;
 };
 
-struct CameraConfig {
-  core::CameraIntrinsics intrinsics;
-  core::Mounting mounting = core::DefaultMounting();
-};
+using core::CameraConfig;
 
 struct Sequence {
   std::filesystem::path root;     // absolute

@@ -16,10 +16,7 @@ core::Trajectory ReadTumTrajectory(const std::filesystem::path& file);
 // Stamps with 6 decimals, translations and quaternions with 9.
 void WriteTumTrajectory(const std::filesystem::path& file, const core::Trajectory& trajectory);
 
-struct KeyframeEntry {
-  std::size_t frame = 0;  // index in the sequence's associated frame list
-  double stamp = 0.0;     // seconds
-};
+using core::KeyframeEntry;
 std::vector<KeyframeEntry> ReadKeyframes(const std::filesystem::path& file);
 void WriteKeyframes(const std::filesystem::path& file, const std::vector<KeyframeEntry>& keyframes);
 

@@ -9,9 +9,9 @@
 #include "headway/core/features.hpp"
 #include "headway/core/pose_graph.hpp"
 #include "headway/core/progress.hpp"
+#include "headway/core/rgbd_frames.hpp"
+#include "headway/core/trajectory.hpp"
 #include "headway/core/vocabulary.hpp"
-#include "headway/io/sequence.hpp"
-#include "headway/io/trajectory_io.hpp"
 #include "headway/odometry/rgbd_odometry.hpp"
 
 namespace headway::loopclose {
@@ -59,8 +59,11 @@ struct LoopResult {
   double seconds = 0.0;
 };
 
-LoopResult DetectLoops(const io::Sequence& sequence, const std::vector<core::FrameFeatures>& frames,
-                       const std::vector<io::KeyframeEntry>& keyframes,
+// Loops among `keyframes` of `source` (seen by `camera`), from their features and the odometry's
+// keyframe graph; registration by the odometry's RANSAC, SVD and ICP with `registration`.
+LoopResult DetectLoops(const core::RgbdFrames& source, const core::CameraIntrinsics& camera,
+                       const std::vector<core::FrameFeatures>& frames,
+                       const std::vector<core::KeyframeEntry>& keyframes,
                        const core::PoseGraph3& graph, const core::Vocabulary& vocabulary,
                        const LoopOptions& options = {},
                        const odometry::OdometryOptions& registration = {},

@@ -4,6 +4,8 @@
 //
 // Frames: poses are T_map_camera (docs/formats.md, "Frames"); every output is in the map frame.
 
+#include <octomap/OcTree.h>
+
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -13,9 +15,9 @@
 #include "headway/core/grid.hpp"
 #include "headway/core/pose.hpp"
 #include "headway/core/progress.hpp"
+#include "headway/core/rgbd_frames.hpp"
 #include "headway/core/trajectory.hpp"
-#include "headway/io/cloud_io.hpp"
-#include "headway/io/sequence.hpp"
+#include "headway/pointcloud/pcl_ops.hpp"
 
 namespace headway::octree {
 
@@ -79,18 +81,17 @@ void Fields(Io& io, OctreeOptions& o) {
 // Throws std::invalid_argument naming the first bad option.
 void Validate(const OctreeOptions& options);
 
-// A depth frame with its pose.
+// A frame of the source with its pose.
 struct MapFrame {
-  std::size_t index = 0;  // in the sequence's frame list
-  double stamp = 0.0;
-  std::filesystem::path rgb, depth;
+  std::size_t index = 0;  // in the source's frames
+  double stamp = 0.0;     // seconds
   core::Pose3 T_map_camera;
 };
 
 // The sequence's frames that have a pose within max_pose_gap (interpolated), optionally only the
 // listed keyframe indices, less those that would repeat the last one's rays (min_shift; counted
 // in `repeating` when given). `T_map_camera` must be sorted by stamp.
-std::vector<MapFrame> SelectMapFrames(const io::Sequence& sequence,
+std::vector<MapFrame> SelectMapFrames(const core::RgbdFrames& source,
                                       const core::Trajectory& T_map_camera,
                                       const std::vector<std::size_t>* keyframes,
                                       const OctreeOptions& options,
@@ -109,16 +110,17 @@ struct OctreeStats {
 };
 
 struct OctreeResult {
-  io::ColorCloud cloud;                   // map frame
+  pointcloud::ColorCloud cloud;           // map frame
   std::unique_ptr<octomap::OcTree> tree;  // pruned
   OctreeStats stats;
 };
 
 // Builds the cloud and the octree. Frames are read in parallel and inserted in their order, so the
-// output does not depend on the thread count. Throws io::DataError for unreadable images.
-// `progress` hears of each frame inserted.
-OctreeResult BuildMaps(const std::vector<MapFrame>& frames, const core::CameraIntrinsics& camera,
-                       const OctreeOptions& options, const core::ProgressFn& progress = {});
+// output does not depend on the thread count. Throws core::DataError for unreadable images.
+// `progress` hears of each frame inserted. `frames` index `source`.
+OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFrame>& frames,
+                       const core::CameraIntrinsics& camera, const OctreeOptions& options,
+                       const core::ProgressFn& progress = {});
 
 // The octree within map Z in [band_min, band_max] projected on the map XY plane at the octree's
 // resolution: 100 where any voxel in the band is occupied, 0 where voxels are known and all free,

@@ -8,8 +8,8 @@
 
 #include "headway/core/camera.hpp"
 #include "headway/core/features.hpp"
+#include "headway/core/rgbd_frames.hpp"
 #include "headway/features/extract.hpp"
-#include "headway/io/sequence.hpp"
 #include "headway/odometry/rgbd_odometry.hpp"
 
 namespace headway::odometry {
@@ -35,9 +35,10 @@ struct ColorFocalEstimate {
 // and projected into the other frame, and the truncated squared pixel residuals are summed.
 // Keypoint flow scales with the colour camera's focal length, the depth motion does not, so
 // the sum is least at the colour camera's ratio; registered depth gives 1. Deterministic.
-// Extracts the sampled frames' features itself (`options`); `sequence` must give no colour
-// pinhole. Throws io::DataError for an unreadable image.
-ColorFocalEstimate EstimateColorFocal(const io::Sequence& sequence,
+// Extracts the sampled frames' features itself (`options`); `camera` must give no colour
+// pinhole. Throws core::DataError for an unreadable image.
+ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
+                                      const core::CameraIntrinsics& camera,
                                       const features::ExtractOptions& options,
                                       const OdometryOptions& odometry = {});
 

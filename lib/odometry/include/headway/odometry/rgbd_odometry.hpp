@@ -9,12 +9,12 @@
 #include <vector>
 
 #include "headway/core/features.hpp"
+#include "headway/core/frames.hpp"
 #include "headway/core/pose_graph.hpp"
 #include "headway/core/progress.hpp"
+#include "headway/core/rgbd_frames.hpp"
 #include "headway/core/trajectory.hpp"
 #include "headway/features/match.hpp"
-#include "headway/io/sequence.hpp"
-#include "headway/io/trajectory_io.hpp"
 
 namespace headway::odometry {
 
@@ -106,7 +106,7 @@ struct StageTimes {
 
 struct OdometryResult {
   core::Trajectory trajectory;  // T_map_camera of every frame
-  std::vector<io::KeyframeEntry> keyframes;
+  std::vector<core::KeyframeEntry> keyframes;
   core::PoseGraph3 graph;           // keyframe vertices (T_map_camera), odometry edges
   std::vector<FrameStatus> status;  // per frame (frame 0: reference 0, not lost)
   std::size_t lost_frames = 0;
@@ -116,9 +116,10 @@ struct OdometryResult {
   StageTimes times;
 };
 
-// `frames` and `matches` as `extract` and `match` wrote them for `sequence`. Throws io::DataError
-// for an unreadable depth image, std::invalid_argument for inconsistent inputs.
-OdometryResult RunOdometry(const io::Sequence& sequence,
+// `frames` and `matches` as `extract` and `match` made them from `source` seen by `camera`.
+// Throws core::DataError for an unreadable depth image, std::invalid_argument for inconsistent
+// inputs.
+OdometryResult RunOdometry(const core::RgbdFrames& source, const core::CameraConfig& camera,
                            const std::vector<core::FrameFeatures>& frames,
                            const std::vector<core::FrameMatches>& matches,
                            const OdometryOptions& options = {},
@@ -132,8 +133,10 @@ struct PairRegistration {
   int inliers = 0;
   core::Matrix6d information = core::Matrix6d::Zero();
 };
-PairRegistration RegisterFramePair(const io::Sequence& sequence, const core::FrameFeatures& a,
-                                   const core::FrameFeatures& b, const core::FrameMatches& matches,
+PairRegistration RegisterFramePair(const core::RgbdFrames& source,
+                                   const core::CameraIntrinsics& camera,
+                                   const core::FrameFeatures& a, const core::FrameFeatures& b,
+                                   const core::FrameMatches& matches,
                                    const OdometryOptions& options);
 
 template <typename Io>

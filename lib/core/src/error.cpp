@@ -1,6 +1,6 @@
-#include "headway/io/error.hpp"
+#include "headway/core/error.hpp"
 
-namespace headway::io {
+namespace headway::core {
 namespace {
 
 std::string Compose(const std::filesystem::path& file, const std::string& where,
@@ -19,4 +19,4 @@ DataError::DataError(const std::filesystem::path& file, const std::string& where
 DataError::DataError(const std::filesystem::path& file, std::size_t line, const std::string& what)
     : DataError(file, std::to_string(line), what) {}
 
-}  // namespace headway::io
+}  // namespace headway::core
