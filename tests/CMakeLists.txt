@@ -43,7 +43,7 @@ headway_add_test(eval_test
 
 headway_add_test(sim_test
   SOURCES unit/sim/sim_test.cpp unit/sim/map_laser_test.cpp unit/sim/floor_plan_test.cpp
-  DEPENDS headway::sim headway::io ${OpenCV_LIBS})
+  DEPENDS headway::sim headway::pipeline headway::io ${OpenCV_LIBS})
 
 headway_add_test(features_test
   SOURCES unit/features/features_test.cpp
@@ -51,7 +51,7 @@ headway_add_test(features_test
 
 headway_add_test(odometry_test
   SOURCES unit/odometry/odometry_test.cpp unit/odometry/color_calibration_test.cpp
-  DEPENDS headway::odometry headway::features headway::eval headway::sim headway::io)
+  DEPENDS headway::odometry headway::features headway::eval headway::pipeline headway::io)
 
 headway_add_test(backend_test
   SOURCES unit/backend/optimize_test.cpp
@@ -63,11 +63,11 @@ target_include_directories(backend_test PRIVATE ${PROJECT_SOURCE_DIR}/lib/backen
 headway_add_test(loopclose_test
   SOURCES unit/loopclose/loopclose_test.cpp
   DEPENDS headway::loopclose headway::backend headway::features headway::odometry headway::eval
-          headway::sim headway::io)
+          headway::pipeline headway::io)
 
 headway_add_test(octree_test
   SOURCES unit/octree/octree_test.cpp
-  DEPENDS headway::octree headway_map_truth headway::sim headway::io)
+  DEPENDS headway::octree headway_map_truth headway::pipeline headway::io)
 
 headway_add_test(laser_test
   SOURCES unit/laser/laser_test.cpp unit/laser/front_end_test.cpp

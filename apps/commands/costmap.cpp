@@ -11,6 +11,7 @@
 #include "commands/options_file.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
+#include "headway/io/image_io.hpp"
 #include "headway/io/manifest.hpp"
 #include "headway/io/map_server.hpp"
 #include "headway/io/roadway_io.hpp"
@@ -45,7 +46,8 @@ void Run(CostmapArgs& a) {
     const auto outline = navigation::ObstacleOutline(ob, a.time);
     if (!outline.empty()) layers.obstacles.push_back(outline);
   }
-  io::WriteBytesAtomically(out / "costmap.png", render::RenderCostmap(costs, layers));
+  io::WriteBytesAtomically(out / "costmap.png",
+                           io::EncodePicture(render::RenderCostmap(costs, layers)));
   if (fs::exists(io::ManifestPath(out))) {
     std::vector<fs::path> inputs{a.grid};
     if (!a.obstacles.empty()) inputs.emplace_back(a.obstacles);

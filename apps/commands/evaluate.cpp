@@ -13,6 +13,7 @@
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/g2o.hpp"
+#include "headway/io/image_io.hpp"
 #include "headway/io/trajectory_io.hpp"
 
 namespace headway::apps {
@@ -121,7 +122,8 @@ void Run(EvaluateArgs& args) {
     if (!report.ate) throw CLI::RequiredError("--gt (for --plot)");
     eval::PlotOptions plot;
     plot.title = "ATE RMSE " + std::to_string(report.ate->error.rmse) + " m";
-    io::WriteBytesAtomically(args.plot, eval::RenderAtePlot(*gt, est, *report.ate, plot));
+    io::WriteBytesAtomically(args.plot,
+                             io::EncodePicture(eval::RenderAtePlot(*gt, est, *report.ate, plot)));
   }
   if (!args.json.empty()) {
     const std::string json = eval::ToJson(report);

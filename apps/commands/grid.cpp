@@ -12,6 +12,7 @@
 #include "headway/io/cloud_io.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/g2o.hpp"
+#include "headway/io/image_io.hpp"
 #include "headway/io/laser_io.hpp"
 #include "headway/io/manifest.hpp"
 #include "headway/io/map_server.hpp"
@@ -254,7 +255,7 @@ void Run(GridArgs& a) {
     view.z_max = a.options.composite_z_max;
     view.pixel = grid.resolution();
     io::WriteBytesAtomically(in.out / "composite.png",
-                             render::RenderCloudTopView(cloud, &grid, view));
+                             io::EncodePicture(render::RenderCloudTopView(cloud, &grid, view)));
     outputs.push_back("composite.png");
     inputs.push_back(in.out / "cloud.pcd");
   }

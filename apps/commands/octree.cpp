@@ -13,6 +13,7 @@
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/cloud_io.hpp"
 #include "headway/io/error.hpp"
+#include "headway/io/image_io.hpp"
 #include "headway/io/manifest.hpp"
 #include "headway/io/map_server.hpp"
 #include "headway/io/sequence_frames.hpp"
@@ -96,7 +97,8 @@ void Run(OctreeArgs& a) {
   // Top view: the cloud below the band's top (not the roof) over the projected grid.
   render::TopViewOptions view;
   view.z_max = a.options.band_max;
-  io::WriteBytesAtomically(ws / "octree_top.png", render::RenderCloudTopView(r.cloud, &grid, view));
+  io::WriteBytesAtomically(ws / "octree_top.png",
+                           io::EncodePicture(render::RenderCloudTopView(r.cloud, &grid, view)));
   const std::string summary = Summary(r.stats, poses, repeating);
   io::WriteAtomically(ws / "octree_summary.txt", [&](std::ostream& o) { o << summary; });
   io::RecordStage(ws, "octree", FlattenOptions(a.options), {poses}, outputs);

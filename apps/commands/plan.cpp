@@ -12,6 +12,7 @@
 #include "headway/core/frames.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
+#include "headway/io/image_io.hpp"
 #include "headway/io/manifest.hpp"
 #include "headway/io/map_server.hpp"
 #include "headway/io/roadway_io.hpp"
@@ -185,7 +186,8 @@ void Run(PlanArgs& a) {
       summary += buf;
     }
   }
-  io::WriteBytesAtomically(out / "plan.png", render::RenderCostmap(costs, layers));
+  io::WriteBytesAtomically(out / "plan.png",
+                           io::EncodePicture(render::RenderCostmap(costs, layers)));
   io::WriteAtomically(out / "plan_summary.txt", [&](std::ostream& o) { o << summary; });
   if (workspace) {
     std::vector<fs::path> inputs{a.costmap};

@@ -21,6 +21,7 @@
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/config.hpp"
 #include "headway/io/error.hpp"
+#include "headway/io/image_io.hpp"
 #include "headway/io/manifest.hpp"
 #include "headway/io/map_server.hpp"
 #include "headway/render/map_images.hpp"
@@ -281,7 +282,8 @@ void WriteReports(const fs::path& ws, const fs::path& seq, const std::vector<Sta
   if (fs::exists(ws / "ate.png"))
     image("Trajectory against the ground truth", ReadBytes(ws / "ate.png"));
   if (fs::exists(ws / "grid.yaml"))
-    image("Laser grid", render::RenderOccupancy(io::ReadOccupancyMap(ws / "grid.yaml")));
+    image("Laser grid",
+          io::EncodePicture(render::RenderOccupancy(io::ReadOccupancyMap(ws / "grid.yaml"))));
   if (fs::exists(ws / "plan.png")) image("Cost map and plan", ReadBytes(ws / "plan.png"));
   if (fs::exists(ws / "octree_top.png"))
     image("Octree slice and cloud from above", ReadBytes(ws / "octree_top.png"));

@@ -1,7 +1,7 @@
 // headway simulate: a synthetic roadway sequence (RGB-D, laser, odometry) with exact ground truth,
 // or laser scans ray-cast in a map along a trajectory (a CARMEN log with exact truth).
 
-#include "headway/sim/simulate.hpp"
+#include "headway/pipeline/simulate.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +15,7 @@
 #include "headway/io/trajectory_io.hpp"
 #include "headway/sim/floor_plan.hpp"
 #include "headway/sim/map_laser.hpp"
+#include "headway/sim/simulate.hpp"
 
 namespace headway::apps {
 namespace {
@@ -100,7 +101,7 @@ void Run(const SimulateArgs& args) {
   if (args.dump_config) return DumpOptions(options);
   if (args.out.empty()) throw CLI::RequiredError("--out");
   ProgressBar bar("simulate", "frames", !args.quiet || args.progress);
-  const sim::SimulationSummary s = sim::Simulate(options, args.out, bar.Callback());
+  const pipeline::SimulationSummary s = pipeline::Simulate(options, args.out, bar.Callback());
   bar.Finish();
   if (!args.quiet) {
     std::printf(

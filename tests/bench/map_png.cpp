@@ -5,6 +5,7 @@
 #include <string>
 
 #include "headway/io/atomic_file.hpp"
+#include "headway/io/image_io.hpp"
 #include "headway/io/map_server.hpp"
 #include "headway/render/map_images.hpp"
 
@@ -30,7 +31,7 @@ int main(int argc, char** argv) {
         }
       g = small;
     }
-    io::WriteBytesAtomically(argv[2], render::RenderOccupancy(g));
+    io::WriteBytesAtomically(argv[2], io::EncodePicture(render::RenderOccupancy(g)));
   } catch (const std::exception& e) {
     std::cerr << "headway_map_png: " << e.what() << "\n";
     return 1;

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "headway/io/atomic_file.hpp"
+#include "headway/io/image_io.hpp"
 #include "headway/navigation/closed_loop.hpp"
 #include "headway/navigation/collision.hpp"
 #include "headway/navigation/costmap.hpp"
@@ -144,7 +145,7 @@ int main(int argc, char** argv) {
       char name[64];
       std::snprintf(name, sizeof(name), "scenario_%03d.png", k);
       io::WriteBytesAtomically(std::filesystem::path(pictures) / name,
-                               render::RenderCostmap(costs, layers));
+                               io::EncodePicture(render::RenderCostmap(costs, layers)));
     }
   }
   std::printf(

@@ -4,8 +4,6 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
-#include "headway/io/image_io.hpp"
-
 namespace headway::eval {
 namespace {
 
@@ -28,8 +26,8 @@ std::string TickLabel(double v, double step) {
 
 }  // namespace
 
-std::vector<unsigned char> RenderAtePlot(const core::Trajectory& gt, const core::Trajectory& est,
-                                         const AteResult& ate, const PlotOptions& options) {
+cv::Mat RenderAtePlot(const core::Trajectory& gt, const core::Trajectory& est, const AteResult& ate,
+                      const PlotOptions& options) {
   const cv::Scalar kWhite(255, 255, 255), kBlack(0, 0, 0), kBlue(200, 80, 0), kRed(40, 40, 220),
       kGrey(200, 200, 200);
   cv::Mat image(options.height, options.width, CV_8UC3, kWhite);
@@ -112,7 +110,7 @@ std::vector<unsigned char> RenderAtePlot(const core::Trajectory& gt, const core:
     cv::putText(image, entries[k].first, a + cv::Point(40, 5), font, 0.5, kBlack, 1, cv::LINE_AA);
   }
 
-  return io::EncodePng(image, 6);
+  return image;
 }
 
 }  // namespace headway::eval

@@ -322,4 +322,6 @@ std::vector<std::uint8_t> EncodePgm(const cv::Mat& image) {
   return out;
 }
 
+std::vector<std::uint8_t> EncodePicture(const cv::Mat& image) { return EncodePng(image, 6); }
+
 }  // namespace headway::io

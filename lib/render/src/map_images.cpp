@@ -6,12 +6,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "headway/io/image_io.hpp"
-
 namespace headway::render {
 namespace {
-
-Png Encode(const cv::Mat& image) { return io::EncodePng(image, 6); }
 
 // Map point to pixel for an image of `rows` rows whose lower-left corner is `origin`.
 struct Frame {
@@ -38,18 +34,18 @@ cv::Vec3b OccupancyGrey(std::int8_t v, bool light) {
 
 }  // namespace
 
-Png RenderOccupancy(const core::OccupancyGrid& grid) {
+cv::Mat RenderOccupancy(const core::OccupancyGrid& grid) {
   cv::Mat image(grid.height(), grid.width(), CV_8UC3);
   for (int iy = 0; iy < grid.height(); ++iy) {
     for (int ix = 0; ix < grid.width(); ++ix) {
       image.at<cv::Vec3b>(grid.height() - 1 - iy, ix) = OccupancyGrey(grid.at(ix, iy), false);
     }
   }
-  return Encode(image);
+  return image;
 }
 
-Png RenderCloudTopView(const io::ColorCloud& cloud, const core::OccupancyGrid* grid,
-                       const TopViewOptions& o) {
+cv::Mat RenderCloudTopView(const pointcloud::ColorCloud& cloud, const core::OccupancyGrid* grid,
+                           const TopViewOptions& o) {
   Eigen::Vector2d lo(std::numeric_limits<double>::infinity(),
                      std::numeric_limits<double>::infinity());
   Eigen::Vector2d hi = -lo;
@@ -67,7 +63,7 @@ Png RenderCloudTopView(const io::ColorCloud& cloud, const core::OccupancyGrid* g
                      grid->resolution() * Eigen::Vector2d(grid->width(), grid->height()));
   }
   if (!(hi.x() > lo.x()) || !(hi.y() > lo.y())) {
-    return Encode(cv::Mat(1, 1, CV_8UC3, cv::Scalar(205, 205, 205)));
+    return cv::Mat(1, 1, CV_8UC3, cv::Scalar(205, 205, 205));
   }
   const double extent = std::max(hi.x() - lo.x(), hi.y() - lo.y());
   const double pixel = std::max(o.pixel, extent / std::max(16, o.max_size));
@@ -93,10 +89,10 @@ Png RenderCloudTopView(const io::ColorCloud& cloud, const core::OccupancyGrid* g
     if (px.x < 0 || px.y < 0 || px.x >= cols || px.y >= rows) continue;
     image.at<cv::Vec3b>(px) = cv::Vec3b(p.b, p.g, p.r);
   }
-  return Encode(image);
+  return image;
 }
 
-Png RenderCostmap(const core::CostGrid& costs, const CostImageLayers& layers) {
+cv::Mat RenderCostmap(const core::CostGrid& costs, const CostImageLayers& layers) {
   const int s = std::max(1, layers.scale);
   cv::Mat image(costs.height() * s, costs.width() * s, CV_8UC3);
   for (int iy = 0; iy < costs.height(); ++iy) {
@@ -140,7 +136,7 @@ Png RenderCostmap(const core::CostGrid& costs, const CostImageLayers& layers) {
   }
   polyline(layers.global_path, cv::Scalar(0, 0, 230), 2, false);
   polyline(layers.local_path, cv::Scalar(230, 60, 0), 2, false);
-  return Encode(image);
+  return image;
 }
 
 }  // namespace headway::render

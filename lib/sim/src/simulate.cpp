@@ -1,11 +1,8 @@
 #include "headway/sim/simulate.hpp"
 
-#include <unistd.h>
-
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <mutex>
 #include <random>
@@ -13,68 +10,15 @@
 #include <thread>
 
 #include "headway/core/frames.hpp"
-#include "headway/io/atomic_file.hpp"
-#include "headway/io/config.hpp"
-#include "headway/io/image_io.hpp"
-#include "headway/io/laser_io.hpp"
-#include "headway/io/roadway_io.hpp"
-#include "headway/io/sequence.hpp"
-#include "headway/io/trajectory_io.hpp"
 #include "headway/sim/motion.hpp"
 #include "render.hpp"
 #include "roadway_scene.hpp"
 #include "seed.hpp"
 
 namespace headway::sim {
-namespace fs = std::filesystem;
 namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
-
-// Removes the temporary output folder unless it was moved into place.
-class TempFolder {
- public:
-  explicit TempFolder(const fs::path& target)
-      : path_(target.parent_path() /
-              ("." + target.filename().string() + ".partial." + std::to_string(::getpid()))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_ / "rgb");
-    fs::create_directories(path_ / "depth");
-  }
-  ~TempFolder() {
-    if (!moved_) {
-      std::error_code ec;
-      fs::remove_all(path_, ec);
-    }
-  }
-  const fs::path& path() const { return path_; }
-  void MoveTo(const fs::path& target) {
-    if (fs::exists(target)) fs::remove_all(target);
-    fs::rename(path_, target);
-    moved_ = true;
-  }
-
- private:
-  fs::path path_;
-  bool moved_ = false;
-};
-
-void CheckTarget(const fs::path& out) {
-  std::error_code ec;
-  if (!fs::exists(out, ec)) return;
-  if (!fs::is_directory(out, ec)) {
-    throw std::runtime_error(out.string() + ": exists and is not a folder");
-  }
-  if (fs::is_empty(out, ec) || fs::exists(out / "sim.yaml")) return;
-  throw std::runtime_error(out.string() +
-                           ": exists and is not a simulate output (no sim.yaml); not replacing it");
-}
-
-std::string StampName(double stamp) {
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), "%.6f.png", stamp);
-  return buf;
-}
 
 core::Pose3 SensorMount(const std::vector<double>& position, const core::Pose3& axes,
                         double tilt_deg) {
@@ -143,33 +87,24 @@ Scene BuildMapScene(const SimOptions& options) {
   return Scene(std::move(triangles));
 }
 
-SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in,
-                           const core::ProgressFn& progress) {
+Recording PlanRecording(const SimOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
-  const fs::path out = fs::absolute(out_in).lexically_normal();
-  CheckTarget(out);
-  if (!out.parent_path().empty()) fs::create_directories(out.parent_path());
-
   const Midline midline(options.roadway);
   const MotionPlan plan(midline, options.motion, options.roadway.drive_length);
   const Scene scene = BuildScene(options);
-  const internal::Texturer texturer(options.seed);
 
   // Map frame = body frame at the first frame.
-  const core::Pose3 T_W_body0 = plan.BodyAt(0.0);
-  const core::Pose3 T_map_W = T_W_body0.Inverse();
+  const core::Pose3 T_map_W = plan.BodyAt(0.0).Inverse();
 
-  io::CameraConfig camera;
-  camera.intrinsics = *core::TumPresetFromName(options.camera.intrinsics);
-  camera.intrinsics.width = options.camera.width;
-  camera.intrinsics.height = options.camera.height;
-  camera.mounting.T_body_camera =
+  Recording r;
+  r.camera.intrinsics = *core::TumPresetFromName(options.camera.intrinsics);
+  r.camera.intrinsics.width = options.camera.width;
+  r.camera.intrinsics.height = options.camera.height;
+  r.camera.mounting.T_body_camera =
       SensorMount(options.camera.position, core::DefaultBodyCamera(), options.camera.tilt);
-  camera.mounting.T_body_laser = SensorMount(options.laser.position, core::DefaultBodyLaser(), 0);
-
-  TempFolder temp(out);
-  const fs::path dir = temp.path();
+  r.camera.mounting.T_body_laser = SensorMount(options.laser.position, core::DefaultBodyLaser(), 0);
+  r.duration = plan.Duration();
 
   // Timelines.
   const double t0 = options.motion.start_time;
@@ -178,41 +113,32 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in,
   const auto n_scans =
       static_cast<std::size_t>(std::floor(plan.Duration() * options.laser.rate)) + 1;
   auto round6 = [](double t) { return std::round(t * 1e6) / 1e6; };
-  std::vector<double> stamps(n_frames);
+  r.stamps.resize(n_frames);
   std::vector<core::Pose3> bodies(n_frames);  // T_map_body
   for (std::size_t k = 0; k < n_frames; ++k) {
-    stamps[k] = round6(t0 + static_cast<double>(k) / options.camera.rate);
-    bodies[k] = T_map_W * plan.BodyAt(stamps[k] - t0);
+    r.stamps[k] = round6(t0 + static_cast<double>(k) / options.camera.rate);
+    bodies[k] = T_map_W * plan.BodyAt(r.stamps[k] - t0);
   }
 
-  // Ground truth, design and sensor set-up.
-  core::Trajectory gt_camera, gt_body;
-  std::vector<std::pair<double, std::string>> rgb_list, depth_list;
-  std::vector<io::BodyPoseRow> truth;
+  // Ground truth and design.
   std::vector<Eigen::Vector3d> map_midline;
   const core::RoadwayDesign design_W = midline.Design(options.roadway);
   for (const auto& p : design_W.midline()) map_midline.push_back(T_map_W * p);
-  const core::RoadwayDesign design(map_midline, design_W.section());
-  double path_length = 0.0;
+  r.design = core::RoadwayDesign(map_midline, design_W.section());
   for (std::size_t k = 0; k < n_frames; ++k) {
-    gt_body.Add(stamps[k], bodies[k]);
-    gt_camera.Add(stamps[k], bodies[k] * camera.mounting.T_body_camera);
-    rgb_list.emplace_back(stamps[k], "rgb/" + StampName(stamps[k]));
-    depth_list.emplace_back(stamps[k], "depth/" + StampName(stamps[k]));
-    if (k > 0) path_length += (bodies[k].translation() - bodies[k - 1].translation()).norm();
-    const io::BodyPoseRow row =
-        io::ToBodyPoseRow(stamps[k], core::ReportBodyPose(bodies[k], &design));
-    truth.push_back(row);
+    r.body_groundtruth.Add(r.stamps[k], bodies[k]);
+    r.groundtruth.Add(r.stamps[k], bodies[k] * r.camera.mounting.T_body_camera);
+    if (k > 0) r.path_length += (bodies[k].translation() - bodies[k - 1].translation()).norm();
+    r.body_poses.push_back(core::ReportBodyPose(bodies[k], &r.design));
   }
 
   // Track odometry with slip, heading drift and noise.
-  core::Trajectory odom;
   {
     std::mt19937_64 rng(internal::StreamSeed(options.seed, 0, 7));
     std::normal_distribution<double> gauss(0.0, 1.0);
     const auto& o = options.odometry;
     core::Pose3 pose = core::Pose3::Identity();
-    odom.Add(stamps[0], pose);
+    r.odometry.Add(r.stamps[0], pose);
     for (std::size_t k = 1; k < n_frames; ++k) {
       const core::Pose3 delta = bodies[k - 1].Inverse() * bodies[k];
       const double dist = delta.translation().norm();
@@ -223,38 +149,35 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in,
           Eigen::AngleAxisd(dyaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
           delta.RotationMatrix();
       pose = pose * core::Pose3(R, t);
-      odom.Add(stamps[k], pose);
+      r.odometry.Add(r.stamps[k], pose);
     }
   }
 
   // Laser scans.
-  std::vector<core::LaserScan> scans(n_scans);
+  r.scans.resize(n_scans);
   for (std::size_t k = 0; k < n_scans; ++k) {
     const double t = round6(t0 + static_cast<double>(k) / options.laser.rate);
-    const core::Pose3 T_W_laser = plan.BodyAt(t - t0) * camera.mounting.T_body_laser;
-    scans[k] = internal::ScanLaser(scene, options.laser, T_W_laser, t,
-                                   internal::StreamSeed(options.seed, k, 3));
+    const core::Pose3 T_W_laser = plan.BodyAt(t - t0) * r.camera.mounting.T_body_laser;
+    r.scans[k] = internal::ScanLaser(scene, options.laser, T_W_laser, t,
+                                     internal::StreamSeed(options.seed, k, 3));
   }
+  r.obstacles = PlanningObstacles(midline, options.roadway, T_map_W);
+  return r;
+}
 
-  io::WriteImageList(dir / "rgb.txt", rgb_list);
-  io::WriteImageList(dir / "depth.txt", depth_list);
-  io::WriteTumTrajectory(dir / "groundtruth.txt", gt_camera);
-  io::WriteTumTrajectory(dir / "body_groundtruth.txt", gt_body);
-  io::WriteTumTrajectory(dir / "odom.txt", odom);
-  io::WriteBodyPoseCsv(dir / "body_pose_truth.csv", truth);
-  io::WriteCameraYaml(dir / "camera.yaml", camera);
-  io::WriteLaserTxt(dir / "laser.txt", scans);
-  io::WriteRoadwayYaml(dir / "roadway.yaml", design);
-  io::WriteObstacles(dir / "obstacles.yaml", PlanningObstacles(midline, options.roadway, T_map_W));
-  {
-    io::ConfigWriter writer;
-    SimOptions copy = options;
-    Fields(writer, copy);
-    const std::string text = writer.Text();
-    io::WriteAtomically(dir / "sim.yaml", [&](std::ostream& o) { o << text; });
-  }
+RenderSummary RenderFrames(const SimOptions& options, const Recording& recording,
+                           const FrameSink& sink, const core::ProgressFn& progress) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  const Midline midline(options.roadway);
+  const MotionPlan plan(midline, options.motion, options.roadway.drive_length);
+  const Scene scene = BuildScene(options);
+  const internal::Texturer texturer(options.seed);
+  const core::Pose3 T_W_map = plan.BodyAt(0.0);
+  const core::CameraConfig& camera = recording.camera;
+  const std::size_t n_frames = recording.stamps.size();
 
-  // Images, frames in parallel; each frame's noise depends only on (seed, frame).
+  // Frames in parallel; each frame's noise depends only on (seed, frame).
   const std::vector<Eigen::Vector3f> rays = internal::PixelRays(camera.intrinsics);
   const internal::RenderContext ctx{scene,          texturer,        rays, camera.intrinsics,
                                     options.camera, options.lighting};
@@ -266,18 +189,14 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in,
   std::mutex error_mutex;
   const auto start = std::chrono::steady_clock::now();
   auto worker = [&]() {
-    // Huffman-only for colour and run-length for depth: as small as deflate level 1, faster.
     internal::VisibilityBuffer visibility(rays, camera.intrinsics.width, camera.intrinsics.height);
     for (std::size_t k = next++; k < n_frames; k = next++) {
       try {
-        const core::Pose3 T_W_camera = T_W_body0 * bodies[k] * camera.mounting.T_body_camera;
+        const core::Pose3 T_W_camera =
+            T_W_map * recording.body_groundtruth[k].pose * camera.mounting.T_body_camera;
         const auto frame = internal::RenderFrame(ctx, visibility, T_W_camera,
                                                  internal::StreamSeed(options.seed, k, 1));
-        const std::string name = StampName(stamps[k]);
-        io::WriteBytesAtomically(dir / "rgb" / name,
-                                 io::EncodePng(frame.colour, 1, io::PngStrategy::kHuffmanOnly));
-        io::WriteBytesAtomically(dir / "depth" / name,
-                                 io::EncodePng(frame.depth, 1, io::PngStrategy::kRle));
+        sink(k, frame.colour, frame.depth);
         if (progress) progress(++rendered, n_frames);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
@@ -290,18 +209,9 @@ SimulationSummary Simulate(const SimOptions& options, const fs::path& out_in,
   for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  temp.MoveTo(out);
-  SimulationSummary summary;
-  summary.frames = n_frames;
-  summary.scans = n_scans;
-  summary.duration = plan.Duration();
-  summary.path_length = path_length;
+  RenderSummary summary;
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   summary.triangles = scene.triangles().size();
-  summary.render_seconds = seconds;
-  summary.frames_per_second = seconds > 0 ? static_cast<double>(n_frames) / seconds : 0.0;
   summary.threads = threads;
   return summary;
 }

@@ -13,6 +13,7 @@
 #include "headway/features/match.hpp"
 #include "headway/io/feature_io.hpp"
 #include "headway/io/sequence_frames.hpp"
+#include "headway/pipeline/simulate.hpp"
 #include "headway/sim/simulate.hpp"
 #include "test_helpers.hpp"
 
@@ -55,7 +56,7 @@ TEST(Vocabulary, TrainsAndRoundTrips) {
 
 TEST(Loopclose, TrueLoopsOnTheWayBackAndABetterTrajectory) {
   testing::TempDir dir;
-  sim::Simulate(sim::Preset("small"), dir / "seq");
+  pipeline::Simulate(sim::Preset("small"), dir / "seq");
   const io::Sequence seq = io::ReadSequence(dir / "seq");
   const auto frames =
       features::ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics).frames;

@@ -8,6 +8,7 @@
 #include "headway/io/sequence.hpp"
 #include "headway/io/sequence_frames.hpp"
 #include "headway/octree/octree_map.hpp"
+#include "headway/pipeline/simulate.hpp"
 #include "headway/sim/simulate.hpp"
 #include "map_truth.hpp"
 #include "test_helpers.hpp"
@@ -93,7 +94,7 @@ TEST(BuildMaps, SimulatedRoadwayAgainstTrueSurfaces) {
   testing::TempDir dir;
   sim::SimOptions s = sim::Preset("small");
   s.camera.rate = 3.0;
-  sim::Simulate(s, dir / "seq");
+  pipeline::Simulate(s, dir / "seq");
   const io::Sequence seq = io::ReadSequence(dir / "seq");
   OctreeOptions o;
   const auto frames = SelectMapFrames(io::SequenceFrames(seq), *seq.groundtruth, nullptr, o);

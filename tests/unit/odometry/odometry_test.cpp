@@ -9,6 +9,7 @@
 #include "headway/features/match.hpp"
 #include "headway/io/sequence_frames.hpp"
 #include "headway/odometry/rgbd_odometry.hpp"
+#include "headway/pipeline/simulate.hpp"
 #include "headway/sim/simulate.hpp"
 #include "test_helpers.hpp"
 
@@ -60,7 +61,7 @@ void RunSimulated(const std::string& preset, double max_drift_pct, std::size_t* 
                   double* without_window = nullptr, double* with_window = nullptr) {
   testing::TempDir dir;
   sim::SimOptions s = sim::Preset(preset);
-  sim::Simulate(s, dir / "seq");
+  pipeline::Simulate(s, dir / "seq");
   const io::Sequence seq = io::ReadSequence(dir / "seq");
   const auto frames =
       features::ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics).frames;

@@ -16,6 +16,7 @@
 #include "headway/io/roadway_io.hpp"
 #include "headway/io/sequence.hpp"
 #include "headway/io/trajectory_io.hpp"
+#include "headway/pipeline/simulate.hpp"
 #include "headway/sim/motion.hpp"
 #include "headway/sim/simulate.hpp"
 #include "test_helpers.hpp"
@@ -37,7 +38,7 @@ class Simulated : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new testing::TempDir();
-    summary_ = Simulate(Fast(), dir_->path() / "seq");
+    summary_ = pipeline::Simulate(Fast(), dir_->path() / "seq");
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -46,11 +47,11 @@ class Simulated : public ::testing::Test {
   static fs::path Seq() { return dir_->path() / "seq"; }
 
   static testing::TempDir* dir_;
-  static SimulationSummary summary_;
+  static pipeline::SimulationSummary summary_;
 };
 
 testing::TempDir* Simulated::dir_ = nullptr;
-SimulationSummary Simulated::summary_;
+pipeline::SimulationSummary Simulated::summary_;
 
 TEST_F(Simulated, WritesTheTumLayoutThatHeadwayReads) {
   const io::Sequence seq = io::ReadSequence(Seq());
@@ -201,13 +202,13 @@ TEST_F(Simulated, SameSeedSameFilesOtherSeedOtherNoise) {
   testing::TempDir other;
   SimOptions o = Fast();
   o.threads = 1;  // a different thread count must not change anything either
-  Simulate(o, other / "again");
+  pipeline::Simulate(o, other / "again");
   for (const char* f : {"groundtruth.txt", "laser.txt", "odom.txt", "rgb/1000.500000.png",
                         "depth/1000.500000.png", "obstacles.yaml", "roadway.yaml"}) {
     EXPECT_EQ(io::FileChecksum(Seq() / f), io::FileChecksum(other / "again" / f)) << f;
   }
   o.seed = 2;
-  Simulate(o, other / "seed2");
+  pipeline::Simulate(o, other / "seed2");
   EXPECT_NE(io::FileChecksum(Seq() / "depth/1000.500000.png"),
             io::FileChecksum(other / "seed2" / "depth/1000.500000.png"));
   EXPECT_EQ(io::FileChecksum(Seq() / "groundtruth.txt"),
@@ -248,7 +249,7 @@ TEST(SimOptions, PresetsValidateAndConfigRoundTrips) {
                                                 "twice.yaml:3: duplicate key 'width'");
   SimOptions invalid = Fast();
   invalid.roadway.width = 1.0;
-  EXPECT_THROW(Simulate(invalid, dir / "x"), std::invalid_argument);
+  EXPECT_THROW(pipeline::Simulate(invalid, dir / "x"), std::invalid_argument);
   EXPECT_FALSE(fs::exists(dir / "x"));
 }
 
@@ -256,7 +257,7 @@ TEST(Simulate, RefusesToReplaceAForeignFolder) {
   testing::TempDir dir;
   fs::create_directories(dir / "mine");
   testing::WriteText(dir / "mine" / "precious.txt", "keep");
-  EXPECT_THROW(Simulate(Fast(), dir / "mine"), std::runtime_error);
+  EXPECT_THROW(pipeline::Simulate(Fast(), dir / "mine"), std::runtime_error);
   EXPECT_TRUE(fs::exists(dir / "mine" / "precious.txt"));
 }
 

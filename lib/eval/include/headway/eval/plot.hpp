@@ -3,6 +3,7 @@
 // the ground truth, the aligned estimate and the error of each associated pair; metre axes,
 // equal scale, a legend.
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -17,9 +18,8 @@ struct PlotOptions {
   std::string title;  // drawn above the plot when not empty
 };
 
-// PNG-encoded image.
-std::vector<unsigned char> RenderAtePlot(const core::Trajectory& groundtruth,
-                                         const core::Trajectory& estimate, const AteResult& ate,
-                                         const PlotOptions& options = {});
+// An 8-bit BGR image (io::EncodePicture makes PNG bytes).
+cv::Mat RenderAtePlot(const core::Trajectory& groundtruth, const core::Trajectory& estimate,
+                      const AteResult& ate, const PlotOptions& options = {});
 
 }  // namespace headway::eval

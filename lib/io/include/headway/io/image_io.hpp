@@ -31,6 +31,10 @@ enum class PngStrategy { kDefault, kHuffmanOnly, kRle };
 std::vector<std::uint8_t> EncodePng(const cv::Mat& image, int compression = 1,
                                     PngStrategy strategy = PngStrategy::kDefault);
 
+// PNG bytes of a picture for people (maps, plots, reports): zlib level 6, the usual trade of
+// size against time for drawings.
+std::vector<std::uint8_t> EncodePicture(const cv::Mat& image);
+
 // Binary PGM (P5, maxval 255) bytes of an 8-bit 1-channel image, top row first. Throws
 // std::invalid_argument for any other image type.
 std::vector<std::uint8_t> EncodePgm(const cv::Mat& image);

@@ -1,21 +1,21 @@
 #pragma once
-// Pictures of maps for people (PNG bytes): occupancy grids, cloud top views over a grid (the
-// composite laser + vision map), cost maps with paths. Map frame, top view, +Y up the image.
+// Pictures of maps for people (8-bit BGR images; io::EncodePicture makes PNG bytes): occupancy
+// grids, cloud top views over a grid (the composite laser + vision map), cost maps with paths. Map
+// frame, top view, +Y up the image.
 
 #include <Eigen/Core>
 #include <limits>
+#include <opencv2/core.hpp>
 #include <vector>
 
 #include "headway/core/grid.hpp"
-#include "headway/io/cloud_io.hpp"
+#include "headway/pointcloud/pcl_ops.hpp"
 
 namespace headway::render {
 
-using Png = std::vector<unsigned char>;
-
 // The grid as map_saver's grey levels (occupied black, free white, unknown grey), one pixel a
 // cell, first row = largest y.
-Png RenderOccupancy(const core::OccupancyGrid& grid);
+cv::Mat RenderOccupancy(const core::OccupancyGrid& grid);
 
 struct TopViewOptions {
   double pixel = 0.02;                                      // metres per pixel
@@ -26,8 +26,8 @@ struct TopViewOptions {
 
 // Cloud points in the band drawn in their colours from above (the highest on top), over the
 // grid when one is given (drawn in light grey levels); the image covers both.
-Png RenderCloudTopView(const io::ColorCloud& cloud, const core::OccupancyGrid* grid,
-                       const TopViewOptions& options = {});
+cv::Mat RenderCloudTopView(const pointcloud::ColorCloud& cloud, const core::OccupancyGrid* grid,
+                           const TopViewOptions& options = {});
 
 struct Footprint {
   Eigen::Vector3d pose;                  // x, y, yaw of the body, map frame
@@ -44,6 +44,6 @@ struct CostImageLayers {
 
 // Cost map colour-mapped (free white, inflation yellow to red, inscribed purple, lethal black,
 // unknown grey) with the layers drawn over it.
-Png RenderCostmap(const core::CostGrid& costs, const CostImageLayers& layers = {});
+cv::Mat RenderCostmap(const core::CostGrid& costs, const CostImageLayers& layers = {});
 
 }  // namespace headway::render

@@ -1,0 +1,5 @@
+# The pipeline: what the stages read and write in a sequence folder or workspace (apps ->
+# pipeline -> stages -> io/core).
+headway_add_library(pipeline
+  SOURCES src/simulate.cpp
+  DEPENDS headway::core headway::io headway::sim)
