@@ -13,6 +13,11 @@ target_include_directories(headway_map_truth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 target_link_libraries(headway_map_truth PUBLIC headway::octree headway::sim headway::io
                       PRIVATE ${PCL_KDTREE_LIBRARIES} ${OpenCV_LIBS} headway_settings)
 
+# Simulated recordings rendered into memory (stage tests without files).
+add_library(headway_sim_frames STATIC common/sim_frames.cpp)
+target_include_directories(headway_sim_frames PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(headway_sim_frames PUBLIC headway::sim PRIVATE headway_settings)
+
 # headway_add_test(NAME SOURCES ... DEPENDS ...)
 function(headway_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
@@ -51,7 +56,8 @@ headway_add_test(features_test
 
 headway_add_test(odometry_test
   SOURCES unit/odometry/odometry_test.cpp unit/odometry/color_calibration_test.cpp
-  DEPENDS headway::odometry headway::features headway::eval headway::pipeline headway::io)
+  DEPENDS headway::odometry headway::features headway::eval headway::pipeline headway::io
+          headway_sim_frames)
 
 headway_add_test(backend_test
   SOURCES unit/backend/optimize_test.cpp
@@ -67,7 +73,7 @@ headway_add_test(loopclose_test
 
 headway_add_test(octree_test
   SOURCES unit/octree/octree_test.cpp
-  DEPENDS headway::octree headway_map_truth headway::pipeline headway::io)
+  DEPENDS headway::octree headway_map_truth headway_sim_frames headway::io)
 
 headway_add_test(laser_test
   SOURCES unit/laser/laser_test.cpp unit/laser/front_end_test.cpp

@@ -4,9 +4,12 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <stdexcept>
 
+#include "headway/core/error.hpp"
+#include "headway/core/rgbd_frames.hpp"
 #include "headway/features/extract.hpp"
 #include "headway/features/lift.hpp"
 #include "headway/features/match.hpp"
@@ -73,6 +76,62 @@ TEST(Match, WindowPairsEachFrameWithItsPredecessors) {
   EXPECT_EQ(pairs[1].frame_b, 2u);
   o.window = 0;
   EXPECT_THROW(MatchSequence(frames, o), std::invalid_argument);
+}
+
+// Extraction on frames held in memory: a random texture on a wall 2 m in front of the camera,
+// seen in two frames, the second shifted 8 pixels right (the camera moved 2 m * 8 / 525 = 3.05 cm
+// left). Every keypoint lifts onto the wall, through the pinhole, and matches move by the shift.
+TEST(Extract, InMemoryFramesLiftOntoAKnownWall) {
+  core::CameraIntrinsics k;
+  k.fx = k.fy = 525.0;
+  k.cx = 319.5;
+  k.cy = 239.5;
+  cv::Mat texture(480, 700, CV_8UC3, cv::Scalar(128, 128, 128));
+  cv::RNG rng(11);
+  for (int i = 0; i < 600; ++i) {
+    const cv::Point c(rng.uniform(0, 700), rng.uniform(0, 480));
+    const cv::Scalar colour(rng.uniform(0, 256), rng.uniform(0, 256), rng.uniform(0, 256));
+    if (i % 2) {
+      cv::circle(texture, c, rng.uniform(3, 20), colour, cv::FILLED);
+    } else {
+      cv::rectangle(texture, c, c + cv::Point(rng.uniform(4, 30), rng.uniform(4, 30)), colour,
+                    cv::FILLED);
+    }
+  }
+  const cv::Mat depth(480, 640, CV_16UC1, cv::Scalar(2 * 5000));  // 2 m at 5000 per metre
+  core::RgbdImages frames;
+  frames.Add({0.0, texture(cv::Rect(30, 0, 640, 480)).clone(), depth});
+  frames.Add({0.033, texture(cv::Rect(22, 0, 640, 480)).clone(), depth});
+  const ExtractResult r = ExtractFeatures(frames, k);
+  ASSERT_EQ(r.frames.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.frames[1].stamp, 0.033);
+  EXPECT_GT(r.frames[0].keypoints.size(), 500u);
+  for (const auto& f : r.frames) {
+    for (const auto& kp : f.keypoints) {
+      ASSERT_TRUE(std::isfinite(kp.point.z()));
+      EXPECT_NEAR(kp.point.z(), 2.0, 1e-3);
+      EXPECT_NEAR(kp.point.x(), (kp.u - k.cx) / k.fx * 2.0, 1e-3);
+      EXPECT_NEAR(kp.point.y(), (kp.v - k.cy) / k.fy * 2.0, 1e-3);
+    }
+  }
+  const core::FrameMatches m = MatchPair(r.frames[0], r.frames[1], MatchOptions{});
+  ASSERT_GT(m.matches.size(), 300u);
+  int shifted = 0;
+  for (const auto& x : m.matches) {
+    const auto& a = r.frames[0].keypoints[x.query];
+    const auto& b = r.frames[1].keypoints[x.train];
+    // A keypoint is found on its pyramid level's pixel grid, 1.2^octave pixels of the image
+    // (and OpenCV rounds each level's size, which scales positions by up to 0.1 % more).
+    const double cell = std::pow(1.2, std::max(a.octave, b.octave));
+    shifted += std::abs(b.u - a.u - 8.0) <= cell && std::abs(b.v - a.v) <= cell;
+  }
+  // Measured 651 of 674; the rest pair look-alike shapes (brute force, no motion prior).
+  EXPECT_GT(shifted, 0.95 * static_cast<double>(m.matches.size()));
+  // A depth image of another type is an error naming the frame.
+  core::RgbdImages bad;
+  bad.Add({0.0, texture(cv::Rect(0, 0, 640, 480)).clone(), cv::Mat(480, 640, CV_8UC1)});
+  testing::ExpectErrorContaining<core::DataError>([&] { ExtractFeatures(bad, k); },
+                                                  "frame 0 depth: depth must be a 16-bit");
 }
 
 // Frames handed in as already extracted are taken as they are; the rest come out as always.

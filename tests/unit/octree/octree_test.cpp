@@ -8,9 +8,9 @@
 #include "headway/io/sequence.hpp"
 #include "headway/io/sequence_frames.hpp"
 #include "headway/octree/octree_map.hpp"
-#include "headway/pipeline/simulate.hpp"
 #include "headway/sim/simulate.hpp"
 #include "map_truth.hpp"
+#include "sim_frames.hpp"
 #include "test_helpers.hpp"
 
 namespace headway::octree {
@@ -88,21 +88,20 @@ std::string Bytes(const octomap::OcTree& tree) {
   return s.str();
 }
 
-// The figures on a simulated roadway at the true poses (a 3 Hz version of `small`), and
-// output independent of the thread count.
+// The figures on a simulated roadway at the true poses (a 3 Hz version of `small`,
+// rendered into memory: no files), and output independent of the thread count.
 TEST(BuildMaps, SimulatedRoadwayAgainstTrueSurfaces) {
-  testing::TempDir dir;
   sim::SimOptions s = sim::Preset("small");
   s.camera.rate = 3.0;
-  pipeline::Simulate(s, dir / "seq");
-  const io::Sequence seq = io::ReadSequence(dir / "seq");
+  const testing::SimulatedFrames sim = testing::RenderInMemory(s);
+  const core::CameraIntrinsics& camera = sim.recording.camera.intrinsics;
   OctreeOptions o;
-  const auto frames = SelectMapFrames(io::SequenceFrames(seq), *seq.groundtruth, nullptr, o);
-  ASSERT_EQ(frames.size(), seq.frames.size());
+  const auto frames = SelectMapFrames(sim.frames, sim.recording.groundtruth, nullptr, o);
+  ASSERT_EQ(frames.size(), sim.frames.size());
   o.threads = 2;
-  const OctreeResult r = BuildMaps(io::SequenceFrames(seq), frames, seq.camera.intrinsics, o);
-  const auto f = testing::CheckMapsAgainstScene(testing::ReadMapScene(dir / "seq"), frames,
-                                                seq.camera.intrinsics, o, *r.tree, r.cloud);
+  const OctreeResult r = BuildMaps(sim.frames, frames, camera, o);
+  const auto f =
+      testing::CheckMapsAgainstScene(sim::BuildMapScene(s), frames, camera, o, *r.tree, r.cloud);
   // Measured 96.5 %, 94.8 %, 1.4 cm at 15 Hz.
   EXPECT_GE(f.NearSurfacePercent(), 95.0);
   EXPECT_GE(f.ObservedOccupiedPercent(), 90.0);
@@ -118,8 +117,8 @@ TEST(BuildMaps, SimulatedRoadwayAgainstTrueSurfaces) {
   OctreeOptions one = o;
   one.threads = 1;
   const std::vector<MapFrame> some(frames.begin(), frames.begin() + 20);
-  const OctreeResult r1 = BuildMaps(io::SequenceFrames(seq), some, seq.camera.intrinsics, one);
-  const OctreeResult r2 = BuildMaps(io::SequenceFrames(seq), some, seq.camera.intrinsics, o);
+  const OctreeResult r1 = BuildMaps(sim.frames, some, camera, one);
+  const OctreeResult r2 = BuildMaps(sim.frames, some, camera, o);
   EXPECT_EQ(Bytes(*r1.tree), Bytes(*r2.tree));
   ASSERT_EQ(r1.cloud.size(), r2.cloud.size());
   for (std::size_t i = 0; i < r1.cloud.size(); i += 97) {

@@ -7,10 +7,9 @@
 #include "headway/eval/drift.hpp"
 #include "headway/features/extract.hpp"
 #include "headway/features/match.hpp"
-#include "headway/io/sequence_frames.hpp"
 #include "headway/odometry/rgbd_odometry.hpp"
-#include "headway/pipeline/simulate.hpp"
 #include "headway/sim/simulate.hpp"
+#include "sim_frames.hpp"
 #include "test_helpers.hpp"
 
 namespace headway::odometry {
@@ -55,25 +54,23 @@ TEST(Kabsch, WeightedAndReflectionFree) {
   EXPECT_GT(R.RotationMatrix().determinant(), 0.0);
 }
 
-// The whole front end on a simulated sequence; drift per distance as a regression bound. With
-// `without_window`, also the ATE with the window refinement off and with it on.
+// The whole front end on a simulated recording held in memory (no files); drift per distance
+// as a regression bound. With `without_window`, also the ATE with the window refinement off and
+// with it on.
 void RunSimulated(const std::string& preset, double max_drift_pct, std::size_t* lost,
                   double* without_window = nullptr, double* with_window = nullptr) {
-  testing::TempDir dir;
-  sim::SimOptions s = sim::Preset(preset);
-  pipeline::Simulate(s, dir / "seq");
-  const io::Sequence seq = io::ReadSequence(dir / "seq");
-  const auto frames =
-      features::ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics).frames;
+  const testing::SimulatedFrames sim = testing::RenderInMemory(sim::Preset(preset));
+  const core::Trajectory& truth = sim.recording.groundtruth;
+  const core::CameraConfig& camera = sim.recording.camera;
+  const auto frames = features::ExtractFeatures(sim.frames, camera.intrinsics).frames;
   const auto matches = features::MatchSequence(frames);
-  const OdometryResult r = RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches);
+  const OdometryResult r = RunOdometry(sim.frames, camera, frames, matches);
   if (without_window) {
     OdometryOptions chain;
     chain.window.keyframes = 0;
-    const OdometryResult c =
-        RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches, chain);
-    *without_window = eval::ComputeAte(*seq.groundtruth, c.trajectory).error.rmse;
-    *with_window = eval::ComputeAte(*seq.groundtruth, r.trajectory).error.rmse;
+    const OdometryResult c = RunOdometry(sim.frames, camera, frames, matches, chain);
+    *without_window = eval::ComputeAte(truth, c.trajectory).error.rmse;
+    *with_window = eval::ComputeAte(truth, r.trajectory).error.rmse;
     EXPECT_EQ(c.window_pairs, 0u);
     EXPECT_GT(r.window_edges, r.keyframes.size() / 2) << "most keyframes get an extra edge";
     EXPECT_LE(r.window_edges, r.window_pairs);
@@ -84,13 +81,13 @@ void RunSimulated(const std::string& preset, double max_drift_pct, std::size_t* 
                               1e-9, 1e-9);
     }
   }
-  ASSERT_EQ(r.trajectory.size(), seq.frames.size());
+  ASSERT_EQ(r.trajectory.size(), sim.frames.size());
   EXPECT_GT(r.keyframes.size(), 10u);
   EXPECT_EQ(r.graph.edges.size() + 1, r.keyframes.size());
-  const auto ate = eval::ComputeAte(*seq.groundtruth, r.trajectory);
+  const auto ate = eval::ComputeAte(truth, r.trajectory);
   eval::DriftOptions d;
   d.lengths = {5.0};
-  const auto drift = eval::ComputeDrift(*seq.groundtruth, r.trajectory, ate.pairs, d);
+  const auto drift = eval::ComputeDrift(truth, r.trajectory, ate.pairs, d);
   ASSERT_EQ(drift.size(), 1u);
   EXPECT_LT(drift[0].trans_pct, max_drift_pct) << preset << ": ATE " << ate.error.rmse;
   *lost = r.lost_frames;
