@@ -16,7 +16,7 @@ target_link_libraries(headway_map_truth PUBLIC headway::octree headway::sim head
 # Simulated recordings rendered into memory (stage tests without files).
 add_library(headway_sim_frames STATIC common/sim_frames.cpp)
 target_include_directories(headway_sim_frames PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(headway_sim_frames PUBLIC headway::sim PRIVATE headway_settings)
+target_link_libraries(headway_sim_frames PUBLIC headway::sim PRIVATE headway::io headway_settings)
 
 # headway_add_test(NAME SOURCES ... DEPENDS ...)
 function(headway_add_test name)

@@ -6,34 +6,27 @@
 
 namespace headway::core {
 
-cv::Mat RgbdImages::Gray(std::size_t i) const {
-  const cv::Mat color = Color(i);
-  cv::Mat gray(color.size(), CV_8UC1);
-  for (int v = 0; v < color.rows; ++v) {
-    const auto* in = color.ptr<cv::Vec3b>(v);
-    auto* out = gray.ptr<std::uint8_t>(v);
-    for (int u = 0; u < color.cols; ++u) {
-      // BGR; the weights in thousandths, rounded.
-      out[u] = static_cast<std::uint8_t>((114 * in[u][0] + 587 * in[u][1] + 299 * in[u][2] + 500) /
-                                         1000);
-    }
+GrayImage RgbdImages::Gray(std::size_t i) const {
+  const ColorImage& color = frames_.at(i).color;
+  GrayImage gray(color.width, color.height);
+  for (std::size_t p = 0; p < gray.data.size(); ++p) {
+    const std::uint8_t* bgr = color.data.data() + 3 * p;
+    // Weights in thousandths, rounded.
+    gray.data[p] =
+        static_cast<std::uint8_t>((114 * bgr[0] + 587 * bgr[1] + 299 * bgr[2] + 500) / 1000);
   }
   return gray;
 }
 
-cv::Mat RgbdImages::Color(std::size_t i) const {
-  const cv::Mat& c = frames_.at(i).color;
-  if (c.empty() || c.type() != CV_8UC3) {
-    throw DataError(ColorName(i), "", "the colour image must be 8-bit with 3 channels");
-  }
+ColorImage RgbdImages::Color(std::size_t i) const {
+  const ColorImage& c = frames_.at(i).color;
+  if (c.empty()) throw DataError(ColorName(i), "", "no colour image");
   return c;
 }
 
-cv::Mat RgbdImages::Depth(std::size_t i) const {
-  const cv::Mat& d = frames_.at(i).depth;
-  if (d.empty() || d.type() != CV_16UC1) {
-    throw DataError(DepthName(i), "", "depth must be a 16-bit single-channel image");
-  }
+DepthImage RgbdImages::Depth(std::size_t i) const {
+  const DepthImage& d = frames_.at(i).depth;
+  if (d.empty()) throw DataError(DepthName(i), "", "no depth image");
   return d;
 }
 

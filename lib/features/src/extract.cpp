@@ -76,8 +76,13 @@ class FrameExtractor {
         lifter_(k, o) {}
 
   core::FrameFeatures Extract(const core::RgbdFrames& source, std::size_t i) const {
-    const cv::Mat gray = source.Gray(i);
-    const cv::Mat depth = source.Depth(i);
+    const core::GrayImage gray_image = source.Gray(i);
+    const core::DepthImage depth_image = source.Depth(i);
+    // Headers on the images' data.
+    const cv::Mat gray(gray_image.height, gray_image.width, CV_8UC1,
+                       const_cast<std::uint8_t*>(gray_image.data.data()));
+    const cv::Mat depth(depth_image.height, depth_image.width, CV_16UC1,
+                        const_cast<std::uint16_t*>(depth_image.data.data()));
     if (depth.size() != gray.size()) {
       throw core::DataError(source.DepthName(i), "", "depth and colour images differ in size");
     }

@@ -324,4 +324,36 @@ std::vector<std::uint8_t> EncodePgm(const cv::Mat& image) {
 
 std::vector<std::uint8_t> EncodePicture(const cv::Mat& image) { return EncodePng(image, 6); }
 
+namespace {
+
+template <typename Image>
+Image CopyMat(const cv::Mat& m, int type, const char* name) {
+  if (m.type() != type) {
+    throw std::invalid_argument(std::string("not ") + name + " image: OpenCV type " +
+                                std::to_string(m.type()));
+  }
+  Image out;
+  out.width = m.cols;
+  out.height = m.rows;
+  out.data.resize(static_cast<std::size_t>(m.cols) * m.rows * m.channels());
+  const std::size_t row = static_cast<std::size_t>(m.cols) * m.channels();
+  for (int v = 0; v < m.rows; ++v) {
+    const auto* in = m.ptr<typename decltype(out.data)::value_type>(v);
+    std::copy(in, in + row, out.Row(v));
+  }
+  return out;
+}
+
+}  // namespace
+
+core::GrayImage ToGrayImage(const cv::Mat& m) {
+  return CopyMat<core::GrayImage>(m, CV_8UC1, "an 8-bit grey");
+}
+core::ColorImage ToColorImage(const cv::Mat& m) {
+  return CopyMat<core::ColorImage>(m, CV_8UC3, "an 8-bit colour");
+}
+core::DepthImage ToDepthImage(const cv::Mat& m) {
+  return CopyMat<core::DepthImage>(m, CV_16UC1, "a 16-bit depth");
+}
+
 }  // namespace headway::io

@@ -14,22 +14,22 @@ cv::Mat ReadColour(const std::filesystem::path& file, ImageMode mode) {
 
 }  // namespace
 
-cv::Mat SequenceFrames::Gray(std::size_t i) const {
-  return ReadColour(sequence_.frames.at(i).rgb, ImageMode::kGray);
+core::GrayImage SequenceFrames::Gray(std::size_t i) const {
+  return ToGrayImage(ReadColour(sequence_.frames.at(i).rgb, ImageMode::kGray));
 }
 
-cv::Mat SequenceFrames::Color(std::size_t i) const {
-  return ReadColour(sequence_.frames.at(i).rgb, ImageMode::kColor);
+core::ColorImage SequenceFrames::Color(std::size_t i) const {
+  return ToColorImage(ReadColour(sequence_.frames.at(i).rgb, ImageMode::kColor));
 }
 
-cv::Mat SequenceFrames::Depth(std::size_t i) const {
+core::DepthImage SequenceFrames::Depth(std::size_t i) const {
   const std::filesystem::path& file = sequence_.frames.at(i).depth;
   cv::Mat raw = ReadImage(file, ImageMode::kUnchanged);
   if (raw.empty()) throw DataError(file, "", "cannot read the depth image");
   if (raw.type() != CV_16UC1) {
     throw DataError(file, "", "depth must be a 16-bit single-channel image");
   }
-  return raw;
+  return ToDepthImage(raw);
 }
 
 }  // namespace headway::io

@@ -172,14 +172,19 @@ void ComputeUpdate(const octomap::OcTree& tree, const OctreeOptions& o, FramePoi
 FramePoints LoadFrame(const core::RgbdFrames& source, const MapFrame& f,
                       const core::CameraIntrinsics& k, const RayTable& rays,
                       const octomap::OcTree& tree, const OctreeOptions& o) {
-  const cv::Mat depth = source.Depth(f.index);
+  const core::DepthImage depth_image = source.Depth(f.index);
+  const core::ColorImage rgb_image = source.Color(f.index);
+  // Headers on the images' data.
+  const cv::Mat depth(depth_image.height, depth_image.width, CV_16UC1,
+                      const_cast<std::uint16_t*>(depth_image.data.data()));
+  const cv::Mat rgb(rgb_image.height, rgb_image.width, CV_8UC3,
+                    const_cast<std::uint8_t*>(rgb_image.data.data()));
   if (depth.cols != k.width || depth.rows != k.height) {
     throw core::DataError(source.DepthName(f.index), "",
                           "is " + std::to_string(depth.cols) + "x" + std::to_string(depth.rows) +
                               ", the camera " + std::to_string(k.width) + "x" +
                               std::to_string(k.height));
   }
-  const cv::Mat rgb = source.Color(f.index);
   if (rgb.size() != depth.size()) {
     throw core::DataError(source.ColorName(f.index), "", "size differs from its depth");
   }

@@ -158,7 +158,8 @@ ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
                       const cv::Mat& depth_a, const internal::DepthMaps& maps_a) {
     const core::FrameFeatures& b = features_at(ib);
     const core::FrameMatches m = features::MatchPair(a, b, odo.keyframe_match);
-    const cv::Mat depth_b = source.Depth(ib);
+    const core::DepthImage depth_b_image = source.Depth(ib);
+    const cv::Mat depth_b = internal::DepthView(depth_b_image);
     const internal::DepthMaps maps_b = loader.Build(depth_b);
     // The motion by depth alone, started from the features' RANSAC motion with the keypoints
     // lifted through `init`. None where depth does not fix every direction (a corridor's axis):
@@ -229,7 +230,8 @@ ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
         try {
           for (std::size_t j = static_cast<std::size_t>(t); j < pending.size(); j += threads) {
             const std::size_t p = pending[j], ia = first[p];
-            const cv::Mat depth_a = source.Depth(ia);
+            const core::DepthImage depth_a_image = source.Depth(ia);
+            const cv::Mat depth_a = internal::DepthView(depth_a_image);
             const internal::DepthMaps maps_a = loader.Build(depth_a);
             done[j] = run_span(p, ia, ia + g, features_at(ia), depth_a, maps_a);
           }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "headway/core/camera.hpp"
+#include "headway/core/image.hpp"
 
 namespace headway::odometry::internal {
 
@@ -25,6 +26,12 @@ struct DepthMaps {
   std::vector<Eigen::Vector3f> cloud_normals;  // their normals
 };
 
+// A cv::Mat header on the image's data (CV_16UC1), valid while `depth` lives.
+inline cv::Mat DepthView(const core::DepthImage& depth) {
+  return cv::Mat(depth.height, depth.width, CV_16UC1,
+                 const_cast<std::uint16_t*>(depth.data.data()));
+}
+
 class DepthLoader {
  public:
   // depth_noise: sigma = depth_noise * z^2 (metres), for judging plane fits.
@@ -32,6 +39,7 @@ class DepthLoader {
               double depth_noise);
   // From a depth image as stored (CV_16UC1, distorted).
   DepthMaps Build(const cv::Mat& depth_image) const;
+  DepthMaps Build(const core::DepthImage& depth) const { return Build(DepthView(depth)); }
 
  private:
   core::CameraIntrinsics k_;

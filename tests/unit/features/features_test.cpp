@@ -14,6 +14,7 @@
 #include "headway/features/lift.hpp"
 #include "headway/features/match.hpp"
 #include "headway/io/error.hpp"
+#include "headway/io/image_io.hpp"
 #include "headway/io/sequence.hpp"
 #include "headway/io/sequence_frames.hpp"
 #include "test_helpers.hpp"
@@ -100,8 +101,10 @@ TEST(Extract, InMemoryFramesLiftOntoAKnownWall) {
   }
   const cv::Mat depth(480, 640, CV_16UC1, cv::Scalar(2 * 5000));  // 2 m at 5000 per metre
   core::RgbdImages frames;
-  frames.Add({0.0, texture(cv::Rect(30, 0, 640, 480)).clone(), depth});
-  frames.Add({0.033, texture(cv::Rect(22, 0, 640, 480)).clone(), depth});
+  frames.Add(
+      {0.0, io::ToColorImage(texture(cv::Rect(30, 0, 640, 480)).clone()), io::ToDepthImage(depth)});
+  frames.Add({0.033, io::ToColorImage(texture(cv::Rect(22, 0, 640, 480)).clone()),
+              io::ToDepthImage(depth)});
   const ExtractResult r = ExtractFeatures(frames, k);
   ASSERT_EQ(r.frames.size(), 2u);
   EXPECT_DOUBLE_EQ(r.frames[1].stamp, 0.033);
@@ -127,11 +130,12 @@ TEST(Extract, InMemoryFramesLiftOntoAKnownWall) {
   }
   // Measured 651 of 674; the rest pair look-alike shapes (brute force, no motion prior).
   EXPECT_GT(shifted, 0.95 * static_cast<double>(m.matches.size()));
-  // A depth image of another type is an error naming the frame.
+  // A depth image of another size is an error naming the frame.
   core::RgbdImages bad;
-  bad.Add({0.0, texture(cv::Rect(0, 0, 640, 480)).clone(), cv::Mat(480, 640, CV_8UC1)});
-  testing::ExpectErrorContaining<core::DataError>([&] { ExtractFeatures(bad, k); },
-                                                  "frame 0 depth: depth must be a 16-bit");
+  bad.Add({0.0, io::ToColorImage(texture(cv::Rect(0, 0, 640, 480)).clone()),
+           core::DepthImage(320, 240)});
+  testing::ExpectErrorContaining<core::DataError>(
+      [&] { ExtractFeatures(bad, k); }, "frame 0 depth: depth and colour images differ in size");
 }
 
 // Frames handed in as already extracted are taken as they are; the rest come out as always.

@@ -5,27 +5,25 @@
 
 #include <cstddef>
 #include <filesystem>
-#include <opencv2/core.hpp>
 #include <vector>
+
+#include "headway/core/image.hpp"
 
 namespace headway::core {
 
-// Contract: const methods are safe to call from several threads at once; each returns a new
-// image (or one its caller may not modify). An image that cannot be served, or is not of the
-// type stated, is a DataError naming it (ColorName / DepthName).
+// Contract: const methods are safe to call from several threads at once. An image that cannot
+// be served is a DataError naming it (ColorName / DepthName).
 class RgbdFrames {
  public:
   virtual ~RgbdFrames() = default;
   virtual std::size_t size() const = 0;
   // The colour image's stamp, seconds: the frame's stamp in every output.
   virtual double Stamp(std::size_t i) const = 0;
-  // The colour image as 8-bit grey, 1 channel (0.299 R + 0.587 G + 0.114 B).
-  virtual cv::Mat Gray(std::size_t i) const = 0;
-  // The colour image, 8-bit, 3 channels, BGR.
-  virtual cv::Mat Color(std::size_t i) const = 0;
-  // The depth image as stored: 16-bit, 1 channel, CameraIntrinsics::depth_scale per metre,
-  // 0 where there is no reading.
-  virtual cv::Mat Depth(std::size_t i) const = 0;
+  // The colour image in grey levels (0.299 R + 0.587 G + 0.114 B).
+  virtual GrayImage Gray(std::size_t i) const = 0;
+  virtual ColorImage Color(std::size_t i) const = 0;
+  // The depth image as stored.
+  virtual DepthImage Depth(std::size_t i) const = 0;
   // What messages call the images (a file, or "frame N colour").
   virtual std::filesystem::path ColorName(std::size_t i) const = 0;
   virtual std::filesystem::path DepthName(std::size_t i) const = 0;
@@ -36,8 +34,8 @@ class RgbdImages : public RgbdFrames {
  public:
   struct Frame {
     double stamp = 0.0;  // seconds
-    cv::Mat color;       // CV_8UC3, BGR
-    cv::Mat depth;       // CV_16UC1
+    ColorImage color;
+    DepthImage depth;
   };
   RgbdImages() = default;
   explicit RgbdImages(std::vector<Frame> frames) : frames_(std::move(frames)) {}
@@ -45,9 +43,9 @@ class RgbdImages : public RgbdFrames {
 
   std::size_t size() const override { return frames_.size(); }
   double Stamp(std::size_t i) const override { return frames_.at(i).stamp; }
-  cv::Mat Gray(std::size_t i) const override;
-  cv::Mat Color(std::size_t i) const override;
-  cv::Mat Depth(std::size_t i) const override;
+  GrayImage Gray(std::size_t i) const override;
+  ColorImage Color(std::size_t i) const override;
+  DepthImage Depth(std::size_t i) const override;
   std::filesystem::path ColorName(std::size_t i) const override;
   std::filesystem::path DepthName(std::size_t i) const override;
 
@@ -62,9 +60,9 @@ class RgbdFrameSubset : public RgbdFrames {
       : base_(base), index_(std::move(index)) {}
   std::size_t size() const override { return index_.size(); }
   double Stamp(std::size_t i) const override { return base_.Stamp(index_.at(i)); }
-  cv::Mat Gray(std::size_t i) const override { return base_.Gray(index_.at(i)); }
-  cv::Mat Color(std::size_t i) const override { return base_.Color(index_.at(i)); }
-  cv::Mat Depth(std::size_t i) const override { return base_.Depth(index_.at(i)); }
+  GrayImage Gray(std::size_t i) const override { return base_.Gray(index_.at(i)); }
+  ColorImage Color(std::size_t i) const override { return base_.Color(index_.at(i)); }
+  DepthImage Depth(std::size_t i) const override { return base_.Depth(index_.at(i)); }
   std::filesystem::path ColorName(std::size_t i) const override {
     return base_.ColorName(index_.at(i));
   }

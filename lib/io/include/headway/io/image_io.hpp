@@ -8,6 +8,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "headway/core/image.hpp"
+
 namespace headway::io {
 
 // As cv::IMREAD_GRAYSCALE, cv::IMREAD_COLOR and cv::IMREAD_UNCHANGED.
@@ -21,6 +23,12 @@ enum class ImageMode {
 // Mat when the file is missing, of another format, truncated or corrupt: the caller names the
 // file in its error, as with cv::imread. A JPEG's EXIF orientation is not applied.
 cv::Mat ReadImage(const std::filesystem::path& file, ImageMode mode);
+
+// Copies of OpenCV images as the stages' images (core/image.hpp); throws std::invalid_argument
+// when the type differs (CV_8UC1, CV_8UC3 BGR, CV_16UC1).
+core::GrayImage ToGrayImage(const cv::Mat& image);
+core::ColorImage ToColorImage(const cv::Mat& image);
+core::DepthImage ToDepthImage(const cv::Mat& image);
 
 // zlib strategies for PNG: kDefault suits pictures, kHuffmanOnly noisy camera images (as small as
 // deflate level 1, faster), kRle depth images.

@@ -16,9 +16,9 @@ class SequenceFrames : public core::RgbdFrames {
   double Stamp(std::size_t i) const override { return sequence_.frames.at(i).rgb_stamp; }
   // DataError "cannot read the colour image" / "cannot read the depth image" for a missing,
   // truncated or corrupt file, "depth must be a 16-bit single-channel image" for another type.
-  cv::Mat Gray(std::size_t i) const override;
-  cv::Mat Color(std::size_t i) const override;
-  cv::Mat Depth(std::size_t i) const override;
+  core::GrayImage Gray(std::size_t i) const override;
+  core::ColorImage Color(std::size_t i) const override;
+  core::DepthImage Depth(std::size_t i) const override;
   std::filesystem::path ColorName(std::size_t i) const override {
     return sequence_.frames.at(i).rgb;
   }
