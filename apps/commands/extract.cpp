@@ -8,10 +8,7 @@
 #include "commands/commands.hpp"
 #include "commands/options_file.hpp"
 #include "commands/progress.hpp"
-#include "headway/io/feature_io.hpp"
-#include "headway/io/manifest.hpp"
-#include "headway/io/sequence_frames.hpp"
-#include "headway/odometry/color_calibration.hpp"
+#include "headway/pipeline/frontend.hpp"
 
 namespace headway::apps {
 namespace {
@@ -26,47 +23,21 @@ void Run(ExtractArgs& a) {
   if (a.dump_config) return DumpOptions(a.options);
   if (a.sequence.empty()) throw CLI::RequiredError("SEQ");
   if (a.out.empty()) throw CLI::RequiredError("--out");
-  io::Sequence seq = io::ReadSequence(a.sequence);
-  // One pinhole given: find out whether colour is registered to depth, and if it is not, lift
-  // the keypoints through the colour camera's own pinhole, which the manifest then keeps.
-  // When it finds one pinhole right, its sampled frames' features are already extract's.
-  std::vector<core::FrameFeatures> known;
-  if (!seq.camera.intrinsics.color && a.options.color_calibration.enabled) {
-    odometry::ColorFocalEstimate c =
-        odometry::EstimateColorFocal(io::SequenceFrames(seq), seq.camera.intrinsics, a.options);
-    if (c.applied) {
-      seq.camera.intrinsics.color = c.color;
-    } else {
-      known = std::move(c.sampled);
-    }
-    if (!a.quiet) std::printf("extract: %s\n", c.summary.c_str());
-  }
   ProgressBar bar("extract", "frames", !a.quiet || a.progress);
-  const features::ExtractResult r = features::ExtractFeatures(
-      io::SequenceFrames(seq), seq.camera.intrinsics, a.options, bar.Callback(), std::move(known));
+  const pipeline::ExtractReport report =
+      pipeline::Extract(a.sequence, a.out, a.options, bar.Callback());
   bar.Finish();
-  const std::filesystem::path ws = a.out;
-  std::filesystem::create_directories(ws);
-  io::WriteFeatures(ws / "features.hwf", r.frames);
-  io::Manifest m;
-  if (std::filesystem::exists(io::ManifestPath(ws))) m = io::ReadManifest(ws);
-  m.sequence = seq.root;
-  m.camera = seq.camera;
-  io::WriteManifest(ws, m);
-  std::vector<std::filesystem::path> inputs;
-  for (const char* f : {"rgb.txt", "depth.txt", "associations.txt", "camera.yaml"}) {
-    if (std::filesystem::exists(seq.root / f)) inputs.push_back(seq.root / f);
+  if (a.quiet) return;
+  if (!report.color_focal_summary.empty()) {
+    std::printf("extract: %s\n", report.color_focal_summary.c_str());
   }
-  io::RecordStage(ws, "extract", FlattenOptions(a.options), inputs, {"features.hwf"});
-  if (!a.quiet) {
-    std::printf(
-        "extract: %zu frames, %.0f keypoints a frame, %.1f %% with depth; camera from %s\n"
-        "extract: %.2f s, %.1f frames/s on %d threads\n",
-        r.frames.size(),
-        static_cast<double>(r.keypoints) / std::max<std::size_t>(1, r.frames.size()),
-        100.0 * r.with_depth / std::max<std::size_t>(1, r.keypoints), seq.camera_source.c_str(),
-        r.seconds, r.frames.size() / std::max(1e-9, r.seconds), r.threads);
-  }
+  const features::ExtractResult& r = report.result;
+  std::printf(
+      "extract: %zu frames, %.0f keypoints a frame, %.1f %% with depth; camera from %s\n"
+      "extract: %.2f s, %.1f frames/s on %d threads\n",
+      r.frames.size(), static_cast<double>(r.keypoints) / std::max<std::size_t>(1, r.frames.size()),
+      100.0 * r.with_depth / std::max<std::size_t>(1, r.keypoints), report.camera_source.c_str(),
+      r.seconds, r.frames.size() / std::max(1e-9, r.seconds), r.threads);
 }
 
 }  // namespace

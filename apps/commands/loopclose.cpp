@@ -8,13 +8,8 @@
 #include "commands/commands.hpp"
 #include "commands/options_file.hpp"
 #include "commands/progress.hpp"
-#include "headway/io/atomic_file.hpp"
-#include "headway/io/error.hpp"
 #include "headway/io/feature_io.hpp"
-#include "headway/io/g2o.hpp"
-#include "headway/io/manifest.hpp"
-#include "headway/io/sequence_frames.hpp"
-#include "headway/io/trajectory_io.hpp"
+#include "headway/pipeline/frontend.hpp"
 
 #ifndef HEADWAY_DATASETS_DIR
 #define HEADWAY_DATASETS_DIR "datasets"
@@ -51,37 +46,13 @@ void Run(LoopArgs& a) {
   if (a.dump_config) return DumpOptions(a.options);
   if (a.workspaces.empty()) throw CLI::RequiredError("WS");
   if (!a.train.empty()) return Train(a);
-  const fs::path ws = a.workspaces.front();
-  const io::Manifest manifest = io::ReadManifest(ws);
-  const io::Sequence seq = io::ReadWorkspaceSequence(manifest);
-  const auto frames = io::ReadFeatures(ws / "features.hwf");
-  if (!fs::exists(ws / "graph.g2o")) {
-    throw io::DataError(ws / "graph.g2o", "", "missing: run `headway odometry WS` first");
-  }
-  const auto graph = io::ReadPoseGraph3(ws / "graph.g2o").graph;
-  const auto keyframes = io::ReadKeyframes(ws / "keyframes.txt");
-  const core::Vocabulary vocabulary = io::ReadVocabulary(a.vocabulary);
   ProgressBar bar("loopclose", "keyframes", !a.quiet || a.progress);
-  const auto r =
-      loopclose::DetectLoops(io::SequenceFrames(seq), seq.camera.intrinsics, frames, keyframes,
-                             graph, vocabulary, a.options, {}, bar.Callback());
+  const pipeline::LoopcloseReport r =
+      pipeline::Loopclose(a.workspaces.front(), a.vocabulary, a.options, bar.Callback());
   bar.Finish();
-  core::PoseGraph3 with_loops = graph;
-  std::string table = "# from to score inliers\n";
-  for (const auto& l : r.loops) {
-    with_loops.edges.push_back({l.from, l.to, l.T_from_to, l.information});
-    char buf[96];
-    std::snprintf(buf, sizeof(buf), "%d %d %.4f %d\n", l.from, l.to, l.score, l.inliers);
-    table += buf;
-  }
-  io::WritePoseGraph3(ws / "loops.g2o", with_loops);
-  io::WriteAtomically(ws / "loops.txt", [&](std::ostream& o) { o << table; });
-  io::RecordStage(ws, "loopclose", FlattenOptions(a.options),
-                  {ws / "features.hwf", ws / "graph.g2o", ws / "keyframes.txt", a.vocabulary},
-                  {"loops.g2o", "loops.txt"});
   if (!a.quiet) {
     std::printf("loopclose: %zu keyframes, %zu candidates, %zu verified loops; %.2f s\n",
-                keyframes.size(), r.candidates, r.loops.size(), r.seconds);
+                r.keyframes, r.result.candidates, r.result.loops.size(), r.result.seconds);
   }
 }
 

@@ -8,8 +8,7 @@
 #include "commands/commands.hpp"
 #include "commands/options_file.hpp"
 #include "commands/progress.hpp"
-#include "headway/io/feature_io.hpp"
-#include "headway/io/manifest.hpp"
+#include "headway/pipeline/frontend.hpp"
 
 namespace headway::apps {
 namespace {
@@ -23,23 +22,14 @@ struct MatchArgs {
 void Run(MatchArgs& a) {
   if (a.dump_config) return DumpOptions(a.options);
   if (a.workspace.empty()) throw CLI::RequiredError("WS");
-  const std::filesystem::path ws = a.workspace;
-  io::ReadManifest(ws);  // a workspace made by extract
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto frames = io::ReadFeatures(ws / "features.hwf");
   ProgressBar bar("match", "pairs", !a.quiet || a.progress);
-  const auto pairs = features::MatchSequence(frames, a.options, bar.Callback());
+  const pipeline::MatchReport r = pipeline::Match(a.workspace, a.options, bar.Callback());
   bar.Finish();
-  io::WriteMatches(ws / "matches.hwm", pairs);
-  io::RecordStage(ws, "match", FlattenOptions(a.options), {ws / "features.hwf"}, {"matches.hwm"});
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!a.quiet) {
-    std::size_t total = 0;
-    for (const auto& p : pairs) total += p.matches.size();
     std::printf("match: %zu frame pairs (window %d), %.0f matches a pair; %.2f s, %.1f frames/s\n",
-                pairs.size(), a.options.window,
-                static_cast<double>(total) / std::max<std::size_t>(1, pairs.size()), s,
-                frames.size() / std::max(1e-9, s));
+                r.pairs, a.options.window,
+                static_cast<double>(r.matches) / std::max<std::size_t>(1, r.pairs), r.seconds,
+                r.frames / std::max(1e-9, r.seconds));
   }
 }
 

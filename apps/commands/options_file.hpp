@@ -1,6 +1,6 @@
 #pragma once
 // Shared by the stage commands: load a stage's Options from --config (unknown keys are errors),
-// dump them for --dump-config, flatten them for the manifest.
+// dump them for --dump-config (pipeline::FlattenOptions flattens them for the manifest).
 
 #include <CLI/CLI.hpp>
 #include <functional>
@@ -9,6 +9,7 @@
 #include <string>
 
 #include "headway/io/config.hpp"
+#include "headway/pipeline/workspace.hpp"
 
 namespace headway::apps {
 
@@ -50,11 +51,6 @@ void DumpOptions(Options options) {
   std::cout << writer.Text();
 }
 
-template <typename Options>
-std::map<std::string, std::string> FlattenOptions(Options options) {
-  io::ConfigFlattener flat;
-  Fields(flat, options);
-  return flat.values();
-}
+using pipeline::FlattenOptions;
 
 }  // namespace headway::apps

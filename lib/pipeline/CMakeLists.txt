@@ -1,5 +1,6 @@
 # The pipeline: what the stages read and write in a sequence folder or workspace (apps ->
 # pipeline -> stages -> io/core).
 headway_add_library(pipeline
-  SOURCES src/simulate.cpp
-  DEPENDS headway::core headway::io headway::sim)
+  SOURCES src/simulate.cpp src/frontend.cpp src/maps.cpp
+  DEPENDS headway::core headway::io headway::sim headway::features headway::odometry
+          headway::loopclose headway::octree headway::render)
