@@ -9,16 +9,9 @@
 #include "commands/commands.hpp"
 #include "commands/footprint.hpp"
 #include "commands/options_file.hpp"
-#include "headway/io/atomic_file.hpp"
-#include "headway/io/error.hpp"
-#include "headway/io/image_io.hpp"
-#include "headway/io/manifest.hpp"
-#include "headway/io/map_server.hpp"
-#include "headway/io/roadway_io.hpp"
-#include "headway/render/map_images.hpp"
+#include "headway/pipeline/navigation.hpp"
 
 namespace headway::apps {
-namespace fs = std::filesystem;
 namespace {
 
 struct CostmapArgs {
@@ -33,27 +26,7 @@ void Run(CostmapArgs& a) {
   if (a.dump_config) return DumpOptions(a.options);
   if (a.grid.empty()) throw CLI::RequiredError("GRID.yaml");
   if (a.out.empty()) throw CLI::RequiredError("--out");
-  navigation::Validate(a.options);
-  const core::OccupancyGrid map = io::ReadOccupancyMap(a.grid);
-  std::vector<core::Obstacle> obstacles;
-  if (!a.obstacles.empty()) obstacles = io::ReadObstacles(a.obstacles);
-  const core::CostGrid costs = navigation::BuildCostmap(map, obstacles, a.time, a.options);
-  const fs::path out = a.out;
-  fs::create_directories(out);
-  io::WriteCostMap(out / "costmap.yaml", costs);
-  render::CostImageLayers layers;
-  for (const auto& ob : obstacles) {
-    const auto outline = navigation::ObstacleOutline(ob, a.time);
-    if (!outline.empty()) layers.obstacles.push_back(outline);
-  }
-  io::WriteBytesAtomically(out / "costmap.png",
-                           io::EncodePicture(render::RenderCostmap(costs, layers)));
-  if (fs::exists(io::ManifestPath(out))) {
-    std::vector<fs::path> inputs{a.grid};
-    if (!a.obstacles.empty()) inputs.emplace_back(a.obstacles);
-    io::RecordStage(out, "costmap", FlattenOptions(a.options), inputs,
-                    {"costmap.yaml", "costmap.pgm", "costmap.png"});
-  }
+  const core::CostGrid costs = pipeline::Costmap({a.grid, a.out, a.obstacles, a.time, a.options});
   if (!a.quiet) {
     std::size_t lethal = 0, inscribed = 0, unknown = 0;
     for (auto v : costs.data()) {

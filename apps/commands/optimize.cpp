@@ -7,11 +7,7 @@
 
 #include "commands/commands.hpp"
 #include "commands/options_file.hpp"
-#include "headway/io/atomic_file.hpp"
-#include "headway/io/error.hpp"
-#include "headway/io/g2o.hpp"
-#include "headway/io/manifest.hpp"
-#include "headway/io/trajectory_io.hpp"
+#include "headway/pipeline/backend.hpp"
 
 namespace headway::apps {
 namespace fs = std::filesystem;
@@ -41,37 +37,6 @@ void Parse(OptimizeArgs& a) {
   }
 }
 
-std::string Report(const backend::OptimizeSummary& s, std::size_t vertices, std::size_t edges,
-                   int composed) {
-  char buf[1024];
-  std::snprintf(buf, sizeof(buf),
-                "vertices: %zu\nedges: %zu\ncomposed_initial_vertices: %d\n"
-                "initial_cost: %.10g\nfinal_cost: %.10g\ninitial_sesync_objective: %.10g\n"
-                "final_sesync_objective: %.10g\niterations: %d\nconverged: %s\n"
-                "init_seconds: %.4f\nsolve_seconds: %.4f\ntermination: %s\n",
-                vertices, edges, composed, s.initial_cost, s.final_cost, s.initial_objective,
-                s.final_objective, s.iterations, s.converged ? "true" : "false", s.init_seconds,
-                s.solve_seconds, s.termination.c_str());
-  return buf;
-}
-
-// Every frame's pose: its odometry relative to the latest keyframe, composed onto that
-// keyframe's optimised pose.
-core::Trajectory FrameTrajectory(const core::PoseGraph3& graph, const fs::path& ws) {
-  const auto odometry = io::ReadTumTrajectory(ws / "odometry.txt");
-  const auto keyframes = io::ReadKeyframes(ws / "keyframes.txt");
-  core::Trajectory out;
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < odometry.size(); ++i) {
-    while (k + 1 < keyframes.size() && keyframes[k + 1].frame <= i) ++k;
-    const auto kf = keyframes.at(k).frame;
-    const auto it = graph.vertices.find(static_cast<int>(kf));
-    if (it == graph.vertices.end()) throw std::invalid_argument("keyframe without a vertex");
-    out.Add(odometry[i].stamp, it->second * (odometry[kf].pose.Inverse() * odometry[i].pose));
-  }
-  return out;
-}
-
 void Run(OptimizeArgs& a) {
   if (a.dump_config) {
     io::ConfigWriter writer;
@@ -86,55 +51,12 @@ void Run(OptimizeArgs& a) {
   // benchmark file's edges are all trusted (its optimum is the published one).
   if (a.loss == "auto") a.loss = workspace ? "cauchy" : "none";
   Parse(a);
-  fs::path graph_file = a.graph;
-  fs::path out = a.out;
-  if (workspace) {
-    if (graph_file.empty()) {
-      graph_file = fs::exists(input / "loops.g2o") ? input / "loops.g2o" : input / "graph.g2o";
-    }
-    if (out.empty()) out = input;
-  } else {
-    graph_file = input;
-    if (out.empty()) throw CLI::RequiredError("--out (for a plain g2o file)");
-  }
-  if (!fs::exists(graph_file)) {
-    throw io::DataError(graph_file, "", "missing: run `headway odometry WS` first");
-  }
-  std::string report;  // the output folder is made only once the graph read and solved
-  backend::OptimizeSummary summary;
-  if (io::DetectG2oDimension(graph_file) == io::G2oDimension::k3D) {
-    const auto file = io::ReadPoseGraph3(graph_file);
-    if (a.options.weights == backend::Weights::kFull) io::CheckFullInformation(graph_file, file);
-    const auto r = backend::OptimizePoseGraph(file.graph, a.options);
-    fs::create_directories(out);
-    io::WritePoseGraph3(out / "optimized.g2o", r.graph);
-    report =
-        Report(r.summary, r.graph.vertices.size(), r.graph.edges.size(), file.composed_vertices);
-    summary = r.summary;
-    if (a.verbose) std::printf("%s\n", r.summary.full_report.c_str());
-    if (workspace && fs::exists(input / "odometry.txt") && fs::exists(input / "keyframes.txt")) {
-      io::WriteTumTrajectory(out / "trajectory.txt", FrameTrajectory(r.graph, input));
-    }
-  } else {
-    const auto file = io::ReadPoseGraph2(graph_file);
-    if (a.options.weights == backend::Weights::kFull) io::CheckFullInformation(graph_file, file);
-    const auto r = backend::OptimizePoseGraph(file.graph, a.options);
-    fs::create_directories(out);
-    io::WritePoseGraph2(out / "optimized.g2o", r.graph);
-    report =
-        Report(r.summary, r.graph.vertices.size(), r.graph.edges.size(), file.composed_vertices);
-    summary = r.summary;
-    if (a.verbose) std::printf("%s\n", r.summary.full_report.c_str());
-  }
-  io::WriteAtomically(out / "optimize_summary.txt", [&](std::ostream& o) { o << report; });
-  if (workspace && fs::exists(io::ManifestPath(input))) {
-    std::map<std::string, std::string> options{
-        {"optimize.weights", a.weights}, {"optimize.init", a.init}, {"optimize.loop_loss", a.loss}};
-    std::vector<std::string> outputs{"optimized.g2o", "optimize_summary.txt"};
-    if (fs::exists(out / "trajectory.txt")) outputs.push_back("trajectory.txt");
-    io::RecordStage(input, "optimize", options, {graph_file}, outputs);
-  }
-  if (!a.quiet) std::printf("%s", report.c_str());
+  if (!workspace && a.out.empty()) throw CLI::RequiredError("--out (for a plain g2o file)");
+  const pipeline::OptimizeReport r =
+      pipeline::Optimize({input, a.out, a.graph, a.options, a.weights, a.init, a.loss});
+  const backend::OptimizeSummary& summary = r.summary;
+  if (a.verbose) std::printf("%s\n", summary.full_report.c_str());
+  if (!a.quiet) std::printf("%s", r.text.c_str());
   if (!summary.converged) {
     throw NotConverged("the optimisation did not converge (" + summary.termination + ", " +
                        std::to_string(summary.iterations) +

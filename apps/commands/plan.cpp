@@ -8,37 +8,14 @@
 #include "commands/commands.hpp"
 #include "commands/footprint.hpp"
 #include "commands/options_file.hpp"
-#include "commands/workspace.hpp"
-#include "headway/core/frames.hpp"
-#include "headway/io/atomic_file.hpp"
-#include "headway/io/error.hpp"
-#include "headway/io/image_io.hpp"
 #include "headway/io/manifest.hpp"
-#include "headway/io/map_server.hpp"
-#include "headway/io/roadway_io.hpp"
-#include "headway/io/trajectory_io.hpp"
-#include "headway/navigation/closed_loop.hpp"
-#include "headway/navigation/global_planner.hpp"
-#include "headway/render/map_images.hpp"
+#include "headway/pipeline/navigation.hpp"
 
 namespace headway::apps {
 namespace fs = std::filesystem;
 namespace {
 
-struct PlanOptions {
-  navigation::GlobalPlannerOptions global;
-  navigation::LocalPlannerOptions local;
-  bool run_local = true;
-};
-
-template <typename Io>
-void Fields(Io& io, PlanOptions& o) {
-  io.Section("plan");
-  io.Field("run_local", o.run_local);
-  navigation::Fields(io, o.global);
-  navigation::Fields(io, o.local);
-  io.EndSection();
-}
+using pipeline::PlanOptions;
 
 struct PlanArgs {
   std::string costmap, out, start, goal, obstacles, footprint, config;
@@ -46,158 +23,25 @@ struct PlanArgs {
   bool dump_config = false, quiet = false;
 };
 
-// First and last keyframe body poses (x, y, body yaw) of a workspace.
-std::pair<Eigen::Vector3d, Eigen::Vector3d> KeyframeEnds(const fs::path& ws) {
-  const io::Manifest m = io::ReadManifest(ws);
-  const core::Trajectory T = io::ReadTumTrajectory(DefaultPosesFile(ws));
-  if (T.empty()) throw io::DataError(DefaultPosesFile(ws), "", "no poses for --start/--goal");
-  std::vector<double> stamps;
-  if (fs::exists(ws / "keyframes.txt")) {
-    for (const auto& k : io::ReadKeyframes(ws / "keyframes.txt")) stamps.push_back(k.stamp);
-  }
-  if (stamps.empty()) stamps = {T.poses().front().stamp, T.poses().back().stamp};
-  auto body = [&](double stamp) {
-    const core::Pose3 T_map_body =
-        T[*T.Nearest(stamp)].pose * m.camera.mounting.T_body_camera.Inverse();
-    const auto angles = core::BodyAnglesFromRotation(T_map_body.RotationMatrix());
-    return Eigen::Vector3d(T_map_body.translation().x(), T_map_body.translation().y(), angles.yaw);
-  };
-  return {body(stamps.front()), body(stamps.back())};
-}
-
-// The static map the local planner drives in: lethal cells occupied, unknown kept.
-core::OccupancyGrid StaticMap(const core::CostGrid& costs) {
-  core::OccupancyGrid map(costs.width(), costs.height(), costs.resolution(), costs.origin(), 0);
-  for (std::size_t i = 0; i < costs.data().size(); ++i) {
-    const std::uint8_t c = costs.data()[i];
-    map.data()[i] = c == navigation::kLethal ? 100 : c == navigation::kUnknown ? -1 : 0;
-  }
-  return map;
-}
-
 void Run(PlanArgs& a) {
   if (a.dump_config) return DumpOptions(a.options);
   if (a.costmap.empty()) throw CLI::RequiredError("COSTMAP.yaml");
   if (a.out.empty()) throw CLI::RequiredError("--out");
-  navigation::Validate(a.options.local);
-  const fs::path out = a.out;
-  const bool workspace = fs::exists(io::ManifestPath(out));
-  Eigen::Vector3d start, goal;
+  pipeline::PlanRequest request{a.costmap, a.out, {}, {}, a.obstacles, {}, a.options};
   if (a.start.empty() || a.goal.empty()) {
-    if (!workspace) throw CLI::RequiredError("--start and --goal (--out is not a workspace)");
-    std::tie(start, goal) = KeyframeEnds(out);
-  }
-  if (!a.start.empty()) start = ParsePose("--start", a.start);
-  if (!a.goal.empty()) goal = ParsePose("--goal", a.goal);
-  navigation::CostmapOptions cm;
-  if (!a.footprint.empty()) cm.footprint = ParseFootprint(a.footprint);
-  const core::CostGrid costs = io::ReadCostMap(a.costmap);
-  std::vector<core::Obstacle> obstacles;
-  fs::path obstacles_file = a.obstacles;
-  if (obstacles_file.empty() && workspace) {
-    const fs::path seq_obstacles = io::ReadManifest(out).sequence / "obstacles.yaml";
-    if (fs::exists(seq_obstacles)) obstacles_file = seq_obstacles;
-  }
-  if (!obstacles_file.empty()) obstacles = io::ReadObstacles(obstacles_file);
-
-  const auto cell = [&](const Eigen::Vector3d& p, const char* what) {
-    const auto c = costs.CellOf(p.head<2>());
-    if (!c) {
-      throw io::DataError(a.costmap, "",
-                          std::string(what) + " (" + std::to_string(p.x()) + ", " +
-                              std::to_string(p.y()) + ") lies outside the map");
-    }
-    return *c;
-  };
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto cells =
-      navigation::PlanCells(costs, cell(start, "--start"), cell(goal, "--goal"), a.options.global);
-  const double global_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!cells) {
-    throw io::DataError(a.costmap, "",
-                        "no path from the start to the goal: every route crosses a "
-                        "cost of 253 or more (or unknown cells)");
-  }
-  const auto path = navigation::PathPoses(costs, *cells, start, goal, a.options.global);
-  fs::create_directories(out);
-  io::WriteAtomically(out / "path.txt", [&](std::ostream& o) {
-    char buf[128];
-    for (const auto& p : path) {
-      std::snprintf(buf, sizeof(buf), "%.4f %.4f %.6f\n", p.x(), p.y(), p.z());
-      o << buf;
-    }
-  });
-  std::vector<std::string> outputs{"path.txt", "plan.png", "plan_summary.txt"};
-  double length = 0.0;
-  for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).head<2>().norm();
-  char buf[1024];
-  std::snprintf(buf, sizeof(buf),
-                "global_planner: %s\nglobal_cost: %.3f\ncells_expanded: %zu\npath_length_m: %.3f\n"
-                "seconds_global: %.4f\n",
-                a.options.global.astar ? "A*" : "Dijkstra", cells->cost, cells->expanded, length,
-                global_s);
-  std::string summary = buf;
-
-  render::CostImageLayers layers;
-  for (const auto& p : path) layers.global_path.push_back(p.head<2>());
-  navigation::LocalRun local;
-  if (a.options.run_local) {
-    local = navigation::RunLocalPlanner(StaticMap(costs), obstacles, path, cm, a.options.local,
-                                        a.options.global);
-    io::WriteAtomically(out / "local_path.txt", [&](std::ostream& o) {
-      for (const auto& s : local.steps) {
-        std::snprintf(buf, sizeof(buf), "%.3f %.4f %.4f %.6f %.4f %.5f\n", s.t, s.pose.x(),
-                      s.pose.y(), s.pose.z(), s.v, s.omega);
-        o << buf;
-      }
-    });
-    outputs.push_back("local_path.txt");
-    const navigation::LocalRunStats st = navigation::Stats(local, a.options.local.control_period);
-    double last_footprint = -1e9;
-    for (std::size_t i = 0; i < local.steps.size(); ++i) {
-      const auto& s = local.steps[i];
-      layers.local_path.push_back(s.pose.head<2>());
-      if (s.t - last_footprint >= 8.0) {
-        layers.footprints.push_back({s.pose, cm.footprint});
-        last_footprint = s.t;
-      }
-      if (i % 25 == 0) {
-        for (const auto& outline : local.obstacle_outlines[i]) layers.obstacles.push_back(outline);
-      }
-    }
-    std::snprintf(buf, sizeof(buf),
-                  "local_outcome: %s\nlocal_reached_goal: %s\nlocal_steps: %zu\n"
-                  "local_seconds_simulated: %.1f\nlocal_min_clearance_m: %.3f\n"
-                  "local_max_velocity: %.3f\nlocal_max_acceleration: %.3f\nband_ms_mean: %.2f\n"
-                  "band_ms_max: %.2f\nobstacles: %zu\nlocal_replans: %d\nlocal_vetoed_steps: %d\n"
-                  "local_emergency_stops: %d\nlocal_deferred_obstacles: %d\n",
-                  navigation::OutcomeName(local.outcome), local.reached ? "yes" : "no",
-                  local.steps.size(), st.seconds, st.min_clearance, st.max_velocity,
-                  st.max_acceleration, st.band_ms_mean, st.band_ms_max, obstacles.size(),
-                  local.replans, local.vetoed_steps, local.emergency_stops,
-                  local.deferred_obstacles);
-    summary += buf;
-    if (!local.reached) {
-      std::snprintf(buf, sizeof(buf),
-                    "local_blocked_at_s: %.1f\nlocal_blocked_pose: %.3f %.3f %.4f\n",
-                    local.blocked_time, local.blocked_pose.x(), local.blocked_pose.y(),
-                    local.blocked_pose.z());
-      summary += buf;
+    if (!fs::exists(io::ManifestPath(a.out))) {
+      throw CLI::RequiredError("--start and --goal (--out is not a workspace)");
     }
   }
-  io::WriteBytesAtomically(out / "plan.png",
-                           io::EncodePicture(render::RenderCostmap(costs, layers)));
-  io::WriteAtomically(out / "plan_summary.txt", [&](std::ostream& o) { o << summary; });
-  if (workspace) {
-    std::vector<fs::path> inputs{a.costmap};
-    if (!obstacles_file.empty()) inputs.push_back(obstacles_file);
-    io::RecordStage(out, "plan", FlattenOptions(a.options), inputs, outputs);
-  }
+  if (!a.start.empty()) request.start = ParsePose("--start", a.start);
+  if (!a.goal.empty()) request.goal = ParsePose("--goal", a.goal);
+  if (!a.footprint.empty()) request.footprint = ParseFootprint(a.footprint);
+  const pipeline::PlanReport r = pipeline::Plan(request);
+  const navigation::LocalRun& local = r.local;
   if (!a.quiet) {
     std::printf("plan: %s path %.1f m (cost %.0f, %zu cells expanded, %.3f s)",
-                a.options.global.astar ? "A*" : "Dijkstra", length, cells->cost, cells->expanded,
-                global_s);
+                a.options.global.astar ? "A*" : "Dijkstra", r.length, r.cells.cost,
+                r.cells.expanded, r.global_seconds);
     if (a.options.run_local) {
       if (local.reached) {
         std::printf("; local plan reached the goal in %.1f s", local.steps.back().t);
