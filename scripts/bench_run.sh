@@ -26,15 +26,10 @@ for seq in "$@"; do
   frames=$(grep -vc '^#' "$ws/odometry.txt")
   keyframes=$(grep -vc '^#' "$ws/keyframes.txt")
   span=$(awk '!/^#/ { if (first == "") first = $1; last = $1 } END { printf "%.1f", last - first }' "$seq/rgb.txt")
-  rates=$(awk -v n="$frames" '
-    match($0, /"name": *"[a-z]+"/) {
-      name = substr($0, RSTART, RLENGTH); sub(/.*: *"/, "", name); sub(/"$/, "", name)
-      if (match($0, /"seconds": *[0-9.eE+-]+/)) {
-        v = substr($0, RSTART, RLENGTH); sub(/.*: */, "", v); s[name] = v + 0
-      }
-    }
-    function r(x) { return (x in s && s[x] > 0) ? sprintf("%.0f", n / s[x]) : "-" }
-    END { printf "%s / %s / %s / %s / %s", r("extract"), r("match"), r("odometry"), r("loopclose"), r("octree") }
+  rates=$(jq -r --argjson n "$frames" '
+    def r(x): ([.stages[] | select(.name == x and .seconds > 0) | $n / .seconds | round | tostring]
+               | first) // "-";
+    "\(r("extract")) / \(r("match")) / \(r("odometry")) / \(r("loopclose")) / \(r("octree"))"
   ' "$ws/report.json")
   ate_odo="-"; ate_loop="-"; rpe="-"
   if [ -f "$seq/groundtruth.txt" ]; then

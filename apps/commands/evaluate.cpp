@@ -8,13 +8,11 @@
 
 #include "commands/commands.hpp"
 #include "headway/eval/loops.hpp"
-#include "headway/eval/plot.hpp"
 #include "headway/eval/report.hpp"
-#include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/g2o.hpp"
-#include "headway/io/image_io.hpp"
 #include "headway/io/trajectory_io.hpp"
+#include "headway/pipeline/evaluation.hpp"
 
 namespace headway::apps {
 namespace {
@@ -73,8 +71,6 @@ void Run(EvaluateArgs& args) {
   if (!eval::ParseDeltaUnit(args.delta_unit, &args.rpe.unit)) {
     throw CLI::ValidationError("--delta-unit", "must be frames, seconds or metres");
   }
-  args.rpe.offset = args.ate.offset;
-  args.rpe.scale = args.ate.scale;
   if (args.est.empty() && args.make_relations.empty()) {
     throw CLI::RequiredError("--est (or --make-relations with --gt)");
   }
@@ -85,51 +81,20 @@ void Run(EvaluateArgs& args) {
     throw CLI::RequiredError("--gt (the reference for --make-relations)");
   }
 
-  std::optional<core::Trajectory> gt;
-  if (!args.gt.empty()) gt = io::ReadTumTrajectory(args.gt);
   if (!args.make_relations.empty()) {
-    const auto relations = eval::MakeRelations(*gt, args.make);
+    const auto relations = eval::MakeRelations(io::ReadTumTrajectory(args.gt), args.make);
     io::WriteRelations(args.make_relations, relations);
     if (!args.quiet) {
       std::cout << "wrote " << relations.size() << " relations to " << args.make_relations << "\n";
     }
     if (args.est.empty()) return;
   }
-
-  const core::Trajectory est = io::ReadTumTrajectory(args.est);
-  if (est.empty()) throw std::invalid_argument(args.est + ": the estimate has no poses");
-  eval::EvaluationReport report;
-  report.rpe_options = args.rpe;
-  if (gt) {
-    if (gt->empty()) throw std::invalid_argument(args.gt + ": the ground truth has no poses");
-    report.ate = eval::ComputeAte(*gt, est, args.ate);
-    try {
-      report.rpe = eval::ComputeRpe(*gt, est, args.rpe);
-    } catch (const std::invalid_argument& e) {
-      // A trajectory shorter than the RPE delta still has an ATE and drift.
-      if (!args.quiet) std::cerr << "evaluate: no RPE: " << e.what() << "\n";
-    }
-    args.drift.scale = report.ate->alignment.scale;
-    report.drift = eval::ComputeDrift(*gt, est, report.ate->pairs, args.drift);
-  }
-  if (!args.relations.empty()) {
-    eval::RelationOptions options;
-    options.max_difference = args.ate.max_difference;
-    report.relations = eval::EvaluateRelations(est, io::ReadRelations(args.relations), options);
-  }
-
-  if (!args.plot.empty()) {
-    if (!report.ate) throw CLI::RequiredError("--gt (for --plot)");
-    eval::PlotOptions plot;
-    plot.title = "ATE RMSE " + std::to_string(report.ate->error.rmse) + " m";
-    io::WriteBytesAtomically(args.plot,
-                             io::EncodePicture(eval::RenderAtePlot(*gt, est, *report.ate, plot)));
-  }
-  if (!args.json.empty()) {
-    const std::string json = eval::ToJson(report);
-    io::WriteAtomically(args.json, [&](std::ostream& out) { out << json; });
-  }
-  if (!args.quiet) std::cout << eval::ToText(report);
+  if (!args.plot.empty() && args.gt.empty()) throw CLI::RequiredError("--gt (for --plot)");
+  const pipeline::EvaluateReport r = pipeline::Evaluate(
+      {args.gt, args.est, args.relations, args.plot, args.json, args.ate, args.rpe, args.drift});
+  if (args.quiet) return;
+  if (!r.no_rpe.empty()) std::cerr << "evaluate: no RPE: " << r.no_rpe << "\n";
+  std::cout << eval::ToText(r.figures);
 }
 
 }  // namespace

@@ -20,23 +20,6 @@ struct OptimizeArgs {
   bool dump_config = false, quiet = false, verbose = false;
 };
 
-void Parse(OptimizeArgs& a) {
-  a.options.weights =
-      a.weights == "isotropic" ? backend::Weights::kIsotropic : backend::Weights::kFull;
-  a.options.init = a.init == "file" ? backend::Init::kFile : backend::Init::kChordal;
-  a.options.loop_loss = a.loss == "huber"    ? backend::Loss::kHuber
-                        : a.loss == "cauchy" ? backend::Loss::kCauchy
-                                             : backend::Loss::kNone;
-  if (a.weights != "full" && a.weights != "isotropic") {
-    throw CLI::ValidationError("--weights", "full or isotropic");
-  }
-  if (a.init != "chordal" && a.init != "file")
-    throw CLI::ValidationError("--init", "chordal or file");
-  if (a.loss != "auto" && a.loss != "none" && a.loss != "huber" && a.loss != "cauchy") {
-    throw CLI::ValidationError("--loop-loss", "auto, none, huber or cauchy");
-  }
-}
-
 void Run(OptimizeArgs& a) {
   if (a.dump_config) {
     io::ConfigWriter writer;
@@ -47,13 +30,10 @@ void Run(OptimizeArgs& a) {
   if (a.input.empty()) throw CLI::RequiredError("WS or FILE.g2o");
   const fs::path input = a.input;
   const bool workspace = fs::is_directory(input);
-  // Detected loops may be false: a workspace's loop edges get a Cauchy loss by default; a
-  // benchmark file's edges are all trusted (its optimum is the published one).
-  if (a.loss == "auto") a.loss = workspace ? "cauchy" : "none";
-  Parse(a);
   if (!workspace && a.out.empty()) throw CLI::RequiredError("--out (for a plain g2o file)");
-  const pipeline::OptimizeReport r =
-      pipeline::Optimize({input, a.out, a.graph, a.options, a.weights, a.init, a.loss});
+  pipeline::OptimizeRequest request{input, a.out, a.graph, a.options, a.weights, a.init, a.loss};
+  pipeline::ResolveOptimizeNames(request);
+  const pipeline::OptimizeReport r = pipeline::Optimize(request);
   const backend::OptimizeSummary& summary = r.summary;
   if (a.verbose) std::printf("%s\n", summary.full_report.c_str());
   if (!a.quiet) std::printf("%s", r.text.c_str());

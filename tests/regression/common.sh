@@ -36,6 +36,11 @@ expect_exit() {
 }
 
 # metric NAME VALUE: records a metric for compare_baseline.
+# stage_status REPORT STAGE: the stage's status in a run's report.json.
+stage_status() {
+  jq -r --arg s "$2" '.stages[] | select(.name == $s) | .status' "$1"
+}
+
 metric() {
   echo "$1 $2" >>"$WORK/metrics.txt"
 }

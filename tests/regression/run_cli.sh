@@ -9,9 +9,9 @@ cat "$WORK/run1.out"
 for f in report.json report.html evaluation.json ate.png trajectory.txt cloud.pcd map.bt costmap.yaml; do
   [ -s "$WORK/ws/$f" ] || fail "run left no $f"
 done
-grep -q '"name": "grid", "status": "not applicable"' "$WORK/ws/report.json" ||
+[ "$(stage_status "$WORK/ws/report.json" grid)" = "not applicable" ] ||
   fail "grid should not apply without laser data"
-grep -q '"name": "evaluate", "status": "ran"' "$WORK/ws/report.json" || fail "evaluate did not run"
+[ "$(stage_status "$WORK/ws/report.json" evaluate)" = ran ] || fail "evaluate did not run"
 grep -q 'data:image/png;base64,' "$WORK/ws/report.html" || fail "report.html has no inline pictures"
 ate=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/ws/evaluation.txt")
 echo "7-Scenes through run: ATE $ate m"
@@ -53,7 +53,7 @@ printf 'octree:\n  keyframes_only: true\n' >"$WORK/small.yaml"
 "$HEADWAY" run "$WORK/small" --out "$WORK/small_ws" --config "$WORK/small.yaml" >"$WORK/small.out" ||
   { cat "$WORK/small.out"; fail "run on the small simulated roadway failed"; }
 for stage in extract match odometry loopclose optimize pose octree grid costmap plan evaluate; do
-  grep -q "\"name\": \"$stage\", \"status\": \"ran\"" "$WORK/small_ws/report.json" ||
+  [ "$(stage_status "$WORK/small_ws/report.json" "$stage")" = ran ] ||
     fail "small: stage $stage did not run"
 done
 small_ate=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/small_ws/evaluation.txt")
@@ -76,7 +76,7 @@ cp "$WORK/small/groundtruth.txt" "$WORK/groundtruth_good.txt"
 printf 'not a pose line\n' >>"$WORK/small/groundtruth.txt"
 "$HEADWAY" run "$WORK/small" --out "$WORK/small_ws" --config "$WORK/small.yaml" --from evaluate \
   >"$WORK/small3.out" 2>&1 || true
-grep -q '"name": "evaluate", "status": "failed"' "$WORK/small_ws/report.json" ||
+[ "$(stage_status "$WORK/small_ws/report.json" evaluate)" = failed ] ||
   fail "evaluate on a bad ground truth did not fail"
 cmp -s "$WORK/evaluation_before.txt" "$WORK/small_ws/evaluation.txt" ||
   fail "a failed evaluate changed evaluation.txt"

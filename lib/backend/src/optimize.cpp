@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "headway/core/options.hpp"
 #include "se3_error.hpp"
 #include "weights.hpp"
 
@@ -206,8 +207,7 @@ double SeSyncObjective(const core::PoseGraph2& g) {
 
 OptimizeResult<core::PoseGraph3> OptimizePoseGraph(const core::PoseGraph3& input,
                                                    const OptimizeOptions& o) {
-  std::string why;
-  if (!o.IsValid(&why)) throw std::invalid_argument(why);
+  core::RequireValid(o);
   OptimizeResult<core::PoseGraph3> result;
   const auto t0 = Clock::now();
   result.graph = o.init == Init::kChordal ? ChordalInitialization(input) : input;
@@ -261,8 +261,7 @@ OptimizeResult<core::PoseGraph3> OptimizePoseGraph(const core::PoseGraph3& input
 
 OptimizeResult<core::PoseGraph2> OptimizePoseGraph(const core::PoseGraph2& input,
                                                    const OptimizeOptions& o) {
-  std::string why;
-  if (!o.IsValid(&why)) throw std::invalid_argument(why);
+  core::RequireValid(o);
   OptimizeResult<core::PoseGraph2> result;
   const auto t0 = Clock::now();
   result.graph = o.init == Init::kChordal ? ChordalInitialization(input) : input;

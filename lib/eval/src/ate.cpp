@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "headway/core/association.hpp"
+#include "headway/core/options.hpp"
 
 namespace headway::eval {
 
@@ -32,8 +33,7 @@ std::vector<double> StampsOf(const core::Trajectory& t) {
 
 AteResult ComputeAte(const core::Trajectory& gt, const core::Trajectory& est,
                      const AteOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  core::RequireValid(options);
   AteResult result;
   result.pairs =
       core::AssociateStamps(StampsOf(gt), StampsOf(est), options.offset, options.max_difference);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "headway/core/options.hpp"
+
 namespace headway::eval {
 namespace {
 
@@ -72,8 +74,7 @@ bool RpeOptions::IsValid(std::string* why) const {
 
 RpeResult ComputeRpe(const core::Trajectory& gt, const core::Trajectory& est,
                      const RpeOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  core::RequireValid(options);
   if (gt.size() < 2 || est.size() < 2) {
     throw std::invalid_argument("both trajectories need at least 2 poses");
   }

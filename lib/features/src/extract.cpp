@@ -12,6 +12,7 @@
 
 #include "frame_pool.hpp"
 #include "headway/core/error.hpp"
+#include "headway/core/options.hpp"
 #include "headway/features/lift.hpp"
 
 namespace headway::features {
@@ -180,8 +181,7 @@ bool ExtractOptions::IsValid(std::string* why) const {
 ExtractResult ExtractFeatures(const core::RgbdFrames& source, const core::CameraIntrinsics& camera,
                               const ExtractOptions& options, const core::ProgressFn& progress,
                               std::vector<core::FrameFeatures> known) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  core::RequireValid(options);
   const auto start = std::chrono::steady_clock::now();
   ExtractResult result;
   result.frames.resize(source.size());

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "headway/core/options.hpp"
+
 namespace headway::features {
 namespace {
 
@@ -117,8 +119,7 @@ core::FrameMatches MatchPair(const core::FrameFeatures& a, const core::FrameFeat
 std::vector<core::FrameMatches> MatchSequence(const std::vector<core::FrameFeatures>& frames,
                                               const MatchOptions& o,
                                               const core::ProgressFn& progress) {
-  std::string why;
-  if (!o.IsValid(&why)) throw std::invalid_argument(why);
+  core::RequireValid(o);
   std::vector<std::pair<std::size_t, std::size_t>> pairs;
   for (std::size_t k = 1; k < frames.size(); ++k) {
     const std::size_t first = k > static_cast<std::size_t>(o.window) ? k - o.window : 0;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "headway/core/options.hpp"
 #include "ray_trace.hpp"
 
 namespace headway::laser {
@@ -13,10 +14,9 @@ namespace {
 double LogOdds(double p) { return std::log(p / (1.0 - p)); }
 }  // namespace
 
-void Validate(const OccupancyOptions& o) {
-  auto need = [](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(std::string("grid option ") + what);
-  };
+bool OccupancyOptions::IsValid(std::string* why) const {
+  const OccupancyOptions& o = *this;
+  core::OptionChecks need("grid option ");
   need(o.resolution > 0.001 && o.resolution <= 10.0, "resolution must be in (0.001, 10] m");
   need(o.prob_hit > 0.5 && o.prob_hit < 1.0, "prob_hit must be in (0.5, 1)");
   need(o.prob_miss > 0.0 && o.prob_miss < 0.5, "prob_miss must be in (0, 0.5)");
@@ -26,6 +26,7 @@ void Validate(const OccupancyOptions& o) {
   need(o.margin >= 0.0, "margin must be >= 0");
   need(o.no_return_range >= 0.0, "no_return_range must be >= 0");
   need(o.body_radius >= 0.0, "body_radius must be >= 0");
+  return need.Passed(why);
 }
 
 ScanInMap ProjectScan(const core::LaserScan& scan, const core::Pose3& T, double max_range,
@@ -60,7 +61,7 @@ ScanInMap ProjectScan(const core::LaserScan& scan, const core::Pose2& T, double 
 core::OccupancyGrid BuildOccupancyGrid(const std::vector<ScanInMap>& scans,
                                        const OccupancyOptions& o,
                                        const std::vector<Eigen::Vector2d>& body_path) {
-  Validate(o);
+  core::RequireValid(o);
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector2d hi = -lo;
   auto grow = [&](const Eigen::Vector2d& p) {

@@ -15,6 +15,7 @@
 
 #include "graph_options.hpp"
 #include "headway/backend/optimize.hpp"
+#include "headway/core/options.hpp"
 #include "headway/laser/occupancy.hpp"
 #include "motion_fusion.hpp"
 #include "pair_refinement.hpp"
@@ -91,10 +92,9 @@ Eigen::Matrix3d Information(double sigma_xy, double sigma_theta) {
 
 }  // namespace
 
-void Validate(const SlamOptions& o) {
-  auto need = [](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(std::string("laser SLAM option ") + what);
-  };
+bool SlamOptions::IsValid(std::string* why) const {
+  const SlamOptions& o = *this;
+  core::OptionChecks need("laser SLAM option ");
   need(o.resolution > 0.005 && o.resolution <= 1.0, "resolution must be in (0.005, 1] m");
   need(o.max_range > o.min_range && o.min_range >= 0.0, "max_range must exceed min_range >= 0");
   need(o.scans_per_submap >= 2, "scans_per_submap must be >= 2");
@@ -133,12 +133,13 @@ void Validate(const SlamOptions& o) {
        "refine.max_rms and refine.max_correction_* must be > 0");
   need(r.sigma > 0.0 && r.effective_points > 0.0 && r.loss_scale > 0.0,
        "refine.sigma, refine.effective_points and refine.loss_scale must be > 0");
+  return need.Passed(why);
 }
 
 SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
                         const std::vector<core::Pose2>* odometry, const SlamOptions& o,
                         const core::ProgressFn& progress) {
-  Validate(o);
+  core::RequireValid(o);
   if (odometry && odometry->size() != scans.size()) {
     throw std::invalid_argument("laser SLAM: odometry must have one pose per scan");
   }

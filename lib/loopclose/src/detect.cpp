@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "headway/core/options.hpp"
 #include "headway/features/match.hpp"
 #include "headway/loopclose/loopclose.hpp"
 
@@ -29,8 +30,7 @@ LoopResult DetectLoops(const core::RgbdFrames& source, const core::CameraIntrins
                        const core::PoseGraph3& graph, const core::Vocabulary& vocabulary,
                        const LoopOptions& o, const odometry::OdometryOptions& registration,
                        const core::ProgressFn& progress) {
-  std::string why;
-  if (!o.IsValid(&why)) throw std::invalid_argument(why);
+  core::RequireValid(o);
   if (vocabulary.empty()) throw std::invalid_argument("the vocabulary is empty");
   const auto start = std::chrono::steady_clock::now();
   LoopResult result;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <memory>
 
+#include "headway/core/options.hpp"
+
 namespace headway::navigation {
 namespace {
 
@@ -53,7 +55,7 @@ LocalRun RunLocalPlanner(const core::OccupancyGrid& map,
                          const std::vector<core::Obstacle>& obstacles,
                          const std::vector<Eigen::Vector3d>& path, const CostmapOptions& cm,
                          const LocalPlannerOptions& o, const GlobalPlannerOptions& global) {
-  Validate(o);
+  core::RequireValid(o);
   LocalRun run;
   if (path.size() < 2) return run;
   const auto& fp = cm.footprint;

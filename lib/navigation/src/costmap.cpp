@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "headway/core/options.hpp"
+
 namespace headway::navigation {
 
 std::vector<Eigen::Vector2d> DefaultFootprint() {
@@ -29,15 +31,15 @@ double CircumscribedRadius(const std::vector<Eigen::Vector2d>& fp) {
   return r;
 }
 
-void Validate(const CostmapOptions& o) {
-  auto need = [](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(std::string("costmap option ") + what);
-  };
+bool CostmapOptions::IsValid(std::string* why) const {
+  const CostmapOptions& o = *this;
+  core::OptionChecks need("costmap option ");
   need(o.footprint.size() >= 3, "footprint needs at least 3 vertices");
   need(o.inflation_radius >= 0.0, "inflation_radius must be >= 0");
   need(o.cost_scaling >= 0.0, "cost_scaling must be >= 0");
   need(o.lethal_threshold >= 1 && o.lethal_threshold <= 100,
        "lethal_threshold must be in [1, 100]");
+  return need.Passed(why);
 }
 
 std::uint8_t InflatedCost(double distance, double inscribed, double k) {
@@ -99,7 +101,7 @@ void MarkObstacles(const std::vector<core::Obstacle>& obstacles, double t, core:
 }
 
 void Inflate(const CostmapOptions& o, core::CostGrid& g) {
-  Validate(o);
+  core::RequireValid(o);
   const double inscribed = InscribedRadius(o.footprint);
   const double res = g.resolution();
   // Exact Euclidean distance (in cells, between cell centres) to the nearest lethal cell.

@@ -12,6 +12,7 @@
 #include <string>
 #include <tuple>
 
+#include "headway/core/options.hpp"
 #include "headway/core/pose.hpp"
 #include "headway/navigation/collision.hpp"
 #include "headway/navigation/global_planner.hpp"
@@ -207,10 +208,9 @@ struct EndAccelerationCost {
 
 }  // namespace
 
-void Validate(const LocalPlannerOptions& o) {
-  auto need = [](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(std::string("local planner option ") + what);
-  };
+bool LocalPlannerOptions::IsValid(std::string* why) const {
+  const LocalPlannerOptions& o = *this;
+  core::OptionChecks need("local planner option ");
   need(o.max_velocity > 0 && o.max_velocity_backwards >= 0 && o.max_angular_velocity > 0,
        "velocity limits must be > 0");
   need(o.max_acceleration > 0 && o.max_angular_acceleration > 0, "acceleration limits must be > 0");
@@ -221,6 +221,7 @@ void Validate(const LocalPlannerOptions& o) {
        "goal_tolerance, iterations and max_time must be > 0");
   need(o.stall_time > 0 && o.replan_wait > 0 && o.backup_distance >= 0 && o.agent_standoff >= 0,
        "stall_time, replan_wait > 0, backup_distance and agent_standoff >= 0");
+  return need.Passed(why);
 }
 
 ClearanceField::ClearanceField(const core::CostGrid& g)
@@ -335,7 +336,7 @@ Band OptimizeBand(const Band& in, const std::vector<Eigen::Vector2d>& via,
 LocalPlanner::LocalPlanner(std::vector<Eigen::Vector3d> path, std::vector<Eigen::Vector2d> fp,
                            const LocalPlannerOptions& o)
     : path_(std::move(path)), footprint_(std::move(fp)), o_(o) {
-  Validate(o_);
+  core::RequireValid(o_);
 }
 
 void LocalPlanner::SetGlobalPath(std::vector<Eigen::Vector3d> path) {

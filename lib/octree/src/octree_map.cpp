@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "headway/core/error.hpp"
+#include "headway/core/options.hpp"
 #include "headway/pointcloud/pcl_ops.hpp"
 
 namespace headway::octree {
@@ -247,10 +248,9 @@ void InsertFrame(const FramePoints& f, const OctreeOptions& o, octomap::OcTree& 
 
 }  // namespace
 
-void Validate(const OctreeOptions& o) {
-  auto need = [](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(std::string("octree option ") + what);
-  };
+bool OctreeOptions::IsValid(std::string* why) const {
+  const OctreeOptions& o = *this;
+  core::OptionChecks need("octree option ");
   need(o.resolution > 0.001 && o.resolution <= 10.0, "resolution must be in (0.001, 10] m");
   need(o.max_range > o.min_range && o.min_range >= 0.0, "max_range must exceed min_range >= 0");
   need(o.pixel_step >= 1, "pixel_step must be >= 1");
@@ -265,6 +265,7 @@ void Validate(const OctreeOptions& o) {
   need(o.band_max > o.band_min, "band_max must exceed band_min");
   need(o.max_pose_gap >= 0.0, "max_pose_gap must be >= 0");
   need(o.threads >= 0, "threads must be >= 0");
+  return need.Passed(why);
 }
 
 std::vector<MapFrame> SelectMapFrames(const core::RgbdFrames& source,
@@ -309,7 +310,7 @@ std::vector<MapFrame> SelectMapFrames(const core::RgbdFrames& source,
 OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFrame>& frames,
                        const core::CameraIntrinsics& camera, const OctreeOptions& o,
                        const core::ProgressFn& progress) {
-  Validate(o);
+  core::RequireValid(o);
   const auto t_start = Clock::now();
   OctreeResult result;
   result.tree = std::make_unique<octomap::OcTree>(o.resolution);

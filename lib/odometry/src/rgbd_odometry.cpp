@@ -8,6 +8,7 @@
 
 #include "depth_maps.hpp"
 #include "feature_pairs.hpp"
+#include "headway/core/options.hpp"
 #include "icp.hpp"
 #include "keyframe_window.hpp"
 #include "ransac.hpp"
@@ -87,8 +88,7 @@ OdometryResult RunOdometry(const core::RgbdFrames& source, const core::CameraCon
                            const std::vector<core::FrameFeatures>& frames,
                            const std::vector<core::FrameMatches>& matches, const OdometryOptions& o,
                            const core::ProgressFn& progress) {
-  std::string why;
-  if (!o.IsValid(&why)) throw std::invalid_argument(why);
+  core::RequireValid(o);
   const std::size_t n = source.size();
   if (frames.size() != n) {
     throw std::invalid_argument("the features hold " + std::to_string(frames.size()) +

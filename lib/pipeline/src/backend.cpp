@@ -48,6 +48,26 @@ core::Trajectory FrameTrajectory(const core::PoseGraph3& graph, const fs::path& 
 
 }  // namespace
 
+void ResolveOptimizeNames(OptimizeRequest& r) {
+  if (r.loss == "auto") r.loss = fs::is_directory(r.input) ? "cauchy" : "none";
+  if (r.weights != "full" && r.weights != "isotropic") {
+    throw std::invalid_argument("optimize.weights: full or isotropic, not '" + r.weights + "'");
+  }
+  if (r.init != "chordal" && r.init != "file") {
+    throw std::invalid_argument("optimize.init: chordal or file, not '" + r.init + "'");
+  }
+  if (r.loss != "none" && r.loss != "huber" && r.loss != "cauchy") {
+    throw std::invalid_argument("optimize.loop_loss: auto, none, huber or cauchy, not '" + r.loss +
+                                "'");
+  }
+  r.options.weights =
+      r.weights == "isotropic" ? backend::Weights::kIsotropic : backend::Weights::kFull;
+  r.options.init = r.init == "file" ? backend::Init::kFile : backend::Init::kChordal;
+  r.options.loop_loss = r.loss == "huber"    ? backend::Loss::kHuber
+                        : r.loss == "cauchy" ? backend::Loss::kCauchy
+                                             : backend::Loss::kNone;
+}
+
 OptimizeReport Optimize(const OptimizeRequest& request) {
   const fs::path& input = request.input;
   const bool workspace = fs::is_directory(input);
@@ -69,29 +89,29 @@ OptimizeReport Optimize(const OptimizeRequest& request) {
   OptimizeReport out_report;
   std::string& report = out_report.text;
   backend::OptimizeSummary& summary = out_report.summary;
-  if (io::DetectG2oDimension(graph_file) == io::G2oDimension::k3D) {
-    const auto file = io::ReadPoseGraph3(graph_file);
-    if (request.options.weights == backend::Weights::kFull)
+  // SE(3) or SE(2) alike: read, check, solve, write; returns the optimised graph.
+  auto solve = [&](const auto& file, auto write) {
+    if (request.options.weights == backend::Weights::kFull) {
       io::CheckFullInformation(graph_file, file);
-    const auto r = backend::OptimizePoseGraph(file.graph, request.options);
+    }
+    auto r = backend::OptimizePoseGraph(file.graph, request.options);
     fs::create_directories(out);
-    io::WritePoseGraph3(out / "optimized.g2o", r.graph);
+    write(out / "optimized.g2o", r.graph);
     report = OptimizeText(r.summary, r.graph.vertices.size(), r.graph.edges.size(),
                           file.composed_vertices);
     summary = r.summary;
+    return r.graph;
+  };
+  if (io::DetectG2oDimension(graph_file) == io::G2oDimension::k3D) {
+    const core::PoseGraph3 graph =
+        solve(io::ReadPoseGraph3(graph_file),
+              [](const fs::path& f, const core::PoseGraph3& g) { io::WritePoseGraph3(f, g); });
     if (workspace && fs::exists(input / "odometry.txt") && fs::exists(input / "keyframes.txt")) {
-      io::WriteTumTrajectory(out / "trajectory.txt", FrameTrajectory(r.graph, input));
+      io::WriteTumTrajectory(out / "trajectory.txt", FrameTrajectory(graph, input));
     }
   } else {
-    const auto file = io::ReadPoseGraph2(graph_file);
-    if (request.options.weights == backend::Weights::kFull)
-      io::CheckFullInformation(graph_file, file);
-    const auto r = backend::OptimizePoseGraph(file.graph, request.options);
-    fs::create_directories(out);
-    io::WritePoseGraph2(out / "optimized.g2o", r.graph);
-    report = OptimizeText(r.summary, r.graph.vertices.size(), r.graph.edges.size(),
-                          file.composed_vertices);
-    summary = r.summary;
+    solve(io::ReadPoseGraph2(graph_file),
+          [](const fs::path& f, const core::PoseGraph2& g) { io::WritePoseGraph2(f, g); });
   }
   io::WriteAtomically(out / "optimize_summary.txt", [&](std::ostream& o) { o << report; });
   if (workspace && fs::exists(io::ManifestPath(input))) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "headway/core/frames.hpp"
+#include "headway/core/options.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/cloud_io.hpp"
 #include "headway/io/error.hpp"
@@ -100,8 +101,8 @@ std::string GridSummary(const std::string& mode, bool renumbered, std::size_t sc
 }  // namespace
 
 GridReport Grid(const GridRequest& a, const core::ProgressFn& progress) {
-  laser::Validate(a.options.occupancy);
-  laser::Validate(a.options.slam);
+  core::RequireValid(a.options.occupancy);
+  core::RequireValid(a.options.slam);
   const auto t0 = std::chrono::steady_clock::now();
   const GridInput in = ResolveInput(a);
   const io::LaserLog log = io::ReadLaserInput(in.laser);

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "headway/core/frames.hpp"
+#include "headway/core/options.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/cloud_io.hpp"
 #include "headway/io/error.hpp"
@@ -40,7 +41,7 @@ std::string OctreeSummary(const octree::OctreeStats& s, const fs::path& poses,
 
 OctreeReport Octree(const OctreeRequest& request, const core::ProgressFn& progress) {
   const octree::OctreeOptions& o = request.options;
-  octree::Validate(o);
+  core::RequireValid(o);
   const fs::path& ws = request.workspace;
   const io::Manifest manifest = io::ReadManifest(ws);
   const io::Sequence seq = io::ReadWorkspaceSequence(manifest);

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "headway/core/frames.hpp"
+#include "headway/core/options.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/image_io.hpp"
@@ -52,7 +53,7 @@ core::OccupancyGrid StaticMap(const core::CostGrid& costs) {
 }  // namespace
 
 core::CostGrid Costmap(const CostmapRequest& request) {
-  navigation::Validate(request.options);
+  core::RequireValid(request.options);
   const core::OccupancyGrid map = io::ReadOccupancyMap(request.grid);
   std::vector<core::Obstacle> obstacles;
   if (!request.obstacles.empty()) obstacles = io::ReadObstacles(request.obstacles);
@@ -78,7 +79,7 @@ core::CostGrid Costmap(const CostmapRequest& request) {
 }
 
 PlanReport Plan(const PlanRequest& request) {
-  navigation::Validate(request.options.local);
+  core::RequireValid(request.options.local);
   const fs::path& out = request.out;
   const bool workspace = fs::exists(io::ManifestPath(out));
   Eigen::Vector3d start, goal;

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "headway/core/options.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/config.hpp"
 #include "headway/io/image_io.hpp"
@@ -70,8 +71,7 @@ std::string StampName(double stamp) {
 
 SimulationSummary Simulate(const sim::SimOptions& options, const fs::path& out_in,
                            const core::ProgressFn& progress) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  core::RequireValid(options);
   const fs::path out = fs::absolute(out_in).lexically_normal();
   CheckTarget(out);
   if (!out.parent_path().empty()) fs::create_directories(out.parent_path());

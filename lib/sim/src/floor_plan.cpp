@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "headway/core/options.hpp"
 #include "headway/core/pose.hpp"
 
 namespace headway::sim {
@@ -122,8 +123,7 @@ bool FloorPlanOptions::IsValid(std::string* why) const {
 }
 
 FloorPlan MakeFloorPlan(const FloorPlanOptions& o) {
-  std::string why;
-  if (!o.IsValid(&why)) throw std::invalid_argument(why);
+  core::RequireValid(o);
   std::mt19937_64 rng(o.seed);
   std::vector<Box> free;
   std::vector<Eigen::Vector2d> lap;  // waypoints of one lap (or one there-and-back)

@@ -5,6 +5,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "headway/core/options.hpp"
 #include "seed.hpp"
 
 namespace headway::sim {
@@ -74,8 +75,7 @@ bool MapLaserOptions::IsValid(std::string* why) const {
 std::vector<core::LaserScan> SimulateScansInMap(const core::OccupancyGrid& map,
                                                 const core::Trajectory& laser_poses,
                                                 const MapLaserOptions& o) {
-  std::string why;
-  if (!o.IsValid(&why)) throw std::invalid_argument(why);
+  core::RequireValid(o);
   if (map.width() <= 0 || map.height() <= 0) throw std::invalid_argument("the map is empty");
   const double fov = o.fov * kDegToRad;
   // A full circle has no last beam on top of the first.

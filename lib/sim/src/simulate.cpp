@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "headway/core/frames.hpp"
+#include "headway/core/options.hpp"
 #include "headway/sim/motion.hpp"
 #include "render.hpp"
 #include "roadway_scene.hpp"
@@ -88,8 +89,7 @@ Scene BuildMapScene(const SimOptions& options) {
 }
 
 Recording PlanRecording(const SimOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  core::RequireValid(options);
   const Midline midline(options.roadway);
   const MotionPlan plan(midline, options.motion, options.roadway.drive_length);
   const Scene scene = BuildScene(options);
@@ -167,8 +167,7 @@ Recording PlanRecording(const SimOptions& options) {
 
 RenderSummary RenderFrames(const SimOptions& options, const Recording& recording,
                            const FrameSink& sink, const core::ProgressFn& progress) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  core::RequireValid(options);
   const Midline midline(options.roadway);
   const MotionPlan plan(midline, options.motion, options.roadway.drive_length);
   const Scene scene = BuildScene(options);

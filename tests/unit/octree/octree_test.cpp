@@ -3,6 +3,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "headway/core/options.hpp"
 #include "headway/io/cloud_io.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/sequence.hpp"
@@ -72,7 +73,8 @@ TEST(CloudIo, PcdAndOctreeRoundTrip) {
 TEST(BuildMaps, RejectsBadOptionsAndUnreadableDepth) {
   OctreeOptions o;
   o.prob_hit = 0.4;
-  EXPECT_THROW(Validate(o), std::invalid_argument);
+  EXPECT_FALSE(o.IsValid(nullptr));
+  EXPECT_THROW(core::RequireValid(o), std::invalid_argument);
   testing::TempDir dir;
   io::Sequence seq;
   seq.frames.push_back({0.0, dir / "missing_rgb.png", 0.0, dir / "missing.png"});

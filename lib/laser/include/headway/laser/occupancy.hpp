@@ -27,6 +27,9 @@ struct OccupancyOptions {
   // stood there. Keeps the start and goal of a plan inside the map when the laser is mounted
   // ahead of the body origin (0 = off).
   double body_radius = 0.5;
+
+  // Throws nothing; `why` gets the first reason they are invalid.
+  bool IsValid(std::string* why) const;
 };
 
 template <typename Io>
@@ -41,9 +44,6 @@ void Fields(Io& io, OccupancyOptions& o) {
   io.Field("margin", o.margin);
   io.Field("body_radius", o.body_radius);
 }
-
-// Throws std::invalid_argument naming the first bad option.
-void Validate(const OccupancyOptions& options);
 
 // A scan in the map plane: the beams' origin, the end points of returns (hits) and the end
 // points of beams that only clear (no return, or beyond max_range, cut at max_range).

@@ -165,6 +165,9 @@ struct SlamOptions {
   double max_memory_gb = 0.0;
   int threads = 0;  // loop searches and refinement pairs in parallel; 0 = all cores
   FrontEndOptions front_end;
+
+  // Throws nothing; `why` gets the first reason they are invalid.
+  bool IsValid(std::string* why) const;
 };
 
 template <typename Io>
@@ -264,8 +267,6 @@ void Fields(Io& io, SlamOptions& o) {
   Fields(io, o.front_end);
   io.EndSection();
 }
-
-void Validate(const SlamOptions& options);
 
 struct SlamStats {
   std::size_t scans = 0, nodes = 0, submaps = 0;

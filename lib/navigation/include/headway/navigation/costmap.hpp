@@ -33,6 +33,9 @@ struct CostmapOptions {
   int lethal_threshold = 100;     // occupancy (percent) at or above which a cell is lethal
   bool track_unknown = true;      // unknown cells stay 255 (else free)
   bool inflate_unknown = false;   // costmap_2d's inflate_unknown
+
+  // Throws nothing; `why` gets the first reason they are invalid.
+  bool IsValid(std::string* why) const;
 };
 
 template <typename Io>
@@ -45,8 +48,6 @@ void Fields(Io& io, CostmapOptions& o) {
   io.Field("inflate_unknown", o.inflate_unknown);
   io.EndSection();
 }
-
-void Validate(const CostmapOptions& options);
 
 // costmap_2d's InflationLayer::computeCost for a distance in metres.
 std::uint8_t InflatedCost(double distance, double inscribed_radius, double cost_scaling);

@@ -53,6 +53,9 @@ struct LocalPlannerOptions {
   double weight_acceleration = 50.0;
   double weight_kinematics_nh = 1000.0;
   double weight_kinematics_forward = 100.0;
+
+  // Throws nothing; `why` gets the first reason they are invalid.
+  bool IsValid(std::string* why) const;
 };
 
 template <typename Io>
@@ -84,8 +87,6 @@ void Fields(Io& io, LocalPlannerOptions& o) {
   io.Field("weight_kinematics_forward", o.weight_kinematics_forward);
   io.EndSection();
 }
-
-void Validate(const LocalPlannerOptions& options);
 
 // Distance (metres) from each cell centre to the nearest lethal cell of a cost map.
 class ClearanceField {

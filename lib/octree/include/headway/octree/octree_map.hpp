@@ -52,6 +52,9 @@ struct OctreeOptions {
   double band_max = 3.0;
   double max_pose_gap = 0.02;  // seconds between a frame and its pose (interpolated within)
   int threads = 0;             // frame loading and back-projection; 0 = all cores
+
+  // Throws nothing; `why` gets the first reason they are invalid.
+  bool IsValid(std::string* why) const;
 };
 
 template <typename Io>
@@ -77,9 +80,6 @@ void Fields(Io& io, OctreeOptions& o) {
   io.Field("threads", o.threads);
   io.EndSection();
 }
-
-// Throws std::invalid_argument naming the first bad option.
-void Validate(const OctreeOptions& options);
 
 // A frame of the source with its pose.
 struct MapFrame {

@@ -22,6 +22,12 @@ struct OptimizeRequest {
   std::string weights, init, loss;
 };
 
+// Sets request.options from the names: weights full | isotropic, init chordal | file, loss
+// auto | none | huber | cauchy (auto: cauchy for a workspace, whose loops were detected and may
+// be false; none for a g2o file, whose edges are all trusted). Throws std::invalid_argument
+// naming the option for any other value.
+void ResolveOptimizeNames(OptimizeRequest& request);
+
 struct OptimizeReport {
   backend::OptimizeSummary summary;
   std::string text;  // optimize_summary.txt
