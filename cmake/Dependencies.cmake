@@ -14,6 +14,7 @@ find_package(Threads REQUIRED)
 find_package(CLI11 2.1 CONFIG REQUIRED)
 find_package(octomap 1.9 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
+find_package(fmt 9 REQUIRED)
 
 # Ceres must have been built with SuiteSparse (CHOLMOD) for sparse pose-graph solves.
 find_package(Ceres 2.1 QUIET COMPONENTS SuiteSparse)

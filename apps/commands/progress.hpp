@@ -3,6 +3,7 @@
 // erased when the stage ends; otherwise a plain line at each further 10 % (at most one every
 // 2 s), so that CI logs stay short. Nothing when quiet. Thread-safe.
 
+#include <fmt/printf.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -64,31 +65,30 @@ class ProgressBar {
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     const double rate = elapsed > 0 ? done / elapsed : 0.0;
     const double eta = rate > 0 ? (total - done) / rate : 0.0;
-    char line[256];
+    std::string line;
     if (tty_) {
       constexpr int kWidth = 24;
       const int filled = static_cast<int>(kWidth * done / total);
       std::string bar(static_cast<std::size_t>(filled), '#');
       bar.resize(kWidth, '.');
-      std::snprintf(line, sizeof(line), "\r%s [%s] %zu/%zu %s  %.1f/s  ETA %s\033[K",
-                    label_.c_str(), bar.c_str(), done, total, unit_.c_str(), rate,
-                    Duration(eta).c_str());
+      line = fmt::sprintf("\r%s [%s] %zu/%zu %s  %.1f/s  ETA %s\033[K", label_.c_str(), bar.c_str(),
+                          done, total, unit_.c_str(), rate, Duration(eta).c_str());
       drawn_ = true;
     } else {
-      std::snprintf(line, sizeof(line), "%s: %zu/%zu %s (%d %%), %.1f/s, ETA %s\n", label_.c_str(),
-                    done, total, unit_.c_str(), decile * 10, rate, Duration(eta).c_str());
+      line = fmt::sprintf("%s: %zu/%zu %s (%d %%), %.1f/s, ETA %s\n", label_.c_str(), done, total,
+                          unit_.c_str(), decile * 10, rate, Duration(eta).c_str());
     }
-    std::fputs(line, stderr);
+    std::fputs(line.c_str(), stderr);
     std::fflush(stderr);
   }
 
   static std::string Duration(double seconds) {
     const long s = std::max(0L, static_cast<long>(seconds + 0.5));
-    char buf[32];
+    std::string buf;
     if (s >= 3600) {
-      std::snprintf(buf, sizeof(buf), "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+      buf = fmt::sprintf("%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
     } else {
-      std::snprintf(buf, sizeof(buf), "%ld:%02ld", s / 60, s % 60);
+      buf = fmt::sprintf("%ld:%02ld", s / 60, s % 60);
     }
     return buf;
   }

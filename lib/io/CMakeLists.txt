@@ -4,6 +4,6 @@ headway_add_library(io
           src/map_server.cpp src/binary_io.cpp src/manifest.cpp src/roadway_io.cpp src/config.cpp
           src/cloud_io.cpp src/image_io.cpp
   DEPENDS headway::core headway::pointcloud opencv_core ${OCTOMAP_LIBRARIES}
-  PRIVATE_DEPENDS yaml-cpp ZLIB::ZLIB PNG::PNG JPEG::JPEG ${HEADWAY_OPENCV_LIBS})
+  PRIVATE_DEPENDS fmt::fmt yaml-cpp ZLIB::ZLIB PNG::PNG JPEG::JPEG ${HEADWAY_OPENCV_LIBS})
 # OctoMap ships include directories, not imported targets with usage requirements.
 target_include_directories(headway_io SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS})

@@ -2,4 +2,4 @@ headway_add_library(laser
   SOURCES src/occupancy.cpp src/probability_grid.cpp src/scan_matching.cpp src/slam.cpp
           src/odometry_noise.cpp src/pair_refinement.cpp src/motion_fusion.cpp
   DEPENDS headway::core
-  PRIVATE_DEPENDS headway::backend Ceres::ceres ${HEADWAY_OPENCV_LIBS} Threads::Threads)
+  PRIVATE_DEPENDS fmt::fmt headway::backend Ceres::ceres ${HEADWAY_OPENCV_LIBS} Threads::Threads)

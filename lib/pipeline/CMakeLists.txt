@@ -6,4 +6,4 @@ headway_add_library(pipeline
           headway::loopclose headway::octree headway::render
           headway::backend headway::navigation headway::laser
           headway::eval
-  PRIVATE_DEPENDS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPENDS fmt::fmt nlohmann_json::nlohmann_json)

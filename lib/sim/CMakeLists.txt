@@ -3,4 +3,4 @@ headway_add_library(sim
           src/render.cpp src/visibility.cpp src/simulate.cpp src/map_laser.cpp src/floor_plan.cpp
           src/navigation_scenario.cpp
   DEPENDS headway::core opencv_core
-  PRIVATE_DEPENDS ${HEADWAY_OPENCV_LIBS} Threads::Threads)
+  PRIVATE_DEPENDS fmt::fmt ${HEADWAY_OPENCV_LIBS} Threads::Threads)

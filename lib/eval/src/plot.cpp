@@ -1,5 +1,7 @@
 #include "headway/eval/plot.hpp"
 
+#include <fmt/printf.h>
+
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
@@ -18,9 +20,9 @@ double NiceStep(double span, int target) {
 }
 
 std::string TickLabel(double v, double step) {
-  char buf[32];
+  std::string buf;
   const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step)));
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, std::abs(v) < 1e-12 ? 0.0 : v);
+  buf = fmt::sprintf("%.*f", decimals, std::abs(v) < 1e-12 ? 0.0 : v);
   return buf;
 }
 

@@ -1,5 +1,7 @@
 #include "headway/eval/report.hpp"
 
+#include <fmt/printf.h>
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -9,19 +11,19 @@ namespace {
 
 std::string Num(double v) {
   if (!std::isfinite(v)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.9g", v);
+  std::string buf;
+  buf = fmt::sprintf("%.9g", v);
   return buf;
 }
 
 void StatsLines(std::ostringstream& out, const std::string& prefix, const ErrorStats& s,
                 const char* unit) {
-  char buf[160];
+  std::string buf;
   const std::pair<const char*, double> rows[] = {{"rmse", s.rmse},     {"mean", s.mean},
                                                  {"median", s.median}, {"std", s.std},
                                                  {"min", s.min},       {"max", s.max}};
   for (const auto& [name, value] : rows) {
-    std::snprintf(buf, sizeof(buf), "%s.%s %f %s\n", prefix.c_str(), name, value, unit);
+    buf = fmt::sprintf("%s.%s %f %s\n", prefix.c_str(), name, value, unit);
     out << buf;
   }
 }
@@ -30,39 +32,38 @@ void StatsLines(std::ostringstream& out, const std::string& prefix, const ErrorS
 
 std::string ToText(const EvaluationReport& r) {
   std::ostringstream out;
-  char buf[400];
+  std::string buf;
   if (r.ate) {
     out << "compared_pose_pairs " << r.ate->error.count << " pairs\n";
     StatsLines(out, "absolute_translational_error", r.ate->error, "m");
     if (r.ate->alignment.scale != 1.0) {
-      std::snprintf(buf, sizeof(buf), "alignment.scale %f\n", r.ate->alignment.scale);
+      buf = fmt::sprintf("alignment.scale %f\n", r.ate->alignment.scale);
       out << buf;
     }
   }
   if (r.rpe) {
-    std::snprintf(buf, sizeof(buf), "relative_pose_error.delta %g %s\n", r.rpe_options.delta,
-                  DeltaUnitName(r.rpe_options.unit).c_str());
+    buf = fmt::sprintf("relative_pose_error.delta %g %s\n", r.rpe_options.delta,
+                       DeltaUnitName(r.rpe_options.unit).c_str());
     out << buf;
     out << "compared_pose_pairs " << r.rpe->translation.count << " pairs\n";
     StatsLines(out, "translational_error", r.rpe->translation, "m");
-    std::snprintf(buf, sizeof(buf), "translational_relative_pose_gt.rmse %f m\n",
-                  r.rpe->gt_translation.rmse);
+    buf = fmt::sprintf("translational_relative_pose_gt.rmse %f m\n", r.rpe->gt_translation.rmse);
     out << buf;
     StatsLines(out, "rotational_error", r.rpe->rotation_deg, "deg");
   }
   for (const auto& d : r.drift) {
-    std::snprintf(buf, sizeof(buf), "drift.%gm %f %% %f deg/m over %zu segments\n", d.length_m,
-                  d.trans_pct, d.rot_deg_per_m, d.segments);
+    buf = fmt::sprintf("drift.%gm %f %% %f deg/m over %zu segments\n", d.length_m, d.trans_pct,
+                       d.rot_deg_per_m, d.segments);
     out << buf;
   }
   if (r.relations) {
     const auto& x = *r.relations;
-    std::snprintf(buf, sizeof(buf),
-                  "relations %zu compared, %zu skipped\nrelations.translational_error %f +- %f m\n"
-                  "relations.rotational_error %f +- %f deg\n"
-                  "relations.max_translational_error %f m\nrelations.max_rotational_error %f deg\n",
-                  x.translation.count, x.skipped, x.translation.mean, x.translation.std,
-                  x.rotation_deg.mean, x.rotation_deg.std, x.translation.max, x.rotation_deg.max);
+    buf = fmt::sprintf(
+        "relations %zu compared, %zu skipped\nrelations.translational_error %f +- %f m\n"
+        "relations.rotational_error %f +- %f deg\n"
+        "relations.max_translational_error %f m\nrelations.max_rotational_error %f deg\n",
+        x.translation.count, x.skipped, x.translation.mean, x.translation.std, x.rotation_deg.mean,
+        x.rotation_deg.std, x.translation.max, x.rotation_deg.max);
     out << buf;
   }
   return out.str();

@@ -1,5 +1,7 @@
 #include "headway/io/config.hpp"
 
+#include <fmt/printf.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <optional>
@@ -160,8 +162,8 @@ std::string ConfigFlattener::Name(const std::string& key) const {
 }
 
 void ConfigFlattener::Field(const std::string& key, const double& value) {
-  char buf[40];
-  std::snprintf(buf, sizeof(buf), "%.10g", value);
+  std::string buf;
+  buf = fmt::sprintf("%.10g", value);
   values_[Name(key)] = buf;
 }
 void ConfigFlattener::Field(const std::string& key, const int& value) {
@@ -178,9 +180,9 @@ void ConfigFlattener::Field(const std::string& key, const std::string& value) {
 }
 void ConfigFlattener::Field(const std::string& key, const std::vector<double>& value) {
   std::string text = "[";
-  char buf[40];
+  std::string buf;
   for (std::size_t i = 0; i < value.size(); ++i) {
-    std::snprintf(buf, sizeof(buf), "%s%.10g", i ? ", " : "", value[i]);
+    buf = fmt::sprintf("%s%.10g", i ? ", " : "", value[i]);
     text += buf;
   }
   values_[Name(key)] = text + "]";

@@ -1,5 +1,7 @@
 #include "headway/io/laser_io.hpp"
 
+#include <fmt/printf.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -146,13 +148,13 @@ std::vector<core::LaserScan> ReadLaserTxt(const std::filesystem::path& file) {
 void WriteLaserTxt(const std::filesystem::path& file, const std::vector<core::LaserScan>& scans) {
   WriteAtomically(file, [&](std::ostream& out) {
     out << "# timestamp angle_min angle_increment range_min range_max n r_1 ... r_n\n";
-    char buf[160];
+    std::string buf;
     for (const auto& s : scans) {
-      std::snprintf(buf, sizeof(buf), "%.6f %.9g %.9g %.4g %.4g %zu", s.stamp, s.angle_min,
-                    s.angle_increment, s.range_min, s.range_max, s.ranges.size());
+      buf = fmt::sprintf("%.6f %.9g %.9g %.4g %.4g %zu", s.stamp, s.angle_min, s.angle_increment,
+                         s.range_min, s.range_max, s.ranges.size());
       out << buf;
       for (float r : s.ranges) {
-        std::snprintf(buf, sizeof(buf), " %.4f", static_cast<double>(r));
+        buf = fmt::sprintf(" %.4f", static_cast<double>(r));
         out << buf;
       }
       out << '\n';
@@ -167,25 +169,24 @@ void WriteCarmenLog(const std::filesystem::path& file, const std::vector<core::L
            "num_remissions laser_x laser_y laser_theta robot_x robot_y robot_theta laser_tv "
            "laser_rv forward_safety_dist side_safety_dist turn_axis ipc_timestamp ipc_hostname "
            "logger_timestamp\n";
-    char buf[200];
+    std::string buf;
     for (const auto& s : scans) {
       const double fov =
           s.angle_increment * static_cast<double>(s.ranges.empty() ? 0 : s.ranges.size() - 1);
-      std::snprintf(buf, sizeof(buf), "ROBOTLASER1 0 %.9g %.9g %.9g %.4g 0.01 0 %zu", s.angle_min,
-                    fov, s.angle_increment, s.range_max, s.ranges.size());
+      buf = fmt::sprintf("ROBOTLASER1 0 %.9g %.9g %.9g %.4g 0.01 0 %zu", s.angle_min, fov,
+                         s.angle_increment, s.range_max, s.ranges.size());
       out << buf;
       for (float r : s.ranges) {
         // ROBOTLASER1 has no minimum range field: a reading below it is written as 0 (none).
         const double v = r < s.range_min ? 0.0 : std::min(static_cast<double>(r), s.range_max);
-        std::snprintf(buf, sizeof(buf), " %.4f", v);
+        buf = fmt::sprintf(" %.4f", v);
         out << buf;
       }
       const core::Pose2 laser = s.pose.value_or(core::Pose2());
       const core::Pose2 robot = s.odometry.value_or(core::Pose2());
-      std::snprintf(buf, sizeof(buf),
-                    " 0 %.6f %.6f %.8f %.6f %.6f %.8f 0 0 0 0 0 %.6f headway %.6f\n", laser.x(),
-                    laser.y(), laser.theta(), robot.x(), robot.y(), robot.theta(), s.stamp,
-                    s.stamp);
+      buf = fmt::sprintf(" 0 %.6f %.6f %.8f %.6f %.6f %.8f 0 0 0 0 0 %.6f headway %.6f\n",
+                         laser.x(), laser.y(), laser.theta(), robot.x(), robot.y(), robot.theta(),
+                         s.stamp, s.stamp);
       out << buf;
     }
   });

@@ -1,5 +1,6 @@
 #include "headway/io/manifest.hpp"
 
+#include <fmt/printf.h>
 #include <zlib.h>
 
 #include <ctime>
@@ -42,9 +43,7 @@ std::string FileChecksum(const fs::path& file) {
     crc = crc32(crc, reinterpret_cast<const Bytef*>(buffer), static_cast<uInt>(n));
     size += static_cast<std::uint64_t>(n);
   }
-  char text[48];
-  std::snprintf(text, sizeof(text), "%08lx-%llu", crc, static_cast<unsigned long long>(size));
-  return text;
+  return fmt::sprintf("%08lx-%llu", crc, static_cast<unsigned long long>(size));
 }
 
 std::string UtcNow() {

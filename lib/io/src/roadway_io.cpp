@@ -1,5 +1,7 @@
 #include "headway/io/roadway_io.hpp"
 
+#include <fmt/printf.h>
+
 #include <cstdio>
 #include <fstream>
 
@@ -227,14 +229,14 @@ std::vector<BodyPoseRow> ReadBodyPoseCsv(const fs::path& file) {
 void WriteBodyPoseCsv(const fs::path& file, const std::vector<BodyPoseRow>& rows) {
   WriteAtomically(file, [&](std::ostream& out) {
     out << kBodyPoseHeader << "\n";
-    char buf[256];
+    std::string buf;
     for (const auto& r : rows) {
-      std::snprintf(buf, sizeof(buf), "%.6f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f", r.stamp, r.yaw_deg,
-                    r.pitch_deg, r.roll_deg, r.x, r.y, r.z);
+      buf = fmt::sprintf("%.6f,%.4f,%.4f,%.4f,%.6f,%.6f,%.6f", r.stamp, r.yaw_deg, r.pitch_deg,
+                         r.roll_deg, r.x, r.y, r.z);
       out << buf;
       if (r.deviation) {
-        std::snprintf(buf, sizeof(buf), ",%.6f,%.6f,%.6f,%.4f\n", r.deviation->chainage,
-                      r.deviation->lateral, r.deviation->vertical, r.deviation->heading_error_deg);
+        buf = fmt::sprintf(",%.6f,%.6f,%.6f,%.4f\n", r.deviation->chainage, r.deviation->lateral,
+                           r.deviation->vertical, r.deviation->heading_error_deg);
         out << buf;
       } else {
         out << ",,,,\n";

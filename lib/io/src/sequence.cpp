@@ -1,5 +1,7 @@
 #include "headway/io/sequence.hpp"
 
+#include <fmt/printf.h>
+
 #include <algorithm>
 #include <cstdio>
 
@@ -106,9 +108,9 @@ void WriteImageList(const fs::path& file,
                     const std::vector<std::pair<double, std::string>>& entries) {
   WriteAtomically(file, [&](std::ostream& out) {
     out << "# timestamp filename\n";
-    char buf[64];
+    std::string buf;
     for (const auto& [stamp, path] : entries) {
-      std::snprintf(buf, sizeof(buf), "%.6f ", stamp);
+      buf = fmt::sprintf("%.6f ", stamp);
       out << buf << path << "\n";
     }
   });

@@ -1,5 +1,7 @@
 #include "headway/io/trajectory_io.hpp"
 
+#include <fmt/printf.h>
+
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -35,7 +37,7 @@ core::Trajectory ReadTumTrajectory(const std::filesystem::path& file) {
 void WriteTumTrajectory(const std::filesystem::path& file, const core::Trajectory& trajectory) {
   WriteAtomically(file, [&](std::ostream& out) {
     out << "# timestamp tx ty tz qx qy qz qw\n";
-    char buf[256];
+    std::string buf;
     for (const auto& p : trajectory) {
       const auto& t = p.pose.translation();
       const auto& q = p.pose.rotation();
@@ -43,8 +45,8 @@ void WriteTumTrajectory(const std::filesystem::path& file, const core::Trajector
         throw std::runtime_error("refusing to write " + file.string() +
                                  ": a non-finite pose at stamp " + std::to_string(p.stamp));
       }
-      std::snprintf(buf, sizeof(buf), "%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", p.stamp, t.x(),
-                    t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+      buf = fmt::sprintf("%.6f %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", p.stamp, t.x(), t.y(), t.z(),
+                         q.x(), q.y(), q.z(), q.w());
       out << buf;
     }
   });
@@ -69,9 +71,9 @@ void WriteKeyframes(const std::filesystem::path& file,
                     const std::vector<KeyframeEntry>& keyframes) {
   WriteAtomically(file, [&](std::ostream& out) {
     out << "# frame_index timestamp\n";
-    char buf[64];
+    std::string buf;
     for (const auto& k : keyframes) {
-      std::snprintf(buf, sizeof(buf), "%zu %.6f\n", k.frame, k.stamp);
+      buf = fmt::sprintf("%zu %.6f\n", k.frame, k.stamp);
       out << buf;
     }
   });
@@ -106,12 +108,12 @@ void WriteRelations(const std::filesystem::path& file,
                     const std::vector<core::Relation>& relations) {
   WriteAtomically(file, [&](std::ostream& out) {
     out << "# t1 t2 x y z roll pitch yaw (pose at t2 in the frame of the pose at t1)\n";
-    char buf[256];
+    std::string buf;
     for (const auto& r : relations) {
       const auto& t = r.T_1_2.translation();
       const Eigen::Vector3d rpy = RollPitchYaw(r.T_1_2.RotationMatrix());
-      std::snprintf(buf, sizeof(buf), "%.6f %.6f %.9f %.9f %.9f %.9f %.9f %.9f\n", r.t1, r.t2,
-                    t.x(), t.y(), t.z(), rpy.x(), rpy.y(), rpy.z());
+      buf = fmt::sprintf("%.6f %.6f %.9f %.9f %.9f %.9f %.9f %.9f\n", r.t1, r.t2, t.x(), t.y(),
+                         t.z(), rpy.x(), rpy.y(), rpy.z());
       out << buf;
     }
   });

@@ -1,5 +1,6 @@
 #include "headway/laser/slam.hpp"
 
+#include <fmt/printf.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -406,12 +407,11 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
         lo = lo.cwiseMin(local[j].translation());
         hi = hi.cwiseMax(local[j].translation());
       }
-      char what[400];
-      std::snprintf(what, sizeof(what),
-                    "laser SLAM: the submaps need more than %.1f GB at scan %zu of %zu, whose path "
-                    "so far spans %.0f x %.0f m; the scan matcher has probably lost track (give an "
-                    "odometry prior, --odom) or raise grid.slam.max_memory_gb",
-                    budget / 1e9, k + 1, n, hi.x() - lo.x(), hi.y() - lo.y());
+      const std::string what = fmt::sprintf(
+          "laser SLAM: the submaps need more than %.1f GB at scan %zu of %zu, whose path "
+          "so far spans %.0f x %.0f m; the scan matcher has probably lost track (give an "
+          "odometry prior, --odom) or raise grid.slam.max_memory_gb",
+          budget / 1e9, k + 1, n, hi.x() - lo.x(), hi.y() - lo.y());
       throw std::runtime_error(what);
     }
 

@@ -1,5 +1,7 @@
 #include "headway/odometry/color_calibration.hpp"
 
+#include <fmt/printf.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
@@ -285,12 +287,12 @@ ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
   }
   out.pairs = static_cast<int>(used.size());
   out.outliers = static_cast<int>(registered.size() - used.size());
-  char line[256];
+  std::string line;
   if (out.pairs < o.min_pairs) {
-    std::snprintf(line, sizeof line,
-                  "colour focal not estimated: %zu of %zu frame pairs fixed in every direction by "
-                  "depth alone, %d of them consistent, %d needed",
-                  registered.size(), first.size(), out.pairs, o.min_pairs);
+    line = fmt::sprintf(
+        "colour focal not estimated: %zu of %zu frame pairs fixed in every direction by "
+        "depth alone, %d of them consistent, %d needed",
+        registered.size(), first.size(), out.pairs, o.min_pairs);
     out.summary = line;
     hand_over();
     return out;
@@ -298,10 +300,10 @@ ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
   out.ratio = CurveMinimum(total, o.min_ratio, step);
   if (!std::isfinite(out.ratio)) {
     out.ratio = 1.0;
-    std::snprintf(line, sizeof line,
-                  "colour focal not estimated: the best ratio lies on the search range's edge "
-                  "[%.3f, %.3f]",
-                  o.min_ratio, o.max_ratio);
+    line = fmt::sprintf(
+        "colour focal not estimated: the best ratio lies on the search range's edge "
+        "[%.3f, %.3f]",
+        o.min_ratio, o.max_ratio);
     out.summary = line;
     hand_over();
     return out;
@@ -323,13 +325,13 @@ ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
   const bool differs = change > o.min_change;
   const bool certain = out.sigma <= o.max_sigma && change > o.significance * out.sigma;
   out.applied = differs && certain;
-  std::snprintf(line, sizeof line,
-                "colour focal %.1f px = %.4f x the depth focal (+- %.4f, %d frame pairs, %d "
-                "left out): %s",
-                focal * out.ratio, out.ratio, out.sigma, out.pairs, out.outliers,
-                out.applied ? "colour is not registered to depth; keypoints lifted through it"
-                : !differs  ? "within the tolerance of the depth pinhole; one pinhole kept"
-                            : "too uncertain; one pinhole kept");
+  line = fmt::sprintf(
+      "colour focal %.1f px = %.4f x the depth focal (+- %.4f, %d frame pairs, %d "
+      "left out): %s",
+      focal * out.ratio, out.ratio, out.sigma, out.pairs, out.outliers,
+      out.applied ? "colour is not registered to depth; keypoints lifted through it"
+      : !differs  ? "within the tolerance of the depth pinhole; one pinhole kept"
+                  : "too uncertain; one pinhole kept");
   out.summary = line;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   hand_over();

@@ -1,5 +1,7 @@
 #include "headway/pipeline/backend.hpp"
 
+#include <fmt/printf.h>
+
 #include <cstdio>
 #include <map>
 #include <stdexcept>
@@ -17,15 +19,15 @@ namespace {
 
 std::string OptimizeText(const backend::OptimizeSummary& s, std::size_t vertices, std::size_t edges,
                          int composed) {
-  char buf[1024];
-  std::snprintf(buf, sizeof(buf),
-                "vertices: %zu\nedges: %zu\ncomposed_initial_vertices: %d\n"
-                "initial_cost: %.10g\nfinal_cost: %.10g\ninitial_sesync_objective: %.10g\n"
-                "final_sesync_objective: %.10g\niterations: %d\nconverged: %s\n"
-                "init_seconds: %.4f\nsolve_seconds: %.4f\ntermination: %s\n",
-                vertices, edges, composed, s.initial_cost, s.final_cost, s.initial_objective,
-                s.final_objective, s.iterations, s.converged ? "true" : "false", s.init_seconds,
-                s.solve_seconds, s.termination.c_str());
+  std::string buf;
+  buf = fmt::sprintf(
+      "vertices: %zu\nedges: %zu\ncomposed_initial_vertices: %d\n"
+      "initial_cost: %.10g\nfinal_cost: %.10g\ninitial_sesync_objective: %.10g\n"
+      "final_sesync_objective: %.10g\niterations: %d\nconverged: %s\n"
+      "init_seconds: %.4f\nsolve_seconds: %.4f\ntermination: %s\n",
+      vertices, edges, composed, s.initial_cost, s.final_cost, s.initial_objective,
+      s.final_objective, s.iterations, s.converged ? "true" : "false", s.init_seconds,
+      s.solve_seconds, s.termination.c_str());
   return buf;
 }
 
@@ -182,9 +184,9 @@ BodyPoseReport BodyPose(const BodyPoseRequest& request) {
   io::WriteBodyPoseCsv(out / "body_pose.csv", rows);
   if (fit) {
     io::WriteBodyPoseCsv(out / "body_pose_mine.csv", mine_rows);
-    char buf[256];
-    std::snprintf(buf, sizeof(buf), "control_points_rms_m: %.6f\ncontrol_points_max_m: %.6f\n",
-                  fit->rms, fit->max);
+    std::string buf;
+    buf = fmt::sprintf("control_points_rms_m: %.6f\ncontrol_points_max_m: %.6f\n", fit->rms,
+                       fit->max);
     const std::string text = buf;
     io::WriteAtomically(out / "control_fit.txt", [&](std::ostream& o) { o << text; });
   }

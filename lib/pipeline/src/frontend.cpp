@@ -1,5 +1,7 @@
 #include "headway/pipeline/frontend.hpp"
 
+#include <fmt/printf.h>
+
 #include <chrono>
 #include <cstdio>
 #include <utility>
@@ -36,22 +38,22 @@ std::string OdometrySummary(const odometry::OdometryResult& r, double read_secon
     if (s.lost) lost += " " + std::to_string(k);
   }
   const std::size_t n = r.trajectory.size();
-  char buf[1024];
-  std::snprintf(buf, sizeof(buf),
-                "frames: %zu\nkeyframes: %zu\nlost_frames: %zu\nregistered_by_features: %zu\n"
-                "mean_inliers: %.1f\nicp_frames: %zu\nmean_icp_normalised_residual: %.3f\n"
-                "seconds_reading_inputs: %.3f\nseconds_depth_wait: %.3f\n"
-                "seconds_keyframe_matching: %.3f\nseconds_ransac: %.3f\n"
-                "seconds_icp: %.3f\nseconds_total: %.3f\nframes_per_second: %.1f\n",
-                n, r.keyframes.size(), r.lost_frames, with_features,
-                with_features ? inliers / with_features : 0.0, icp_frames,
-                icp_frames ? icp_rms / icp_frames : 0.0, read_seconds, r.times.depth, r.times.match,
-                r.times.ransac, r.times.icp, r.times.total, n / std::max(1e-9, r.times.total));
+  std::string buf;
+  buf = fmt::sprintf(
+      "frames: %zu\nkeyframes: %zu\nlost_frames: %zu\nregistered_by_features: %zu\n"
+      "mean_inliers: %.1f\nicp_frames: %zu\nmean_icp_normalised_residual: %.3f\n"
+      "seconds_reading_inputs: %.3f\nseconds_depth_wait: %.3f\n"
+      "seconds_keyframe_matching: %.3f\nseconds_ransac: %.3f\n"
+      "seconds_icp: %.3f\nseconds_total: %.3f\nframes_per_second: %.1f\n",
+      n, r.keyframes.size(), r.lost_frames, with_features,
+      with_features ? inliers / with_features : 0.0, icp_frames,
+      icp_frames ? icp_rms / icp_frames : 0.0, read_seconds, r.times.depth, r.times.match,
+      r.times.ransac, r.times.icp, r.times.total, n / std::max(1e-9, r.times.total));
   std::string text = buf;
-  std::snprintf(buf, sizeof(buf),
-                "window_pairs: %zu\nwindow_edges: %zu\nwindow_variance_factor: %.3f\n"
-                "seconds_window: %.3f\n",
-                r.window_pairs, r.window_edges, r.window_variance_factor, r.times.window);
+  buf = fmt::sprintf(
+      "window_pairs: %zu\nwindow_edges: %zu\nwindow_variance_factor: %.3f\n"
+      "seconds_window: %.3f\n",
+      r.window_pairs, r.window_edges, r.window_variance_factor, r.times.window);
   text += buf;
   if (!lost.empty()) text += "lost:" + lost + "\n";
   return text;
@@ -196,8 +198,8 @@ LoopcloseReport Loopclose(const fs::path& ws, const fs::path& vocabulary_file,
   std::string table = "# from to score inliers\n";
   for (const auto& l : report.result.loops) {
     with_loops.edges.push_back({l.from, l.to, l.T_from_to, l.information});
-    char buf[96];
-    std::snprintf(buf, sizeof(buf), "%d %d %.4f %d\n", l.from, l.to, l.score, l.inliers);
+    std::string buf;
+    buf = fmt::sprintf("%d %d %.4f %d\n", l.from, l.to, l.score, l.inliers);
     table += buf;
   }
   io::WritePoseGraph3(ws / "loops.g2o", with_loops);

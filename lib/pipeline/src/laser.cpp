@@ -1,5 +1,7 @@
 #include "headway/pipeline/laser.hpp"
 
+#include <fmt/printf.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -72,17 +74,16 @@ core::Trajectory ToTum(const std::vector<core::LaserScan>& scans,
 std::string GridSummary(const std::string& mode, bool renumbered, std::size_t scans,
                         std::size_t mapped, const laser::SlamStats* s, const core::OccupancyGrid& g,
                         double seconds) {
-  char buf[1024];
-  std::snprintf(buf, sizeof(buf),
-                "mode: %s\nstamps_renumbered: %s\nscans: %zu\nscans_mapped: %zu\ngrid_width: "
-                "%d\ngrid_height: %d\n"
-                "resolution: %.3f\nseconds_total: %.3f\nscans_per_second: %.1f\n",
-                mode.c_str(), renumbered ? "yes" : "no", scans, mapped, g.width(), g.height(),
-                g.resolution(), seconds, scans / std::max(1e-9, seconds));
+  std::string buf;
+  buf = fmt::sprintf(
+      "mode: %s\nstamps_renumbered: %s\nscans: %zu\nscans_mapped: %zu\ngrid_width: "
+      "%d\ngrid_height: %d\n"
+      "resolution: %.3f\nseconds_total: %.3f\nscans_per_second: %.1f\n",
+      mode.c_str(), renumbered ? "yes" : "no", scans, mapped, g.width(), g.height(), g.resolution(),
+      seconds, scans / std::max(1e-9, seconds));
   std::string text = buf;
   if (s) {
-    std::snprintf(
-        buf, sizeof(buf),
+    buf = fmt::sprintf(
         "scans_matched: %zu\nscans_degenerate: %zu\nscans_odometry: %zu\nscans_unmatched: %zu\n"
         "nodes: %zu\nsubmaps: %zu\nloop_searches: %zu\nloop_candidates: %zu\nloops: %zu\n"
         "loops_rejected: %zu\nloops_gated: %zu\nloops_on_edge: %zu\noptimizations: %zu\n"

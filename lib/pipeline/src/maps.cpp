@@ -1,5 +1,7 @@
 #include "headway/pipeline/maps.hpp"
 
+#include <fmt/printf.h>
+
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -24,9 +26,8 @@ namespace {
 // octree_summary.txt.
 std::string OctreeSummary(const octree::OctreeStats& s, const fs::path& poses,
                           std::size_t repeating) {
-  char buf[1024];
-  std::snprintf(
-      buf, sizeof(buf),
+  std::string buf;
+  buf = fmt::sprintf(
       "poses: %s\nframes: %zu\nframes_repeating: %zu\npoints_inserted: %zu\ncloud_points_raw: %zu\n"
       "cloud_points: %zu\noccupied_leaves: %zu\nfree_leaves: %zu\n"
       "seconds_loading: %.3f\nseconds_octree: %.3f\nseconds_cloud: %.3f\n"

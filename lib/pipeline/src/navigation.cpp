@@ -1,5 +1,7 @@
 #include "headway/pipeline/navigation.hpp"
 
+#include <fmt/printf.h>
+
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -124,21 +126,21 @@ PlanReport Plan(const PlanRequest& request) {
   const auto path = navigation::PathPoses(costs, *cells, start, goal, request.options.global);
   fs::create_directories(out);
   io::WriteAtomically(out / "path.txt", [&](std::ostream& o) {
-    char buf[128];
+    std::string buf;
     for (const auto& p : path) {
-      std::snprintf(buf, sizeof(buf), "%.4f %.4f %.6f\n", p.x(), p.y(), p.z());
+      buf = fmt::sprintf("%.4f %.4f %.6f\n", p.x(), p.y(), p.z());
       o << buf;
     }
   });
   std::vector<std::string> outputs{"path.txt", "plan.png", "plan_summary.txt"};
   double& length = report.length;
   for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).head<2>().norm();
-  char buf[1024];
-  std::snprintf(buf, sizeof(buf),
-                "global_planner: %s\nglobal_cost: %.3f\ncells_expanded: %zu\npath_length_m: %.3f\n"
-                "seconds_global: %.4f\n",
-                request.options.global.astar ? "A*" : "Dijkstra", cells->cost, cells->expanded,
-                length, global_s);
+  std::string buf;
+  buf = fmt::sprintf(
+      "global_planner: %s\nglobal_cost: %.3f\ncells_expanded: %zu\npath_length_m: %.3f\n"
+      "seconds_global: %.4f\n",
+      request.options.global.astar ? "A*" : "Dijkstra", cells->cost, cells->expanded, length,
+      global_s);
   std::string summary = buf;
 
   render::CostImageLayers layers;
@@ -149,8 +151,8 @@ PlanReport Plan(const PlanRequest& request) {
                                         request.options.local, request.options.global);
     io::WriteAtomically(out / "local_path.txt", [&](std::ostream& o) {
       for (const auto& s : local.steps) {
-        std::snprintf(buf, sizeof(buf), "%.3f %.4f %.4f %.6f %.4f %.5f\n", s.t, s.pose.x(),
-                      s.pose.y(), s.pose.z(), s.v, s.omega);
+        buf = fmt::sprintf("%.3f %.4f %.4f %.6f %.4f %.5f\n", s.t, s.pose.x(), s.pose.y(),
+                           s.pose.z(), s.v, s.omega);
         o << buf;
       }
     });
@@ -169,23 +171,21 @@ PlanReport Plan(const PlanRequest& request) {
         for (const auto& outline : local.obstacle_outlines[i]) layers.obstacles.push_back(outline);
       }
     }
-    std::snprintf(buf, sizeof(buf),
-                  "local_outcome: %s\nlocal_reached_goal: %s\nlocal_steps: %zu\n"
-                  "local_seconds_simulated: %.1f\nlocal_min_clearance_m: %.3f\n"
-                  "local_max_velocity: %.3f\nlocal_max_acceleration: %.3f\nband_ms_mean: %.2f\n"
-                  "band_ms_max: %.2f\nobstacles: %zu\nlocal_replans: %d\nlocal_vetoed_steps: %d\n"
-                  "local_emergency_stops: %d\nlocal_deferred_obstacles: %d\n",
-                  navigation::OutcomeName(local.outcome), local.reached ? "yes" : "no",
-                  local.steps.size(), st.seconds, st.min_clearance, st.max_velocity,
-                  st.max_acceleration, st.band_ms_mean, st.band_ms_max, obstacles.size(),
-                  local.replans, local.vetoed_steps, local.emergency_stops,
-                  local.deferred_obstacles);
+    buf = fmt::sprintf(
+        "local_outcome: %s\nlocal_reached_goal: %s\nlocal_steps: %zu\n"
+        "local_seconds_simulated: %.1f\nlocal_min_clearance_m: %.3f\n"
+        "local_max_velocity: %.3f\nlocal_max_acceleration: %.3f\nband_ms_mean: %.2f\n"
+        "band_ms_max: %.2f\nobstacles: %zu\nlocal_replans: %d\nlocal_vetoed_steps: %d\n"
+        "local_emergency_stops: %d\nlocal_deferred_obstacles: %d\n",
+        navigation::OutcomeName(local.outcome), local.reached ? "yes" : "no", local.steps.size(),
+        st.seconds, st.min_clearance, st.max_velocity, st.max_acceleration, st.band_ms_mean,
+        st.band_ms_max, obstacles.size(), local.replans, local.vetoed_steps, local.emergency_stops,
+        local.deferred_obstacles);
     summary += buf;
     if (!local.reached) {
-      std::snprintf(buf, sizeof(buf),
-                    "local_blocked_at_s: %.1f\nlocal_blocked_pose: %.3f %.3f %.4f\n",
-                    local.blocked_time, local.blocked_pose.x(), local.blocked_pose.y(),
-                    local.blocked_pose.z());
+      buf = fmt::sprintf("local_blocked_at_s: %.1f\nlocal_blocked_pose: %.3f %.3f %.4f\n",
+                         local.blocked_time, local.blocked_pose.x(), local.blocked_pose.y(),
+                         local.blocked_pose.z());
       summary += buf;
     }
   }

@@ -1,5 +1,6 @@
 #include "headway/pipeline/run.hpp"
 
+#include <fmt/printf.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -84,15 +85,15 @@ RunOptions LoadRunOptions(const fs::path& config, const fs::path& ws) {
 std::string Hash(const std::string& text) {
   std::uint64_t h = 1469598103934665603ULL;
   for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  std::string buf;
+  buf = fmt::sprintf("%016llx", static_cast<unsigned long long>(h));
   return buf;
 }
 
 std::string PoseText(const std::optional<Eigen::Vector3d>& p) {
   if (!p) return "default";
-  char buf[96];
-  std::snprintf(buf, sizeof(buf), "%.17g,%.17g,%.17g", p->x(), p->y(), p->z());
+  std::string buf;
+  buf = fmt::sprintf("%.17g,%.17g,%.17g", p->x(), p->y(), p->z());
   return buf;
 }
 

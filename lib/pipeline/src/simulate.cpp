@@ -1,5 +1,6 @@
 #include "headway/pipeline/simulate.hpp"
 
+#include <fmt/printf.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -62,8 +63,8 @@ void CheckTarget(const fs::path& out) {
 }
 
 std::string StampName(double stamp) {
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), "%.6f.png", stamp);
+  std::string buf;
+  buf = fmt::sprintf("%.6f.png", stamp);
   return buf;
 }
 

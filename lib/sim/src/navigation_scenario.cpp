@@ -1,5 +1,7 @@
 #include "headway/sim/navigation_scenario.hpp"
 
+#include <fmt/printf.h>
+
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -106,9 +108,9 @@ NavigationScenario MakeNavigationScenario(const NavigationScenarioOptions& o, st
     car.vanish = car.appear + uniform(5.0, 15.0);
     add(car);
   }
-  char buf[96];
-  std::snprintf(buf, sizeof(buf), "%llu/%d w%.1f l%.0f bend%.1f ",
-                static_cast<unsigned long long>(seed), index, W, L, bend);
+  std::string buf;
+  buf = fmt::sprintf("%llu/%d w%.1f l%.0f bend%.1f ", static_cast<unsigned long long>(seed), index,
+                     W, L, bend);
   s.name = buf + what;
   return s;
 }
