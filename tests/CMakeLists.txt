@@ -69,7 +69,7 @@ target_include_directories(backend_test PRIVATE ${PROJECT_SOURCE_DIR}/lib/backen
 headway_add_test(loopclose_test
   SOURCES unit/loopclose/loopclose_test.cpp
   DEPENDS headway::loopclose headway::backend headway::features headway::odometry headway::eval
-          headway::pipeline headway::io)
+          headway_sim_frames headway::io)
 
 headway_add_test(octree_test
   SOURCES unit/octree/octree_test.cpp

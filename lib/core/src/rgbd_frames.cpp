@@ -11,9 +11,10 @@ GrayImage RgbdImages::Gray(std::size_t i) const {
   GrayImage gray(color.width, color.height);
   for (std::size_t p = 0; p < gray.data.size(); ++p) {
     const std::uint8_t* bgr = color.data.data() + 3 * p;
-    // Weights in thousandths, rounded.
+    // libpng's conversion for 0.299 R + 0.587 G + 0.114 B (weights in 1/32768, truncated), so
+    // that frames in memory give the features their PNG files give (io::ReadImage, kGray).
     gray.data[p] =
-        static_cast<std::uint8_t>((114 * bgr[0] + 587 * bgr[1] + 299 * bgr[2] + 500) / 1000);
+        static_cast<std::uint8_t>((9797 * bgr[2] + 19234 * bgr[1] + 3737 * bgr[0]) >> 15);
   }
   return gray;
 }

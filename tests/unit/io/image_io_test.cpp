@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "headway/core/rgbd_frames.hpp"
 #include "test_helpers.hpp"
 
 namespace headway::io {
@@ -74,6 +75,30 @@ TEST(ImageIo, PngRoundTripsEveryWrittenType) {
   EXPECT_THROW(EncodePng(cv::Mat(4, 4, CV_32FC1)), std::invalid_argument);
   EXPECT_THROW(EncodePng(cv::Mat(4, 4, CV_16UC3)), std::invalid_argument);
   EXPECT_THROW(EncodePng(cv::Mat(4, 4, CV_8UC1), 10), std::invalid_argument);
+}
+
+// A colour frame held in memory (core::RgbdImages) has the grey levels its PNG file gives, so
+// the stages find the same features in both; the conversions between cv::Mat and core::Image
+// keep every sample.
+TEST(ImageIo, InMemoryGreyEqualsThePngsGrey) {
+  TempDir dir;
+  cv::Mat colour(61, 83, CV_8UC3);
+  cv::RNG(5).fill(colour, cv::RNG::UNIFORM, 0, 256);
+  const cv::Mat depth(61, 83, CV_16UC1, cv::Scalar(1234));
+  WriteBytes(dir / "c.png", EncodePng(colour, 1, PngStrategy::kHuffmanOnly));
+  const cv::Mat from_file = ReadImage(dir / "c.png", ImageMode::kGray);
+  core::RgbdImages frames;
+  frames.Add({0.5, ToColorImage(colour), ToDepthImage(depth)});
+  const core::GrayImage grey = frames.Gray(0);
+  ASSERT_EQ(grey.width, from_file.cols);
+  ASSERT_EQ(grey.height, from_file.rows);
+  int differ = 0;
+  for (int v = 0; v < grey.height; ++v) {
+    for (int u = 0; u < grey.width; ++u) differ += grey.Row(v)[u] != from_file.at<uchar>(v, u);
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_EQ(frames.Depth(0).data, ToDepthImage(depth).data);
+  EXPECT_THROW(ToColorImage(depth), std::invalid_argument);
 }
 
 TEST(ImageIo, PngOfOtherLayoutsReadsAsOpenCvDoes) {

@@ -13,8 +13,8 @@
 #include "headway/features/match.hpp"
 #include "headway/io/feature_io.hpp"
 #include "headway/io/sequence_frames.hpp"
-#include "headway/pipeline/simulate.hpp"
 #include "headway/sim/simulate.hpp"
+#include "sim_frames.hpp"
 #include "test_helpers.hpp"
 
 namespace headway::loopclose {
@@ -54,22 +54,21 @@ TEST(Vocabulary, TrainsAndRoundTrips) {
   EXPECT_THROW(io::ReadVocabulary(dir / "bad.hwv"), std::exception);
 }
 
+// On the `small` roadway rendered into memory (no files).
 TEST(Loopclose, TrueLoopsOnTheWayBackAndABetterTrajectory) {
-  testing::TempDir dir;
-  pipeline::Simulate(sim::Preset("small"), dir / "seq");
-  const io::Sequence seq = io::ReadSequence(dir / "seq");
-  const auto frames =
-      features::ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics).frames;
+  const testing::SimulatedFrames sim = testing::RenderInMemory(sim::Preset("small"));
+  const core::CameraConfig& camera = sim.recording.camera;
+  const auto frames = features::ExtractFeatures(sim.frames, camera.intrinsics).frames;
   // The chain of keyframes alone (no window refinement): what the loops must mend is the drift
   // of registration from keyframe to keyframe (the window's own gain is odometry_test's).
   odometry::OdometryOptions chain;
   chain.window.keyframes = 0;
-  const auto odo = odometry::RunOdometry(io::SequenceFrames(seq), seq.camera, frames,
-                                         features::MatchSequence(frames), chain);
-  const LoopResult loops = DetectLoops(io::SequenceFrames(seq), seq.camera.intrinsics, frames,
-                                       odo.keyframes, odo.graph, ShippedVocabulary());
+  const auto odo =
+      odometry::RunOdometry(sim.frames, camera, frames, features::MatchSequence(frames), chain);
+  const LoopResult loops = DetectLoops(sim.frames, camera.intrinsics, frames, odo.keyframes,
+                                       odo.graph, ShippedVocabulary());
   ASSERT_GE(loops.loops.size(), 5u);
-  const auto& gt = *seq.groundtruth;
+  const auto& gt = sim.recording.groundtruth;
   for (const auto& l : loops.loops) {
     const core::Pose3 truth = gt[static_cast<std::size_t>(l.from)].pose.Inverse() *
                               gt[static_cast<std::size_t>(l.to)].pose;
