@@ -11,45 +11,12 @@
 #include "headway/core/options.hpp"
 #include "icp.hpp"
 #include "keyframe_window.hpp"
+#include "pair_registrar.hpp"
 #include "ransac.hpp"
 
 namespace headway::odometry {
-namespace {
-
-// Focal length (pixels) of the colour image the keypoints come from: their pixel noise.
-double ColorFocal(const core::CameraIntrinsics& k) {
-  return k.color ? 0.5 * (k.color->fx + k.color->fy) : 0.5 * (k.fx + k.fy);
-}
-
-using Clock = std::chrono::steady_clock;
-
-double Since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
-// Covariance of a registration found by features alone: isotropic, shrinking with inliers.
-core::Matrix6d FeatureCovariance(int inliers) {
-  core::Matrix6d c = core::Matrix6d::Zero();
-  const double scale = 20.0 / std::max(20, inliers);
-  c.diagonal() << 1e-4, 1e-4, 1e-4, 3e-5, 3e-5, 3e-5;
-  return c * scale;
-}
-
-// A lost frame's edge: barely constrains anything.
-core::Matrix6d WeakCovariance() {
-  core::Matrix6d c = core::Matrix6d::Zero();
-  c.diagonal() << 1.0, 1.0, 1.0, 0.1, 0.1, 0.1;
-  return c;
-}
-
-struct Registration {
-  bool ok = false;
-  core::Pose3 T_ref_cur;
-  core::Matrix6d covariance = WeakCovariance();
-  FrameStatus status;
-};
-
-}  // namespace
+using internal::Clock;
+using internal::Since;
 
 bool OdometryOptions::IsValid(std::string* why) const {
   auto fail = [&](const char* msg) {
@@ -98,111 +65,16 @@ OdometryResult RunOdometry(const core::RgbdFrames& source, const core::CameraCon
   for (std::size_t i = 0; i < n; ++i) {
     if (frames[i].frame != i) throw std::invalid_argument("features out of frame order");
   }
-  std::map<std::pair<std::size_t, std::size_t>, const core::FrameMatches*> by_pair;
-  for (const auto& m : matches) {
-    if (m.frame_a >= n || m.frame_b >= n || m.frame_a >= m.frame_b) {
-      throw std::invalid_argument("matches name frames the features do not have");
-    }
-    for (const auto& x : m.matches) {
-      if (x.query >= frames[m.frame_a].keypoints.size() ||
-          x.train >= frames[m.frame_b].keypoints.size()) {
-        throw std::invalid_argument("a match names a keypoint the features do not have");
-      }
-    }
-    by_pair[{m.frame_a, m.frame_b}] = &m;
-  }
-
   const auto start = Clock::now();
-  const double focal = ColorFocal(camera.intrinsics);
   OdometryResult result;
   result.status.resize(n);
-  const internal::DepthLoader loader(camera.intrinsics, o.icp.voxel, o.icp.max_depth,
-                                     o.icp.depth_noise);
-  // Depth maps are prepared ahead on another thread while frames are registered.
-  std::vector<std::shared_future<internal::DepthMaps>> maps(n);
-  auto launch = [&](std::size_t i) {
-    if (i < n && !maps[i].valid()) {
-      maps[i] = std::async(std::launch::async, [&loader, &source, i] {
-                  return loader.Build(source.Depth(i));
-                }).share();
-    }
-  };
+  internal::PairRegistrar registrar(source, camera.intrinsics, frames, matches, o, &result.times);
+  // Depth maps are prepared ahead on other threads while frames are registered.
   constexpr std::size_t kAhead = 3;
-  for (std::size_t i = 0; i < std::min(n, kAhead); ++i) launch(i);
-
-  auto get_maps = [&](std::size_t i) -> const internal::DepthMaps& {
-    const auto t0 = Clock::now();
-    const internal::DepthMaps& m = maps[i].get();
-    result.times.depth += Since(t0);
-    return m;
-  };
-
-  // `depth`: refine with ICP on the depth maps (the consecutive and keyframe pairs), else with
-  // the features alone.
+  for (std::size_t i = 0; i < std::min(n, kAhead); ++i) registrar.Prefetch(i);
   auto register_pair = [&](std::size_t ref, std::size_t cur, const core::Pose3& guess,
                            bool depth = true) {
-    Registration r;
-    r.status.reference = ref;
-    const auto it = by_pair.find({ref, cur});
-    internal::FeaturePairs all;
-    if (it != by_pair.end()) {
-      all = internal::LiftMatches(frames[ref], frames[cur], *it->second, o.icp.feature_pixel_sigma,
-                                  focal);
-    } else if (ref + 1 < cur) {  // a keyframe beyond the match window
-      const auto t0 = Clock::now();
-      const core::FrameMatches m = features::MatchPair(frames[ref], frames[cur], o.keyframe_match);
-      result.times.match += Since(t0);
-      all = internal::LiftMatches(frames[ref], frames[cur], m, o.icp.feature_pixel_sigma, focal);
-    }
-    r.status.matches = static_cast<int>(all.ref.size());
-    auto t0 = Clock::now();
-    const internal::RansacResult ransac = internal::EstimateRigidRansac(
-        all.ref, all.cur, o.ransac, focal, o.seed * 1000003ULL + cur * 131ULL + ref);
-    result.times.ransac += Since(t0);
-    core::Pose3 init = guess;
-    if (ransac.ok) {
-      r.status.inliers = static_cast<int>(ransac.inliers.size());
-      init = ransac.T_ref_cur;
-      r.ok = true;
-      r.T_ref_cur = ransac.T_ref_cur;
-      r.covariance = FeatureCovariance(r.status.inliers);
-    }
-    // Refinement: the inlier features (whitened by their noise) and, with ICP, the depth.
-    const internal::FeaturePairs pairs = internal::Subset(all, ransac.inliers);
-    const bool use_depth = o.icp.enabled && depth;
-    if ((use_depth && ref + 1 == cur) || ransac.ok) {
-      t0 = Clock::now();
-      // Without features, the constant-velocity guess holds what the depth leaves free.
-      internal::MotionPrior prior;
-      if (!ransac.ok) {
-        prior.enabled = true;
-        prior.T_ref_cur = guess;
-        prior.information.diagonal() << 1.0 / (0.02 * 0.02), 1.0 / (0.02 * 0.02),
-            1.0 / (0.02 * 0.02), 1.0 / (0.017 * 0.017), 1.0 / (0.017 * 0.017),
-            1.0 / (0.017 * 0.017);
-      }
-      const internal::IcpResult icp =
-          use_depth ? internal::RefineIcp(&get_maps(ref), &get_maps(cur), init, pairs, o.icp, prior)
-                    : internal::RefineIcp(nullptr, nullptr, init, pairs, o.icp);
-      result.times.icp += Since(t0);
-      if (icp.ok) {
-        // ICP may slide along a corridor's symmetry: it must stay near the features' answer.
-        const core::Pose3 change = init.Inverse() * icp.T_ref_cur;
-        const bool near =
-            !ransac.ok || (change.translation().norm() < 0.05 && change.Angle() < 3.0 * M_PI / 180);
-        if (near) {
-          r.ok = true;
-          r.T_ref_cur = icp.T_ref_cur;
-          r.status.icp_points = icp.correspondences;
-          r.status.icp_rms = icp.rms;
-          const Eigen::LDLT<core::Matrix6d> ldlt(icp.information);
-          if (ldlt.info() == Eigen::Success && icp.information.determinant() > 0) {
-            r.covariance = ldlt.solve(core::Matrix6d::Identity());
-          }
-        }
-      }
-    }
-    return r;
+    return registrar.Register(ref, cur, guess, depth);
   };
 
   std::vector<core::Pose3> T_c0(n);   // camera k in camera 0's frame
@@ -214,15 +86,15 @@ OdometryResult RunOdometry(const core::RgbdFrames& source, const core::CameraCon
   // A frame's depth stays loaded while it is the keyframe, or while the window registers it
   // again with ICP.
   auto release = [&](std::size_t i) {
-    if (i != kf && !(o.window.icp && window.Holds(i))) maps[i] = {};
+    if (i != kf && !(o.window.icp && window.Holds(i))) registrar.Release(i);
   };
   result.keyframes.push_back({0, source.Stamp(0)});
   result.status[0].reference = 0;
   core::Pose3 velocity;  // last frame-to-frame motion
   for (std::size_t k = 1; k < n; ++k) {
-    launch(k + kAhead - 1);
+    registrar.Prefetch(k + kAhead - 1);
     const core::Pose3 predicted = T_c0[k - 1] * velocity;
-    Registration reg;
+    internal::Registration reg;
     if (o.keyframe_tracking && kf + 1 < k) {
       reg = register_pair(kf, k, T_c0[kf].Inverse() * predicted);
       if (reg.status.inliers < o.ransac.min_inliers) reg.ok = false;  // features must agree
@@ -231,7 +103,7 @@ OdometryResult RunOdometry(const core::RgbdFrames& source, const core::CameraCon
     if (!reg.ok) {
       reg.status.lost = true;
       reg.T_ref_cur = T_c0[reg.status.reference].Inverse() * predicted;
-      reg.covariance = WeakCovariance();
+      reg.covariance = internal::WeakCovariance();
       ++result.lost_frames;
     }
     const std::size_t ref = reg.status.reference;
@@ -266,7 +138,8 @@ OdometryResult RunOdometry(const core::RgbdFrames& source, const core::CameraCon
         const auto t0 = Clock::now();
         const std::vector<std::size_t> dropped = window.Add(e, cov_since_kf[k]);
         for (const std::size_t j : window.Partners()) {
-          const Registration w = register_pair(j, k, T_c0[j].Inverse() * T_c0[k], o.window.icp);
+          const internal::Registration w =
+              register_pair(j, k, T_c0[j].Inverse() * T_c0[k], o.window.icp);
           ++result.window_pairs;
           if (!w.ok || w.status.inliers < o.ransac.min_inliers) continue;
           core::Edge3 extra;
@@ -316,7 +189,7 @@ PairRegistration RegisterFramePair(const core::RgbdFrames& source,
                                    const core::FrameFeatures& a, const core::FrameFeatures& b,
                                    const core::FrameMatches& m, const OdometryOptions& o) {
   PairRegistration out;
-  const double focal = ColorFocal(camera);
+  const double focal = internal::ColorFocal(camera);
   const internal::FeaturePairs all =
       internal::LiftMatches(a, b, m, o.icp.feature_pixel_sigma, focal);
   const auto ransac = internal::EstimateRigidRansac(all.ref, all.cur, o.ransac, focal,
@@ -334,7 +207,8 @@ PairRegistration RegisterFramePair(const core::RgbdFrames& source,
   out.ok = true;
   out.inliers = static_cast<int>(ransac.inliers.size());
   out.T_a_b = refined.ok ? refined.T_ref_cur : ransac.T_ref_cur;
-  out.information = refined.ok ? refined.information : FeatureCovariance(out.inliers).inverse();
+  out.information =
+      refined.ok ? refined.information : internal::FeatureCovariance(out.inliers).inverse();
   return out;
 }
 
