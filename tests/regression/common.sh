@@ -35,12 +35,12 @@ expect_exit() {
   fi
 }
 
-# metric NAME VALUE: records a metric for compare_baseline.
 # stage_status REPORT STAGE: the stage's status in a run's report.json.
 stage_status() {
   jq -r --arg s "$2" '.stages[] | select(.name == $s) | .status' "$1"
 }
 
+# metric NAME VALUE: records a metric for compare_baseline.
 metric() {
   echo "$1 $2" >>"$WORK/metrics.txt"
 }
