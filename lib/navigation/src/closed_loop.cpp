@@ -26,6 +26,93 @@ core::Obstacle Snapshot(const Agent& a) {
   return ob;
 }
 
+// The obstacles of the simulation as the machine meets them: each appears on its schedule
+// (where there is room for it), vanishes, and moves on at its velocity unless that brings it
+// nearer the machine than the standoff.
+class ObstacleWorld {
+ public:
+  ObstacleWorld(const std::vector<core::Obstacle>& obstacles, const Polygon& footprint,
+                const core::CostGrid& static_layer, const LocalPlannerOptions& o)
+      : fp_(footprint), static_layer_(static_layer), o_(o) {
+    for (const auto& ob : obstacles) agents_.push_back({&ob, false, false, false, ob.position});
+  }
+
+  // The scene at time t with the machine at `machine` moving at v. An obstacle comes into view
+  // no nearer than the machine, at its speed v, can stop short of it with min_clearance to
+  // spare: standoff + v^2 / (2 a) + min_clearance. `deferred` counts the obstacles kept back.
+  void Update(double t, const Eigen::Vector3d& machine, double v, int* deferred) {
+    const double appear_distance =
+        o_.agent_standoff + v * v / (2.0 * o_.max_acceleration) + o_.min_clearance;
+    for (auto& a : agents_) {
+      if (a.gone) continue;
+      if (t >= a.spec->vanish) {
+        a.present = false, a.gone = true;
+        continue;
+      }
+      if (!a.present) {
+        if (t < a.spec->appear) continue;
+        // Where the schedule puts it now (it has been moving since `appear`).
+        const Eigen::Vector2d at = a.spec->position + a.spec->velocity * (t - a.spec->appear);
+        if (DistanceTo(*a.spec, at, machine) < appear_distance) {
+          if (!a.deferred) a.deferred = true, ++*deferred;
+          continue;
+        }
+        a.present = true, a.position = at;
+        continue;
+      }
+      if (a.spec->velocity.squaredNorm() == 0.0) continue;
+      const Eigen::Vector2d next = a.position + a.spec->velocity * o_.control_period;
+      if (DistanceTo(*a.spec, next, machine) >= o_.agent_standoff) a.position = next;
+    }
+  }
+
+  // The outlines of the obstacles present, `ahead` seconds on at their velocity.
+  std::vector<Polygon> Outlines(double ahead) const {
+    std::vector<Polygon> out;
+    for (const auto& a : agents_) {
+      if (a.present) out.push_back(ObstacleOutline(Snapshot(a), ahead));
+    }
+    return out;
+  }
+
+  // The obstacles present, as a list that appears at 0 where they are now.
+  std::vector<core::Obstacle> Present() const {
+    std::vector<core::Obstacle> now;
+    for (const auto& a : agents_) {
+      if (a.present) now.push_back(Snapshot(a));
+    }
+    return now;
+  }
+
+  std::vector<bool> PresentFlags() const {
+    std::vector<bool> flags;
+    for (const auto& a : agents_) flags.push_back(a.present);
+    return flags;
+  }
+
+  // Clearance over the static layer with the present obstacles `ahead` seconds on.
+  ClearanceField FieldAhead(double ahead) const {
+    core::CostGrid g = static_layer_;
+    MarkObstacles(Present(), ahead, g);
+    return ClearanceField(g);
+  }
+
+  std::size_t size() const { return agents_.size(); }
+
+ private:
+  double DistanceTo(const core::Obstacle& ob, const Eigen::Vector2d& at,
+                    const Eigen::Vector3d& machine) const {
+    core::Obstacle probe = ob;
+    probe.position = at, probe.appear = 0.0, probe.vanish = 1e300;
+    return PolygonDistance(FootprintAt(fp_, machine), ObstacleOutline(probe, 0.0));
+  }
+
+  const Polygon& fp_;
+  const core::CostGrid& static_layer_;
+  const LocalPlannerOptions& o_;
+  std::vector<Agent> agents_;
+};
+
 }  // namespace
 
 const char* OutcomeName(LocalOutcome outcome) {
@@ -65,72 +152,20 @@ LocalRun RunLocalPlanner(const core::OccupancyGrid& map,
   const CollisionChecker checker(static_layer, fp);
   LocalPlanner planner(path, fp, o);
 
-  std::vector<Agent> agents;
-  for (const auto& ob : obstacles) agents.push_back({&ob, false, false, false, ob.position});
-  auto outlines = [&](double ahead) {  // obstacles present, `ahead` seconds on at their velocity
-    std::vector<Polygon> out;
-    for (const auto& a : agents) {
-      if (a.present) out.push_back(ObstacleOutline(Snapshot(a), ahead));
-    }
-    return out;
-  };
-  auto distance_to = [&](const core::Obstacle& ob, const Eigen::Vector2d& at,
-                         const Eigen::Vector3d& machine) {
-    core::Obstacle probe = ob;
-    probe.position = at, probe.appear = 0.0, probe.vanish = 1e300;
-    return PolygonDistance(FootprintAt(fp, machine), ObstacleOutline(probe, 0.0));
-  };
-  // The scene at time t with the machine at `machine`: obstacles appear (where there is room),
-  // vanish, and move on unless that brings them nearer than the standoff.
-  // An obstacle comes into view no nearer than the machine, at its speed v, can stop short of it
-  // with min_clearance to spare: standoff + v^2 / (2 a) + min_clearance.
-  auto update_agents = [&](double t, const Eigen::Vector3d& machine, double v) {
-    const double appear_distance =
-        o.agent_standoff + v * v / (2.0 * o.max_acceleration) + o.min_clearance;
-    for (auto& a : agents) {
-      if (a.gone) continue;
-      if (t >= a.spec->vanish) {
-        a.present = false, a.gone = true;
-        continue;
-      }
-      if (!a.present) {
-        if (t < a.spec->appear) continue;
-        // Where the schedule puts it now (it has been moving since `appear`).
-        const Eigen::Vector2d at = a.spec->position + a.spec->velocity * (t - a.spec->appear);
-        if (distance_to(*a.spec, at, machine) < appear_distance) {
-          if (!a.deferred) a.deferred = true, ++run.deferred_obstacles;
-          continue;
-        }
-        a.present = true, a.position = at;
-        continue;
-      }
-      if (a.spec->velocity.squaredNorm() == 0.0) continue;
-      const Eigen::Vector2d next = a.position + a.spec->velocity * T;
-      if (distance_to(*a.spec, next, machine) >= o.agent_standoff) a.position = next;
-    }
-  };
-  auto field_ahead = [&](double ahead) {
-    core::CostGrid g = static_layer;
-    std::vector<core::Obstacle> now;
-    for (const auto& a : agents) {
-      if (a.present) now.push_back(Snapshot(a));
-    }
-    MarkObstacles(now, ahead, g);
-    return ClearanceField(g);
-  };
+  ObstacleWorld world(obstacles, fp, static_layer, o);
 
   Eigen::Vector3d pose = path.front();  // x, y, yaw
   double v = 0.0, w = 0.0;
   double best_to_goal = 1e18, best_time = 0.0, last_replan = 0.0;
   double t = 0.0;
-  std::vector<bool> present_before(agents.size(), false);
+  std::vector<bool> present_before(world.size(), false);
   double backup_left = 0.0, last_backup = -1e9;
   // Past max_time only to brake to rest (at most max_velocity / max_acceleration seconds).
   const double t_end = o.max_time + o.max_velocity / o.max_acceleration +
                        o.max_angular_velocity / o.max_angular_acceleration + T;
   for (int tick = 0; t <= t_end; ++tick, t = tick * T) {
-    update_agents(t, pose, v);
-    const std::vector<Polygon> now = outlines(0.0);
+    world.Update(t, pose, v, &run.deferred_obstacles);
+    const std::vector<Polygon> now = world.Outlines(0.0);
     LocalStep step;
     step.t = t;
     step.pose = pose;
@@ -155,7 +190,7 @@ LocalRun RunLocalPlanner(const core::OccupancyGrid& map,
       const auto [vb, wb] = planner.Brake(v, w);
       const Eigen::Vector3d next = planner.Advance(pose, vb, wb);
       if (checker.SweptClearance(pose, next, now) < 0.0 ||
-          checker.SweptClearance(pose, next, outlines(T)) < 0.0) {
+          checker.SweptClearance(pose, next, world.Outlines(T)) < 0.0) {
         ++run.emergency_stops;
         v = w = 0.0;
         continue;
@@ -165,18 +200,13 @@ LocalRun RunLocalPlanner(const core::OccupancyGrid& map,
     }
     // Plan the global path again around what is there now: when an obstacle came into view or
     // left it, and when stopped without progress (a moving obstacle may have opened a way).
-    std::vector<bool> present_now;
-    for (const auto& a : agents) present_now.push_back(a.present);
+    const std::vector<bool> present_now = world.PresentFlags();
     const bool scene_changed = present_now != present_before;
     present_before = present_now;
     const double stuck_for = t - best_time;
     if (scene_changed || (stuck_for >= o.replan_wait && t - last_replan >= o.replan_wait)) {
       last_replan = t;
-      std::vector<core::Obstacle> present;
-      for (const auto& a : agents) {
-        if (a.present) present.push_back(Snapshot(a));
-      }
-      const core::CostGrid costs = BuildCostmap(map, present, 0.0, cm);
+      const core::CostGrid costs = BuildCostmap(map, world.Present(), 0.0, cm);
       const auto s = costs.CellOf(pose.head<2>()), g = costs.CellOf(goal.head<2>());
       if (s && g) {
         if (const auto cells = PlanCells(costs, *s, *g, global)) {
@@ -187,7 +217,7 @@ LocalRun RunLocalPlanner(const core::OccupancyGrid& map,
     }
     // The executor: a step's swept footprint must not overlap a lethal cell or an obstacle,
     // present now or where it will be at the period's end; else brake, else stop in place.
-    const std::vector<Polygon> ahead = outlines(T);
+    const std::vector<Polygon> ahead = world.Outlines(T);
     auto clear = [&](double vv, double ww, Eigen::Vector3d* next) {
       *next = planner.Advance(pose, vv, ww);
       return checker.SweptClearance(pose, *next, now) >= 0.0 &&
@@ -223,7 +253,7 @@ LocalRun RunLocalPlanner(const core::OccupancyGrid& map,
       }
       continue;
     }
-    const ClearanceField next_field = field_ahead(T);
+    const ClearanceField next_field = world.FieldAhead(T);
     const LocalPlanner::Command cmd = planner.Plan(pose, v, w, next_field);
     step.band_ms = cmd.band_ms;
     run.steps.push_back(step);
