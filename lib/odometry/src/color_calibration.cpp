@@ -71,6 +71,61 @@ double CurveMinimum(const std::vector<double>& cost, double first, double step) 
   return first + (static_cast<double>(best) + offset) * step;
 }
 
+// The pairs' cost curves over the trial ratios, summed over the pairs that agree. Pairs whose
+// own best ratio lies far from the others' (a wrong motion, a repeated texture) are left out:
+// more than 3 robust standard deviations (MAD, at least 1 %) from the median. `sigma` is the
+// standard error of the ratio from the pairs' own ratios (a pair's residuals share its motion's
+// error, so pairs, not residuals, are the independent samples): the robust spread (MAD) over
+// the root of their number, times 1.253 as for a median.
+struct Combined {
+  std::vector<std::size_t> registered;  // pairs with a curve
+  std::vector<std::size_t> used;        // of them, those that agree
+  std::vector<double> total;            // the used pairs' curves summed
+  int residuals = 0;                    // their terms
+  double sigma = 0.0;
+};
+
+Combined CombineCurves(const std::vector<std::vector<double>>& curves,
+                       const std::vector<int>& terms, double min_ratio, double step) {
+  Combined c;
+  std::vector<double> own;
+  for (std::size_t p = 0; p < curves.size(); ++p) {
+    if (curves[p].empty()) continue;
+    c.registered.push_back(p);
+    own.push_back(CurveMinimum(curves[p], min_ratio, step));
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<double> finite;
+  for (double r : own) {
+    if (std::isfinite(r)) finite.push_back(r);
+  }
+  double centre = 1.0, spread = 0.0;
+  if (!finite.empty()) {
+    centre = median(finite);
+    std::vector<double> deviation;
+    for (double r : finite) deviation.push_back(std::abs(r - centre));
+    spread = std::max(0.01, 1.4826 * median(deviation));
+  }
+  const std::size_t trials = c.registered.empty() ? 0 : curves[c.registered.front()].size();
+  c.total.assign(trials, 0.0);
+  std::vector<double> deviation;
+  for (std::size_t i = 0; i < c.registered.size(); ++i) {
+    if (!std::isfinite(own[i]) || std::abs(own[i] - centre) > 3.0 * spread) continue;
+    const std::size_t p = c.registered[i];
+    c.used.push_back(p);
+    c.residuals += terms[p];
+    for (std::size_t j = 0; j < trials; ++j) c.total[j] += curves[p][j];
+    deviation.push_back(std::abs(own[i] - centre));
+  }
+  if (!c.used.empty()) {
+    c.sigma = 1.253 * 1.4826 * median(deviation) / std::sqrt(static_cast<double>(c.used.size()));
+  }
+  return c;
+}
+
 }  // namespace
 
 ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
@@ -252,39 +307,10 @@ ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
     }
     pending = std::move(left);
   }
-  // Pairs whose own best ratio lies far from the others' (a wrong motion, a repeated texture)
-  // are left out: more than 3 robust standard deviations (MAD, at least 1 %) from the median.
-  std::vector<std::size_t> registered;
-  std::vector<double> own;
-  for (std::size_t p = 0; p < curves.size(); ++p) {
-    if (curves[p].empty()) continue;
-    registered.push_back(p);
-    own.push_back(CurveMinimum(curves[p], o.min_ratio, step));
-  }
-  auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  };
-  std::vector<double> finite;
-  for (double r : own) {
-    if (std::isfinite(r)) finite.push_back(r);
-  }
-  double centre = 1.0, spread = 0.0;
-  if (!finite.empty()) {
-    centre = median(finite);
-    std::vector<double> deviation;
-    for (double r : finite) deviation.push_back(std::abs(r - centre));
-    spread = std::max(0.01, 1.4826 * median(deviation));
-  }
-  std::vector<std::size_t> used;
-  std::vector<double> total(grid.size(), 0.0);
-  for (std::size_t i = 0; i < registered.size(); ++i) {
-    if (!std::isfinite(own[i]) || std::abs(own[i] - centre) > 3.0 * spread) continue;
-    const std::size_t p = registered[i];
-    used.push_back(p);
-    out.residuals += terms[p];
-    for (std::size_t j = 0; j < grid.size(); ++j) total[j] += curves[p][j];
-  }
+  const Combined combined = CombineCurves(curves, terms, o.min_ratio, step);
+  const std::vector<std::size_t>& registered = combined.registered;
+  const std::vector<std::size_t>& used = combined.used;
+  out.residuals = combined.residuals;
   out.pairs = static_cast<int>(used.size());
   out.outliers = static_cast<int>(registered.size() - used.size());
   std::string line;
@@ -297,7 +323,7 @@ ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
     hand_over();
     return out;
   }
-  out.ratio = CurveMinimum(total, o.min_ratio, step);
+  out.ratio = CurveMinimum(combined.total, o.min_ratio, step);
   if (!std::isfinite(out.ratio)) {
     out.ratio = 1.0;
     line = fmt::sprintf(
@@ -308,18 +334,7 @@ ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
     hand_over();
     return out;
   }
-  // Standard error from the pairs' own ratios (a pair's residuals share its motion's error, so
-  // pairs, not residuals, are the independent samples): the robust spread (MAD) over the root
-  // of their number, times 1.253 as for a median.
-  {
-    std::vector<double> deviation;
-    for (std::size_t i = 0; i < registered.size(); ++i) {
-      if (std::find(used.begin(), used.end(), registered[i]) != used.end()) {
-        deviation.push_back(std::abs(own[i] - centre));
-      }
-    }
-    out.sigma = 1.253 * 1.4826 * median(deviation) / std::sqrt(static_cast<double>(used.size()));
-  }
+  out.sigma = combined.sigma;
   out.color = {k.fx * out.ratio, k.fy * out.ratio, k.cx, k.cy};
   const double change = std::abs(out.ratio - 1.0);
   const bool differs = change > o.min_change;
