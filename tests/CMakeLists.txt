@@ -56,7 +56,7 @@ headway_add_test(features_test
 
 headway_add_test(odometry_test
   SOURCES unit/odometry/odometry_test.cpp unit/odometry/color_calibration_test.cpp
-  DEPENDS headway::odometry headway::features headway::eval headway::pipeline headway::io
+  DEPENDS headway::odometry headway::features headway::eval headway::sim headway::io
           headway_sim_frames)
 
 headway_add_test(backend_test

@@ -8,12 +8,11 @@
 #include <stdexcept>
 
 #include "../../../lib/sim/src/render.hpp"
+#include "headway/core/rgbd_frames.hpp"
 #include "headway/features/extract.hpp"
 #include "headway/features/lift.hpp"
 #include "headway/features/match.hpp"
-#include "headway/io/atomic_file.hpp"
 #include "headway/io/image_io.hpp"
-#include "headway/io/sequence_frames.hpp"
 #include "headway/sim/scene.hpp"
 #include "test_helpers.hpp"
 
@@ -37,8 +36,13 @@ void AddBox(std::vector<sim::Triangle>& t, const Eigen::Vector3f& lo, const Eige
 // A hand-held camera in a furnished room (4 x 4 x 2.8 m, boxes on the floor and against the
 // walls): depth fixes every direction of motion, unlike a roadway's axis. 60 frames; the camera
 // sways 0.3 m and turns 25 degrees of yaw and 10 of pitch (times `amplitude`). Registered, no
-// lens distortion.
-io::Sequence RenderRoom(const std::filesystem::path& dir, double amplitude = 1.0) {
+// lens distortion. Rendered into memory.
+struct Room {
+  core::CameraConfig camera;
+  core::RgbdImages frames;
+};
+
+Room RenderRoom(double amplitude = 1.0) {
   std::vector<sim::Triangle> t;
   AddBox(t, {-2, -2, -0.1f}, {2, 2, 0}, sim::Material::kFloor);
   AddBox(t, {-2, -2, 2.8f}, {2, 2, 2.9f}, sim::Material::kRoofMesh);
@@ -53,7 +57,8 @@ io::Sequence RenderRoom(const std::filesystem::path& dir, double amplitude = 1.0
   AddBox(t, {-0.4f, 1.7f, 1.9f}, {0.5f, 2, 2.3f}, sim::Material::kBoltPlate);
   const sim::Scene scene(std::move(t));
   const sim::internal::Texturer texturer(3);
-  io::CameraConfig camera;
+  Room room;
+  core::CameraConfig& camera = room.camera;
   camera.intrinsics = core::TumPreset(core::TumCamera::kFreiburg3);
   const auto rays = sim::internal::PixelRays(camera.intrinsics);
   const sim::CameraOptions camera_options;
@@ -63,9 +68,6 @@ io::Sequence RenderRoom(const std::filesystem::path& dir, double amplitude = 1.0
                                          camera_options, light};
   sim::internal::VisibilityBuffer visibility(rays, camera.intrinsics.width,
                                              camera.intrinsics.height);
-  std::filesystem::create_directories(dir / "rgb");
-  std::filesystem::create_directories(dir / "depth");
-  std::vector<std::pair<double, std::string>> rgb, depth;
   constexpr int kFrames = 60;
   constexpr double kPi = 3.14159265358979;
   for (int k = 0; k < kFrames; ++k) {
@@ -81,72 +83,60 @@ io::Sequence RenderRoom(const std::filesystem::path& dir, double amplitude = 1.0
                                  -1.0 + amplitude * 0.15 * std::cos(phase), 1.4);
     const core::Pose3 T_W_camera(Eigen::Quaterniond(R), origin);
     const auto frame = sim::internal::RenderFrame(ctx, visibility, T_W_camera, 11 + k);
-    const std::string name = std::to_string(1000 + k) + ".png";
-    io::WriteBytesAtomically(dir / "rgb" / name, io::EncodePng(frame.colour));
-    io::WriteBytesAtomically(dir / "depth" / name, io::EncodePng(frame.depth));
-    rgb.emplace_back(1000 + k / 30.0, "rgb/" + name);
-    depth.emplace_back(1000 + k / 30.0, "depth/" + name);
+    room.frames.Add(
+        {1000 + k / 30.0, io::ToColorImage(frame.colour), io::ToDepthImage(frame.depth)});
   }
-  io::WriteImageList(dir / "rgb.txt", rgb);
-  io::WriteImageList(dir / "depth.txt", depth);
-  io::WriteCameraYaml(dir / "camera.yaml", camera);
-  return io::ReadSequence(dir);
+  return room;
 }
 
 // The same frames as an unregistered camera whose depth image has `1 / ratio` times the colour
 // focal length (same principal point): depth resampled, nearest reading, into that pinhole.
-io::Sequence WithNarrowerDepth(const io::Sequence& seq, double ratio,
-                               const std::filesystem::path& dir) {
-  io::Sequence out = seq;
+Room WithNarrowerDepth(const Room& room, double ratio) {
+  Room out;
+  out.camera = room.camera;
   core::CameraIntrinsics& k = out.camera.intrinsics;
   k.fx /= ratio;
   k.fy /= ratio;
-  std::filesystem::create_directories(dir);
-  for (std::size_t i = 0; i < seq.frames.size(); ++i) {
-    const cv::Mat d = io::ReadImage(seq.frames[i].depth, io::ImageMode::kUnchanged);
-    cv::Mat r(d.size(), CV_16UC1, cv::Scalar(0));
-    for (int v = 0; v < d.rows; ++v) {
-      for (int u = 0; u < d.cols; ++u) {
+  for (std::size_t i = 0; i < room.frames.size(); ++i) {
+    const core::DepthImage d = room.frames.Depth(i);
+    core::DepthImage r(d.width, d.height, 0);
+    for (int v = 0; v < d.height; ++v) {
+      for (int u = 0; u < d.width; ++u) {
         const long su = std::lround(k.cx + ratio * (u - k.cx));
         const long sv = std::lround(k.cy + ratio * (v - k.cy));
-        if (su >= 0 && sv >= 0 && su < d.cols && sv < d.rows) {
-          r.at<std::uint16_t>(v, u) =
-              d.at<std::uint16_t>(static_cast<int>(sv), static_cast<int>(su));
+        if (su >= 0 && sv >= 0 && su < d.width && sv < d.height) {
+          r.Row(v)[u] = d.Row(static_cast<int>(sv))[su];
         }
       }
     }
-    out.frames[i].depth = dir / seq.frames[i].depth.filename();
-    io::WriteBytesAtomically(out.frames[i].depth, io::EncodePng(r));
+    out.frames.Add({room.frames.Stamp(i), room.frames.Color(i), std::move(r)});
   }
   return out;
 }
 
 // The room, rendered once for the tests of this file.
-const io::Sequence& Room() {
-  static testing::TempDir dir;
-  static const io::Sequence seq = RenderRoom(dir / "seq");
-  return seq;
+const Room& TheRoom() {
+  static const Room room = RenderRoom();
+  return room;
 }
 
 TEST(ColorCalibration, FindsAnUnregisteredColourFocalAndKeepsARegisteredOne) {
-  testing::TempDir dir;
-  const io::Sequence& seq = Room();
+  const Room& seq = TheRoom();
   ASSERT_EQ(seq.frames.size(), 60u);
   const features::ExtractOptions options;
   const auto registered =
-      features::ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics, options).frames;
+      features::ExtractFeatures(seq.frames, seq.camera.intrinsics, options).frames;
 
   // Registered depth: the ratio comes out at 1 and one pinhole is kept.
-  const ColorFocalEstimate same =
-      EstimateColorFocal(io::SequenceFrames(seq), seq.camera.intrinsics, options);
+  const ColorFocalEstimate same = EstimateColorFocal(seq.frames, seq.camera.intrinsics, options);
   EXPECT_NEAR(same.ratio, 1.0, 0.01) << same.summary;
   EXPECT_FALSE(same.applied) << same.summary;
   EXPECT_GE(same.pairs, options.color_calibration.min_pairs);
 
   // Depth with a 1/0.9 times longer focal length, as a Kinect v1's: colour focal 0.9 x depth's.
-  io::Sequence narrow = WithNarrowerDepth(seq, 0.9, dir / "depth_narrow");
+  Room narrow = WithNarrowerDepth(seq, 0.9);
   const ColorFocalEstimate est =
-      EstimateColorFocal(io::SequenceFrames(narrow), narrow.camera.intrinsics, options);
+      EstimateColorFocal(narrow.frames, narrow.camera.intrinsics, options);
   EXPECT_NEAR(est.ratio, 0.9, 0.01) << est.summary;
   EXPECT_TRUE(est.applied) << est.summary;
   EXPECT_LT(est.sigma, options.color_calibration.max_sigma);
@@ -155,8 +145,7 @@ TEST(ColorCalibration, FindsAnUnregisteredColourFocalAndKeepsARegisteredOne) {
   // Lifted through the estimate, the keypoints land where registered depth put them.
   narrow.camera.intrinsics.color = est.color;
   const auto frames =
-      features::ExtractFeatures(io::SequenceFrames(narrow), narrow.camera.intrinsics, options)
-          .frames;
+      features::ExtractFeatures(narrow.frames, narrow.camera.intrinsics, options).frames;
   std::vector<double> gaps;
   for (std::size_t f = 0; f < frames.size(); ++f) {
     ASSERT_EQ(frames[f].keypoints.size(), registered[f].keypoints.size());
@@ -171,17 +160,14 @@ TEST(ColorCalibration, FindsAnUnregisteredColourFocalAndKeepsARegisteredOne) {
   EXPECT_LT(gaps[gaps.size() / 2], 0.01);  // median under 1 % of the depth
 
   // Without frames to compare there is no estimate, and no error.
-  io::Sequence one = seq;
-  one.frames.resize(1);
-  const ColorFocalEstimate none =
-      EstimateColorFocal(io::SequenceFrames(one), one.camera.intrinsics, options);
+  const core::RgbdFrameSubset one(seq.frames, {0});
+  const ColorFocalEstimate none = EstimateColorFocal(one, seq.camera.intrinsics, options);
   EXPECT_FALSE(none.applied);
   EXPECT_DOUBLE_EQ(none.ratio, 1.0);
   // Invalid options are an error, not a guess.
   features::ExtractOptions bad = options;
   bad.color_calibration.pairs = 0;
-  EXPECT_THROW(EstimateColorFocal(io::SequenceFrames(seq), seq.camera.intrinsics, bad),
-               std::invalid_argument);
+  EXPECT_THROW(EstimateColorFocal(seq.frames, seq.camera.intrinsics, bad), std::invalid_argument);
 }
 
 // keyframes.max_angle: a hand-held camera's turn makes keyframes that the motion index alone
@@ -189,27 +175,25 @@ TEST(ColorCalibration, FindsAnUnregisteredColourFocalAndKeepsARegisteredOne) {
 // The room at a fifth of the motion (about half a degree a frame, 0.03 of motion index), with
 // its features and matches.
 struct SlowRoom {
-  io::Sequence seq;
+  Room seq;
   std::vector<core::FrameFeatures> frames;
   std::vector<core::FrameMatches> matches;
 };
 
-SlowRoom RenderSlowRoom(const std::filesystem::path& dir) {
+SlowRoom RenderSlowRoom() {
   SlowRoom r;
-  r.seq = RenderRoom(dir, 0.2);
-  r.frames = features::ExtractFeatures(io::SequenceFrames(r.seq), r.seq.camera.intrinsics).frames;
+  r.seq = RenderRoom(0.2);
+  r.frames = features::ExtractFeatures(r.seq.frames, r.seq.camera.intrinsics).frames;
   r.matches = features::MatchSequence(r.frames);
   return r;
 }
 
 TEST(Odometry, TurnsMakeKeyframes) {
-  testing::TempDir dir;
-  const auto [seq, frames, matches] = RenderSlowRoom(dir / "slow");
+  const auto [seq, frames, matches] = RenderSlowRoom();
   OdometryOptions index_only;
   index_only.keyframes.max_angle = 0.0;
-  const OdometryResult a =
-      RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches, index_only);
-  const OdometryResult b = RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches);
+  const OdometryResult a = RunOdometry(seq.frames, seq.camera, frames, matches, index_only);
+  const OdometryResult b = RunOdometry(seq.frames, seq.camera, frames, matches);
   EXPECT_GT(b.keyframes.size(), a.keyframes.size() + 5);
   double step = 0.0;  // largest frame-to-frame turn, radians
   for (std::size_t k = 1; k < b.trajectory.size(); ++k) {
@@ -228,13 +212,12 @@ TEST(Odometry, TurnsMakeKeyframes) {
 // keyframe's next frame had; a frame that shares less, or could not be registered against the
 // keyframe, is itself a keyframe.
 TEST(Odometry, CovisibilityMakesKeyframes) {
-  testing::TempDir dir;
-  const auto [seq, frames, matches] = RenderSlowRoom(dir / "slow");
+  const auto [seq, frames, matches] = RenderSlowRoom();
   OdometryOptions o;
   o.keyframes.max_angle = 0.0;
   o.keyframes.threshold = 100.0;  // the motion index never decides
   o.keyframes.min_shared = 0.9;
-  const OdometryResult r = RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches, o);
+  const OdometryResult r = RunOdometry(seq.frames, seq.camera, frames, matches, o);
   ASSERT_GT(r.keyframes.size(), 3u);
   std::vector<bool> is_keyframe(seq.frames.size(), false);
   for (const auto& k : r.keyframes) is_keyframe[k.frame] = true;
@@ -249,23 +232,19 @@ TEST(Odometry, CovisibilityMakesKeyframes) {
   }
   // Without the rule the motion index alone (here never) decides: only frame 0.
   o.keyframes.min_shared = 0.0;
-  EXPECT_EQ(RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches, o).keyframes.size(),
-            1u);
+  EXPECT_EQ(RunOdometry(seq.frames, seq.camera, frames, matches, o).keyframes.size(), 1u);
 }
 
 // odometry.window.icp: the window's keyframes keep their depth loaded and the extra pairs are
 // registered with ICP as well; the same pairs are tried, and the trajectory stays within a
 // centimetre of the features-only window's (the room has depth everywhere).
 TEST(Odometry, WindowWithIcpRegistersTheSamePairs) {
-  testing::TempDir dir;
-  const auto [seq, frames, matches] = RenderSlowRoom(dir / "slow");
+  const auto [seq, frames, matches] = RenderSlowRoom();
   OdometryOptions features_only;
   OdometryOptions with_icp;
   with_icp.window.icp = true;
-  const OdometryResult a =
-      RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches, features_only);
-  const OdometryResult b =
-      RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches, with_icp);
+  const OdometryResult a = RunOdometry(seq.frames, seq.camera, frames, matches, features_only);
+  const OdometryResult b = RunOdometry(seq.frames, seq.camera, frames, matches, with_icp);
   ASSERT_GT(a.window_pairs, 0u);
   EXPECT_EQ(b.window_pairs, a.window_pairs);
   EXPECT_GT(b.window_edges, 0u);
