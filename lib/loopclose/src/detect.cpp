@@ -28,7 +28,7 @@ LoopResult DetectLoops(const core::RgbdFrames& source, const core::CameraIntrins
                        const std::vector<core::FrameFeatures>& frames,
                        const std::vector<core::KeyframeEntry>& keyframes,
                        const core::PoseGraph3& graph, const core::Vocabulary& vocabulary,
-                       const LoopOptions& o, const odometry::OdometryOptions& registration,
+                       const LoopOptions& o, const odometry::RegistrationOptions& registration,
                        const core::ProgressFn& progress) {
   core::RequireValid(o);
   if (vocabulary.empty()) throw std::invalid_argument("the vocabulary is empty");
@@ -93,7 +93,7 @@ LoopResult DetectLoops(const core::RgbdFrames& source, const core::CameraIntrins
       const auto& fa = frames[keyframes[j].frame];
       const auto& fb = frames[keyframes[i].frame];
       const core::FrameMatches m = features::MatchPair(fa, fb, match);
-      odometry::OdometryOptions reg = registration;
+      odometry::RegistrationOptions reg = registration;
       reg.ransac.min_inliers = std::max(reg.ransac.min_inliers, o.min_inliers);
       const auto r = odometry::RegisterFramePair(source, camera, fa, fb, m, reg);
       if (!r.ok) continue;

@@ -187,7 +187,7 @@ OdometryResult RunOdometry(const core::RgbdFrames& source, const core::CameraCon
 PairRegistration RegisterFramePair(const core::RgbdFrames& source,
                                    const core::CameraIntrinsics& camera,
                                    const core::FrameFeatures& a, const core::FrameFeatures& b,
-                                   const core::FrameMatches& m, const OdometryOptions& o) {
+                                   const core::FrameMatches& m, const RegistrationOptions& o) {
   PairRegistration out;
   const double focal = internal::ColorFocal(camera);
   const internal::FeaturePairs all =

@@ -66,7 +66,7 @@ LoopResult DetectLoops(const core::RgbdFrames& source, const core::CameraIntrins
                        const std::vector<core::KeyframeEntry>& keyframes,
                        const core::PoseGraph3& graph, const core::Vocabulary& vocabulary,
                        const LoopOptions& options = {},
-                       const odometry::OdometryOptions& registration = {},
+                       const odometry::RegistrationOptions& registration = {},
                        const core::ProgressFn& progress = {});
 
 template <typename Io>

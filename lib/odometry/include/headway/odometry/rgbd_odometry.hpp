@@ -75,6 +75,14 @@ struct WindowOptions {
   int iterations = 10;
 };
 
+// What registering two arbitrary frames needs (loop verification): the odometry's RANSAC, ICP
+// and seed.
+struct RegistrationOptions {
+  RansacOptions ransac;
+  IcpOptions icp;
+  std::uint64_t seed = 1;
+};
+
 struct OdometryOptions {
   RansacOptions ransac;
   IcpOptions icp;
@@ -89,6 +97,7 @@ struct OdometryOptions {
   std::uint64_t seed = 1;
 
   bool IsValid(std::string* why) const;
+  RegistrationOptions Registration() const { return {ransac, icp, seed}; }
 };
 
 struct FrameStatus {
@@ -137,7 +146,7 @@ PairRegistration RegisterFramePair(const core::RgbdFrames& source,
                                    const core::CameraIntrinsics& camera,
                                    const core::FrameFeatures& a, const core::FrameFeatures& b,
                                    const core::FrameMatches& matches,
-                                   const OdometryOptions& options);
+                                   const RegistrationOptions& options);
 
 template <typename Io>
 void Fields(Io& io, OdometryOptions& o) {
