@@ -58,9 +58,7 @@ void AddOptimizeCommand(CLI::App& root) {
   AddConfigOption(
       cmd, a->config,
       [a](const std::string& file) {
-        io::ConfigReader reader(file);
-        backend::Fields(reader, a->options, a->weights, a->init, a->loss);
-        reader.Finish();
+        io::LoadOptions(file, a->options, a->weights, a->init, a->loss);
       },
       "YAML options (section optimize)");
   cmd->add_option("--weights", a->weights, "full (information matrices) or isotropic (SE-Sync)")

@@ -1,24 +1,19 @@
 #pragma once
 // Shared by the stage commands: load a stage's Options from --config (unknown keys are errors),
-// dump them for --dump-config (pipeline::FlattenOptions flattens them for the manifest).
+// dump them for --dump-config.
 
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <iostream>
-#include <map>
 #include <string>
 
 #include "headway/io/config.hpp"
-#include "headway/pipeline/workspace.hpp"
 
 namespace headway::apps {
 
 template <typename Options>
 void LoadOptions(const std::string& config, Options& options) {
-  if (config.empty()) return;
-  io::ConfigReader reader(config);
-  Fields(reader, options);
-  reader.Finish();
+  if (!config.empty()) io::LoadOptions(config, options);
 }
 
 // --config FILE: `load(FILE)` runs as soon as the option is parsed, before any other option's
@@ -51,6 +46,5 @@ void DumpOptions(Options options) {
   std::cout << writer.Text();
 }
 
-using pipeline::FlattenOptions;
 
 }  // namespace headway::apps

@@ -41,13 +41,6 @@ struct RunOptions {
   std::map<std::string, fs::path> files;        // stage -> run_config/<stage>.yaml
 };
 
-template <typename... Options>
-void Load(const fs::path& file, Options&... options) {
-  io::ConfigReader reader(file);
-  Fields(reader, options...);
-  reader.Finish();
-}
-
 // Splits the config into run_config/<stage>.yaml (kept in the workspace, where the errors point)
 // and loads every section now, so that a bad `plan` section fails before nine stages ran.
 RunOptions LoadRunOptions(const fs::path& config, const fs::path& ws) {
@@ -61,19 +54,15 @@ RunOptions LoadRunOptions(const fs::path& config, const fs::path& ws) {
     io::WriteAtomically(file, [&](std::ostream& out) { out << text; });
     o.files[stage] = file;
     try {
-      if (stage == "extract") Load(file, o.extract);
-      if (stage == "match") Load(file, o.match);
-      if (stage == "odometry") Load(file, o.odometry);
-      if (stage == "loopclose") Load(file, o.loopclose);
-      if (stage == "optimize") {
-        io::ConfigReader reader(file);
-        backend::Fields(reader, o.optimize, o.weights, o.init, o.loss);
-        reader.Finish();
-      }
-      if (stage == "octree") Load(file, o.octree);
-      if (stage == "grid") Load(file, o.grid);
-      if (stage == "costmap") Load(file, o.costmap);
-      if (stage == "plan") Load(file, o.plan);
+      if (stage == "extract") io::LoadOptions(file, o.extract);
+      if (stage == "match") io::LoadOptions(file, o.match);
+      if (stage == "odometry") io::LoadOptions(file, o.odometry);
+      if (stage == "loopclose") io::LoadOptions(file, o.loopclose);
+      if (stage == "optimize") io::LoadOptions(file, o.optimize, o.weights, o.init, o.loss);
+      if (stage == "octree") io::LoadOptions(file, o.octree);
+      if (stage == "grid") io::LoadOptions(file, o.grid);
+      if (stage == "costmap") io::LoadOptions(file, o.costmap);
+      if (stage == "plan") io::LoadOptions(file, o.plan);
     } catch (const std::exception& e) {
       throw io::DataError(config, "", "section '" + stage + "': " + e.what());
     }

@@ -93,4 +93,13 @@ class ConfigFlattener {
   std::map<std::string, std::string> values_;
 };
 
+// Loads `options` (and any further values its Fields take) from a YAML file: every key named
+// by Fields, an unknown key an error naming its line.
+template <typename... Options>
+void LoadOptions(const std::filesystem::path& file, Options&... options) {
+  ConfigReader reader(file);
+  Fields(reader, options...);
+  reader.Finish();
+}
+
 }  // namespace headway::io
