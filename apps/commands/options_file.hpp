@@ -46,5 +46,4 @@ void DumpOptions(Options options) {
   std::cout << writer.Text();
 }
 
-
 }  // namespace headway::apps
