@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 
 namespace headway::laser::internal {
@@ -81,6 +82,35 @@ Fusion FuseMatch(const core::Pose2& predicted, const Eigen::Matrix3d& predicted_
   out.covariance = posterior;
   out.accepted = true;
   return out;
+}
+
+Eigen::Matrix3d MatchInformation(const std::vector<Eigen::Vector2d>& points,
+                                 const std::vector<Eigen::Vector2d>& normals, const Refined& m,
+                                 double cap, const FrontEndOptions& f) {
+  const Geometry g = MatchGeometry(points, normals, m.distance, m.gradient, m.pose,
+                                   std::min(cap, 3.0 * f.point_sigma));
+  if (g.inliers <= 0) return Eigen::Matrix3d::Zero();
+  const double independent = std::min(1.0, f.effective_points / g.inliers);
+  const Eigen::Matrix3d info = g.hessian * (independent / (f.point_sigma * f.point_sigma));
+  return 0.5 * (info + info.transpose());
+}
+
+Eigen::Matrix3d InFrameOf(const core::Pose2& pose, const Eigen::Matrix3d& information) {
+  const double c = std::cos(pose.theta()), s = std::sin(pose.theta());
+  Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
+  A.topLeftCorner<2, 2>() << c, -s, s, c;
+  return A.transpose() * information * A;
+}
+
+Eigen::Matrix3d WithFloor(const Eigen::Matrix3d& L, const Eigen::Vector3d& floor) {
+  const Eigen::Matrix3d out = L * (Eigen::Matrix3d::Identity() + floor.asDiagonal() * L).inverse();
+  return 0.5 * (out + out.transpose());
+}
+
+Eigen::Matrix3d Information(double sigma_xy, double sigma_theta) {
+  return Eigen::Vector3d(1.0 / (sigma_xy * sigma_xy), 1.0 / (sigma_xy * sigma_xy),
+                         1.0 / (sigma_theta * sigma_theta))
+      .asDiagonal();
 }
 
 }  // namespace headway::laser::internal

@@ -13,6 +13,7 @@
 
 #include "headway/core/pose.hpp"
 #include "headway/laser/slam.hpp"
+#include "scan_matching.hpp"
 
 namespace headway::laser::internal {
 
@@ -42,5 +43,24 @@ struct Fusion {
 Fusion FuseMatch(const core::Pose2& predicted, const Eigen::Matrix3d& predicted_covariance,
                  const core::Pose2& matched, const Eigen::Matrix3d& match_information, double gate,
                  const Eigen::Matrix3d* trusted_covariance = nullptr);
+
+// A match's information about the pose in the grid frame: the point-to-line Hessian of its
+// inliers (within 3 point_sigma of a wall: a return farther off, a niche's side lying near a
+// straight wall of the submap, is no evidence) for `point_sigma` per return, counted as at most
+// `effective_points` independent ones. `cap`: the matcher's distance cap, metres.
+Eigen::Matrix3d MatchInformation(const std::vector<Eigen::Vector2d>& points,
+                                 const std::vector<Eigen::Vector2d>& normals, const Refined& m,
+                                 double cap, const FrontEndOptions& f);
+
+// Information about a pose in the grid frame (x, y, theta) as information about the error of a
+// relative pose ending there (in that pose's own frame, as the pose graph's residual).
+Eigen::Matrix3d InFrameOf(const core::Pose2& pose, const Eigen::Matrix3d& information);
+
+// (L^-1 + S)^-1 = L (I + S L)^-1: information `L` with the variances `floor` added, defined for a
+// singular L (nothing known along some direction stays nothing).
+Eigen::Matrix3d WithFloor(const Eigen::Matrix3d& L, const Eigen::Vector3d& floor);
+
+// Diagonal information of independent x, y (metres) and theta (radians) deviations.
+Eigen::Matrix3d Information(double sigma_xy, double sigma_theta);
 
 }  // namespace headway::laser::internal

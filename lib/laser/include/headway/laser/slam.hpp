@@ -3,7 +3,9 @@
 // submap (correlative search, then Ceres), submaps of a fixed number of scans, loop closure by
 // branch-and-bound search against finished submaps with a score threshold, and the SE(2) pose
 // graph of `optimize` (Levenberg-Marquardt, Huber loss on loop edges); last, a refinement of that
-// graph by pairwise scan matching (PairRefineOptions).
+// graph by pairwise scan matching (PairRefineOptions). Inside, the front end
+// (src/local_trajectory), the loop closure with the optimisation (src/loop_closure) and the
+// refinement (src/pair_refinement) are classes of their own; RunLaserSlam drives them.
 //
 // Frames: poses are T_map_laser in the plane; the map frame is the first scan's laser frame unless
 // an initial pose is given.

@@ -1,0 +1,226 @@
+#include "local_trajectory.hpp"
+
+#include <fmt/printf.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "headway/laser/occupancy.hpp"
+#include "motion_fusion.hpp"
+
+namespace headway::laser::internal {
+namespace {
+
+// Bytes the submaps may hold: max_memory_gb, or half the machine's physical memory.
+double MemoryBudget(const SlamOptions& o) {
+  return o.max_memory_gb > 0.0 ? o.max_memory_gb * 1e9
+                               : 0.5 * static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
+                                     static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> MatchPoints(const core::LaserScan& scan, const SlamOptions& o) {
+  std::vector<Eigen::Vector2d> points;
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double r = scan.ranges[i];
+    if (!scan.IsReturn(i) || r < o.min_range || r > o.max_range) continue;
+    points.emplace_back(r * std::cos(scan.Angle(i)), r * std::sin(scan.Angle(i)));
+  }
+  return points;
+}
+
+LocalTrajectory::LocalTrajectory(const SlamOptions& options, std::size_t scans, bool with_odometry,
+                                 SlamStats* stats)
+    : o_(options),
+      with_odometry_(with_odometry),
+      stats_(stats),
+      motion_(with_odometry ? o_.front_end.odometry : o_.front_end.constant_velocity),
+      weights_{1.0, options.translation_weight, options.rotation_weight,
+               options.refine_distance_cap},
+      cap_(options.refine_distance_cap > 0.0 ? options.refine_distance_cap : 0.3),
+      budget_(MemoryBudget(options)),
+      local_(scans),
+      covariance_(scans, Eigen::Matrix3d::Zero()),
+      node_of_(scans, -1),
+      driven_(scans, 0.0) {}
+
+bool LocalTrajectory::MovedEnough(const core::Pose2& pose, double stamp) const {
+  const core::Pose2 moved = local_[static_cast<std::size_t>(last_node_)].Inverse() * pose;
+  return moved.translation().norm() >= o_.node_translation ||
+         std::abs(moved.theta()) >= o_.node_rotation || stamp - last_node_stamp_ >= o_.node_seconds;
+}
+
+Eigen::Matrix3d LocalTrajectory::Place(std::size_t k, const core::LaserScan& scan,
+                                       const core::Pose2* odometry_step,
+                                       const std::vector<Eigen::Vector2d>& points,
+                                       const std::vector<Eigen::Vector2d>& normals) {
+  const FrontEndOptions& fe = o_.front_end;
+  core::Pose2 delta;
+  if (odometry_step) {
+    delta = *odometry_step;
+  } else if (k > 1) {
+    delta = local_[k - 2].Inverse() * local_[k - 1];
+  }
+  const core::Pose2 predicted = local_[k - 1] * delta;
+  const Eigen::Matrix3d Q = StepCovariance(delta, motion_);
+  const Eigen::Matrix3d predicted_covariance =
+      PropagateCovariance(local_[k - 1], covariance_[k - 1], delta, Q);
+  chain_covariance_ = PropagateCovariance(chain_, chain_covariance_, delta, Q);
+  chain_ = chain_ * delta;
+  local_[k] = predicted;
+  covariance_[k] = predicted_covariance;
+  // With odometry, match_nodes_only matches only the scans that will be nodes.
+  if (with_odometry_ && o_.match_nodes_only && last_node_ >= 0 &&
+      !MovedEnough(predicted, scan.stamp)) {
+    ++stats_->scans_unmatched;
+    return Eigen::Matrix3d::Zero();
+  }
+  const ProbabilityGrid& grid = *active_.front()->grid;
+  const Match coarse =
+      CorrelativeSearch(grid, points, predicted, o_.search_linear, o_.search_angular);
+  const Refined refined = RefineWithCeres(grid, points, coarse.pose, weights_);
+  Eigen::Matrix3d match_information = Eigen::Matrix3d::Zero();
+  if (fe.fuse) {
+    match_information = MatchInformation(points, normals, refined, cap_, fe);
+    const Fusion fused =
+        FuseMatch(predicted, predicted_covariance, refined.pose, match_information, fe.gate);
+    local_[k] = fused.pose;
+    covariance_[k] = fused.covariance;
+    match_information = fused.information;
+    if (!fused.accepted) {
+      match_information.setZero();
+      ++stats_->scans_odometry;
+    } else if (fused.degenerate) {
+      ++stats_->scans_degenerate;
+    } else {
+      ++stats_->scans_matched;
+    }
+  } else {
+    local_[k] = refined.pose;
+    ++stats_->scans_matched;
+  }
+  score_sum_ += Score(grid, points, local_[k], grid.unknown());
+  ++scored_;
+  return match_information;
+}
+
+LocalTrajectory::Added LocalTrajectory::Add(std::size_t k, const core::LaserScan& scan,
+                                            const core::Pose2* odometry_step) {
+  const FrontEndOptions& fe = o_.front_end;
+  Added added;
+  added.points = MatchPoints(scan, o_);
+  if (fe.fuse) {
+    // Only the returns with a normal are matched: no grazing ones.
+    std::vector<Eigen::Vector2d>& points = added.points;
+    const std::vector<Eigen::Vector2d> all_normals =
+        ScanNormals(points, scan.angle_increment, fe.max_incidence * M_PI / 180.0);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (all_normals[i].x() == 0.0 && all_normals[i].y() == 0.0) continue;
+      points[kept] = points[i];
+      added.normals.push_back(all_normals[i]);
+      ++kept;
+    }
+    points.resize(kept);
+  }
+  const auto t_match = std::chrono::steady_clock::now();
+  Eigen::Matrix3d match_information = Eigen::Matrix3d::Zero();  // of local_[k], this scan's
+  if (k > 0) match_information = Place(k, scan, odometry_step, added.points, added.normals);
+  stats_->seconds_matching +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_match).count();
+  if (k > 0)
+    driven_[k] = driven_[k - 1] + (local_[k].translation() - local_[k - 1].translation()).norm();
+
+  // Motion filter.
+  if (last_node_ >= 0 && !MovedEnough(local_[k], scan.stamp)) {
+    node_of_[k] = last_node_;
+    return added;
+  }
+  added.is_node = true;
+  const int id = static_cast<int>(k);
+  node_of_[k] = id;
+  if (last_node_ >= 0) {
+    added.previous_node = last_node_;
+    added.relative = local_[static_cast<std::size_t>(last_node_)].Inverse() * local_[k];
+    added.information = Information(o_.odometry_sigma_xy, o_.odometry_sigma_theta);
+    if (fe.fuse) {
+      // The prediction's chain since the last node (its covariance in the edge residual's
+      // frame, the new node's), and half this node's match: its error relative to the submap
+      // is shared by the edges on either side.
+      Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
+      const double c = std::cos(chain_.theta()), s = std::sin(chain_.theta());
+      A.topLeftCorner<2, 2>() << c, -s, s, c;
+      const Eigen::Matrix3d odometry_part = (A.transpose() * chain_covariance_ * A).inverse();
+      const Eigen::Vector3d floor(o_.odometry_sigma_xy * o_.odometry_sigma_xy,
+                                  o_.odometry_sigma_xy * o_.odometry_sigma_xy,
+                                  o_.odometry_sigma_theta * o_.odometry_sigma_theta);
+      Eigen::Matrix3d information =
+          odometry_part + WithFloor(0.5 * InFrameOf(local_[k], match_information), floor);
+      added.information = 0.5 * (information + information.transpose()).eval();
+    }
+  }
+  chain_ = core::Pose2();
+  chain_covariance_.setZero();
+  last_node_ = id;
+  last_node_stamp_ = scan.stamp;
+  Insert(k, scan);
+  CheckMemory(k);
+  return added;
+}
+
+// Into the active submaps; the oldest is finished when full, a new one started halfway.
+void LocalTrajectory::Insert(std::size_t k, const core::LaserScan& scan) {
+  auto start_submap = [&]() {
+    auto s = std::make_unique<Submap>();
+    s->grid = std::make_unique<ProbabilityGrid>(o_.resolution, o_.prob_hit, o_.prob_miss, 0.12,
+                                                0.97, static_cast<float>(o_.unknown));
+    active_.push_back(s.get());
+    submaps_.push_back(std::move(s));
+  };
+  const int id = static_cast<int>(k);
+  if (active_.empty()) start_submap();
+  const ScanInMap in_local = ProjectScan(scan, local_[k], o_.max_range, o_.no_return_range);
+  for (Submap* s : active_) {
+    s->grid->Insert(in_local.origin, in_local.hits, in_local.clears);
+    s->nodes.push_back(id);
+  }
+  if (static_cast<int>(active_.back()->nodes.size()) == o_.scans_per_submap / 2) start_submap();
+  if (static_cast<int>(active_.front()->nodes.size()) < o_.scans_per_submap) return;
+  Submap* done = active_.front();
+  active_.erase(active_.begin());
+  done->finished = true;
+  done->grid->Finish();
+  done->reference = done->nodes[done->nodes.size() / 2];
+  for (int node : done->nodes) done->center += local_[static_cast<std::size_t>(node)].translation();
+  done->center /= static_cast<double>(done->nodes.size());
+  if (o_.loop_closure) {
+    done->matcher = std::make_unique<BranchAndBoundMatcher>(*done->grid, o_.loop_levels,
+                                                            static_cast<float>(o_.loop_unknown));
+  }
+  finished_bytes_ += done->grid->Bytes() + (done->matcher ? done->matcher->Bytes() : 0);
+}
+
+// Submaps that outgrow the budget mean the front end lost track (a runaway trajectory spreads
+// each submap over hundreds of metres): stop with an error, not the machine's memory.
+void LocalTrajectory::CheckMemory(std::size_t k) const {
+  std::size_t bytes = finished_bytes_;
+  for (const Submap* s : active_) bytes += s->grid->Bytes();
+  if (static_cast<double>(bytes) <= budget_) return;
+  Eigen::Vector2d lo = local_[0].translation(), hi = lo;
+  for (std::size_t j = 0; j <= k; ++j) {
+    lo = lo.cwiseMin(local_[j].translation());
+    hi = hi.cwiseMax(local_[j].translation());
+  }
+  throw std::runtime_error(fmt::sprintf(
+      "laser SLAM: the submaps need more than %.1f GB at scan %zu of %zu, whose path so far "
+      "spans %.0f x %.0f m; the scan matcher has probably lost track (give an odometry prior, "
+      "--odom) or raise grid.slam.max_memory_gb",
+      budget_ / 1e9, k + 1, local_.size(), hi.x() - lo.x(), hi.y() - lo.y()));
+}
+
+}  // namespace headway::laser::internal

@@ -1,0 +1,73 @@
+#pragma once
+// The laser SLAM's loop closure and global optimisation: a node is searched by branch and bound
+// against the finished submaps near it, in a window that grows with the path driven since the
+// submap was last anchored; a candidate is refined with Ceres, checked for overlap, (with
+// front_end.fuse) gated on the drift and refused on the window's edge, and kept only when another
+// candidate within loop_confirm_nodes implies the same correction. Optimisation is the SE(2) pose
+// graph of `optimize` with a robust loss on loop edges; loops whose whitened residual then exceeds
+// loop_reject_sigmas are removed.
+//
+// Frames: graph vertices are T_map_laser; a loop edge runs from a submap's reference node to the
+// node, its measurement in the reference node's frame.
+
+#include <Eigen/Core>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "headway/core/pose.hpp"
+#include "headway/core/pose_graph.hpp"
+#include "headway/laser/slam.hpp"
+#include "local_trajectory.hpp"
+
+namespace headway::laser::internal {
+
+class LoopCloser {
+ public:
+  // `threads` searches in parallel; the loop counts and timings are kept in `stats`.
+  LoopCloser(const SlamOptions& options, int threads, SlamStats* stats);
+
+  // Searches node `id`, whose matched returns (laser frame) and their normals (with
+  // front_end.fuse) are given, against the finished submaps of `front`; adds the loops it
+  // accepts to `graph`, which holds the node already.
+  void Search(int id, const std::vector<Eigen::Vector2d>& points,
+              const std::vector<Eigen::Vector2d>& normals, const LocalTrajectory& front,
+              core::PoseGraph2* graph);
+
+  void NodeAdded() { ++nodes_since_optimization_; }
+  // New loops exist and optimize_every nodes passed (`at_end`: new loops exist).
+  bool OptimizationDue(bool at_end) const;
+  // Optimises `graph`, drops the loops that disagree with it, and anchors each submap at its
+  // newest kept loop.
+  void Optimize(const LocalTrajectory& front, core::PoseGraph2* graph);
+
+  // (submap reference node, node) of the loop edges in the graph.
+  std::vector<std::pair<int, int>> Loops() const {
+    return {loop_edges_.begin(), loop_edges_.end()};
+  }
+
+ private:
+  // A loop candidate awaiting confirmation: the edge and the correction it implies.
+  struct Pending {
+    core::Edge2 edge;
+    core::Pose2 correction;  // predicted pose in the submap^-1 * found pose
+    bool accepted = false;
+  };
+  // A candidate for node `id` at `found` in a submap, or why not (false).
+  bool Verify(const core::Pose2& predicted, const Eigen::Vector2d& window, const Match& found,
+              const Eigen::Matrix3d& match_information, core::Pose2* measured,
+              Eigen::Matrix3d* information);
+  bool Consistent(const core::Pose2& a, const core::Pose2& b) const;
+  void Accept(Pending& p, core::PoseGraph2* graph);
+
+  const SlamOptions o_;
+  const int threads_;
+  SlamStats* stats_;
+  const RefineWeights weights_;
+  const double cap_;  // the matcher's distance cap, metres
+  std::vector<Pending> pending_;
+  std::set<std::pair<int, int>> loop_edges_;  // (from, to) of the loop edges in the graph
+  std::size_t nodes_since_optimization_ = 0, loops_since_optimization_ = 0;
+};
+
+}  // namespace headway::laser::internal

@@ -1,0 +1,149 @@
+// The laser SLAM's loop closure alone, fed by the front end on synthetic scans: the loops it
+// accepts agree with the truth, optimisation brings the drifted laps together, and in a
+// featureless corridor driven there and back no loop slides the map along the corridor.
+#include "../../../lib/laser/src/loop_closure.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "../../../lib/laser/src/local_trajectory.hpp"
+#include "headway/laser/odometry_noise.hpp"
+#include "synthetic_world.hpp"
+
+namespace headway::laser::internal {
+namespace {
+
+struct Closed {
+  core::PoseGraph2 graph;
+  std::vector<std::pair<int, int>> loops;
+  SlamStats stats;
+};
+
+// The orchestration of RunLaserSlam without the refinement.
+Closed Close(const std::vector<synthetic::Segment>& world, const std::vector<core::Pose2>& path,
+             const std::vector<core::Pose2>& odom, const SlamOptions& o) {
+  std::mt19937 rng(7);
+  Closed c;
+  LocalTrajectory front(o, path.size(), true, &c.stats);
+  LoopCloser closer(o, 2, &c.stats);
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const core::Pose2 step = k > 0 ? odom[k - 1].Inverse() * odom[k] : core::Pose2();
+    const auto added = front.Add(k, synthetic::CastScan(world, path[k], 0.01, rng, 0.1 * k),
+                                 k > 0 ? &step : nullptr);
+    if (!added.is_node) continue;
+    const int id = static_cast<int>(k);
+    if (added.previous_node < 0) {
+      c.graph.vertices[id] = front.local()[k];
+      c.graph.fixed.insert(id);
+    } else {
+      c.graph.vertices[id] = c.graph.vertices.at(added.previous_node) * added.relative;
+      c.graph.edges.push_back({added.previous_node, id, added.relative, added.information});
+    }
+    ++c.stats.nodes;
+    closer.NodeAdded();
+    if (c.stats.nodes % static_cast<std::size_t>(o.loop_every) == 0)
+      closer.Search(id, added.points, added.normals, front, &c.graph);
+    if (closer.OptimizationDue(false)) closer.Optimize(front, &c.graph);
+  }
+  if (closer.OptimizationDue(true)) closer.Optimize(front, &c.graph);
+  c.loops = closer.Loops();
+  return c;
+}
+
+// The truth relative pose of a loop edge, and the edge's measurement of it.
+core::Pose2 EdgeError(const Closed& c, const std::vector<core::Pose2>& path, int from, int to) {
+  for (const auto& e : c.graph.edges) {
+    if (e.from == from && e.to == to) {
+      return (path[static_cast<std::size_t>(from)].Inverse() * path[static_cast<std::size_t>(to)])
+                 .Inverse() *
+             e.T_from_to;
+    }
+  }
+  ADD_FAILURE() << "no edge " << from << " -> " << to;
+  return {};
+}
+
+// The loop edge's error against the truth in its own sigmas: sqrt(e^T I e).
+double Whitened(const Closed& c, const std::vector<core::Pose2>& path, int from, int to) {
+  for (const auto& e : c.graph.edges) {
+    if (e.from != from || e.to != to) continue;
+    const core::Pose2 err = EdgeError(c, path, from, to);
+    const Eigen::Vector3d v(err.x(), err.y(), err.theta());
+    return std::sqrt(v.dot(e.information * v));
+  }
+  return 0.0;
+}
+
+// Two laps of the hall from odometry drifting 1.5 deg/m: loops within centimetres of the truth,
+// none surer than its error allows, and the optimised graph far nearer the truth than the
+// odometry.
+TEST(LoopCloser, AcceptedLoopsAgreeWithTheTruth) {
+  const auto path = synthetic::Path(2);
+  OdometryNoise noise;
+  noise.seed = 4;
+  const auto odom = NoisyOdometry(path, noise);
+  const Closed c = Close(synthetic::World(), path, odom, SlamOptions{});
+  ASSERT_GT(c.loops.size(), 5u);
+  EXPECT_GE(c.stats.loop_candidates, c.loops.size());
+  std::vector<double> xy, th;  // metres, radians
+  for (const auto& [from, to] : c.loops) {
+    const core::Pose2 err = EdgeError(c, path, from, to);
+    xy.push_back(err.translation().norm());
+    th.push_back(std::abs(err.theta()));
+  }
+  std::sort(xy.begin(), xy.end());
+  std::sort(th.begin(), th.end());
+  // Measured: 422 loops, median 1.6 cm / 0.004 rad, worst 12 cm / 0.027 rad (the loop's error
+  // includes the front end's drift inside the submap). None lies beyond 2.8 of its own sigmas:
+  // an edge is as sure as its information says, under loop_reject_sigmas (5).
+  EXPECT_LT(xy[xy.size() / 2], 0.03);
+  EXPECT_LT(th[th.size() / 2], 0.01);
+  EXPECT_LT(xy.back(), 0.25);
+  for (const auto& [from, to] : c.loops) {
+    EXPECT_LT(Whitened(c, path, from, to), SlamOptions{}.loop_reject_sigmas)
+        << from << " -> " << to;
+  }
+  double worst = 0.0;
+  for (const auto& [id, pose] : c.graph.vertices) {
+    const core::Pose2 truth = path[0].Inverse() * path[static_cast<std::size_t>(id)];
+    worst = std::max(worst, (pose.translation() - truth.translation()).norm());
+  }
+  double odometry_worst = 0.0;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const core::Pose2 truth = path[0].Inverse() * path[k], est = odom[0].Inverse() * odom[k];
+    odometry_worst = std::max(odometry_worst, (est.translation() - truth.translation()).norm());
+  }
+  // Measured: 0.33 m (the loops only; the refinement takes the rest), odometry 16.3 m.
+  EXPECT_LT(worst, 0.5);
+  EXPECT_LT(worst, 0.1 * odometry_worst);
+}
+
+// A 60 m corridor with closed ends, driven to the far end and back from odometry 5 % long and
+// drifting in heading: on the way back every submap of the way out aliases along its length.
+// With front_end.fuse a loop keeps the drift prior along what its scan does not constrain, so no
+// accepted loop may claim, in its own sigmas, an offset the truth refutes (a confident wrong loop
+// folds the map).
+TEST(LoopCloser, NoLoopSlidesAlongAFeaturelessCorridor) {
+  std::vector<core::Pose2> path;
+  for (int k = 0; k <= 540; ++k) path.emplace_back(3.0 + 0.1 * k, 0.0, 0.0);
+  for (int k = 0; k <= 540; ++k) path.emplace_back(57.0 - 0.1 * k, 0.3, M_PI);
+  OdometryNoise noise;
+  noise.seed = 5;
+  noise.heading_drift = 0.005;
+  const auto odom = NoisyOdometry(path, noise);
+  SlamOptions o;
+  o.front_end.fuse = true;
+  const Closed c = Close(synthetic::Corridor(60.0, 4.0), path, odom, o);
+  // Measured: 734 loops of 736 candidates, up to 1.18 m off the truth, each along the corridor
+  // where it keeps the prior and holds no information; in its own sigmas none is beyond 1.9.
+  for (const auto& [from, to] : c.loops) {
+    EXPECT_LT(Whitened(c, path, from, to), o.loop_reject_sigmas) << from << " -> " << to;
+  }
+  EXPECT_GT(c.stats.loop_candidates, 0u);
+}
+
+}  // namespace
+}  // namespace headway::laser::internal
