@@ -24,6 +24,8 @@ void AddOptimizeCommand(CLI::App& root);
 void AddPoseCommand(CLI::App& root);
 void AddLoopcloseCommand(CLI::App& root);
 void AddOctreeCommand(CLI::App& root);
+void AddProfileCommand(CLI::App& root);
+void AddExportCommand(CLI::App& root);
 void AddGridCommand(CLI::App& root);
 void AddCostmapCommand(CLI::App& root);
 void AddPlanCommand(CLI::App& root);

@@ -38,6 +38,8 @@ void AddAllCommands(CLI::App& root) {
   AddOptimizeCommand(root);
   AddPoseCommand(root);
   AddOctreeCommand(root);
+  AddProfileCommand(root);
+  AddExportCommand(root);
   AddGridCommand(root);
   AddCostmapCommand(root);
   AddPlanCommand(root);

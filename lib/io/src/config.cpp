@@ -19,6 +19,9 @@ struct ConfigReader::Impl {
   std::vector<std::optional<internal::YamlMap>> finished;
 
   const internal::YamlMap* Top() const { return stack.back() ? &*stack.back() : nullptr; }
+  // The open lists (a null node for a list the file does not have) and their keys.
+  std::vector<YAML::Node> lists;
+  std::vector<std::string> list_keys;
 };
 
 ConfigReader::ConfigReader(const std::filesystem::path& file) : impl_(std::make_unique<Impl>()) {
@@ -105,6 +108,35 @@ void ConfigReader::Field(const std::string& key, std::vector<double>& value) {
   if (const auto* m = impl_->Top(); m && m->Has(key)) value = m->Doubles(key);
 }
 
+std::size_t ConfigReader::BeginList(const std::string& key, std::size_t current) {
+  const internal::YamlMap* top = impl_->Top();
+  if (!top || !top->Has(key)) {
+    impl_->lists.push_back(YAML::Node());
+    return current;
+  }
+  const YAML::Node list = top->Get(key);
+  if (!list.IsSequence()) top->Fail(list, "'" + key + "' must be a list of {key: value} items");
+  impl_->lists.push_back(list);
+  impl_->list_keys.push_back(key);
+  return list.size();
+}
+
+void ConfigReader::BeginItem(std::size_t index) {
+  const YAML::Node& list = impl_->lists.back();
+  if (list.IsSequence() && index < list.size()) {
+    impl_->stack.emplace_back(internal::YamlMap(
+        impl_->file, list[index], impl_->list_keys.back() + "[" + std::to_string(index) + "]"));
+  } else {
+    impl_->stack.emplace_back(std::nullopt);
+  }
+}
+
+void ConfigReader::EndList() {
+  if (impl_->lists.empty()) throw std::logic_error("EndList without BeginList");
+  if (impl_->lists.back().IsSequence()) impl_->list_keys.pop_back();
+  impl_->lists.pop_back();
+}
+
 void ConfigReader::Finish() {
   for (const auto& m : impl_->finished) {
     if (m) m->RejectUnknownKeys();
@@ -148,6 +180,14 @@ void ConfigWriter::Field(const std::string& key, const std::vector<double>& valu
   impl_->out << YAML::Key << key << YAML::Value;
   internal::EmitDoubles(impl_->out, value);
 }
+
+std::size_t ConfigWriter::BeginList(const std::string& key, std::size_t current) {
+  impl_->out << YAML::Key << key << YAML::Value << YAML::BeginSeq;
+  return current;
+}
+void ConfigWriter::BeginItem(std::size_t) { impl_->out << YAML::Flow << YAML::BeginMap; }
+void ConfigWriter::EndItem() { impl_->out << YAML::EndMap; }
+void ConfigWriter::EndList() { impl_->out << YAML::EndSeq; }
 
 std::string ConfigWriter::Text() const {
   // The root map is left open so that Text() can be called at any time; a block map's closing

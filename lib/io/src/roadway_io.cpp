@@ -245,4 +245,24 @@ void WriteBodyPoseCsv(const fs::path& file, const std::vector<BodyPoseRow>& rows
   });
 }
 
+void WriteControlFit(const fs::path& file, const ControlFitFile& fit) {
+  const Eigen::Vector3d& t = fit.T_mine_map.translation();
+  const Eigen::Quaterniond& q = fit.T_mine_map.rotation();
+  const std::string text = fmt::sprintf(
+      "control_points_rms_m: %.6f\ncontrol_points_max_m: %.6f\n"
+      "T_mine_map: [%.6f, %.6f, %.6f, %.9f, %.9f, %.9f, %.9f]\n",
+      fit.rms, fit.max, t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+  WriteAtomically(file, [&](std::ostream& o) { o << text; });
+}
+
+ControlFitFile ReadControlFit(const fs::path& file) {
+  const internal::YamlMap m(file, internal::LoadYamlFile(file), "");
+  ControlFitFile fit;
+  fit.rms = m.Double("control_points_rms_m");
+  fit.max = m.Double("control_points_max_m");
+  fit.T_mine_map = m.Pose("T_mine_map");
+  m.RejectUnknownKeys();
+  return fit;
+}
+
 }  // namespace headway::io

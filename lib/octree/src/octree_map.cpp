@@ -196,6 +196,7 @@ FramePoints LoadFrame(const core::RgbdFrames& source, const MapFrame& f,
   out.origin = octomap::point3d(c.x(), c.y(), c.z());
   auto cloud = std::make_shared<pointcloud::ColorCloud>();
   const double scale = 1.0 / k.depth_scale;
+  const double cloud_range = o.cloud_max_range > 0.0 ? o.cloud_max_range : o.max_range;
   for (int r = 0; r < rays.rows; ++r) {
     const int v = r * rays.step;
     const auto* drow = depth.ptr<std::uint16_t>(v);
@@ -212,7 +213,7 @@ FramePoints LoadFrame(const core::RgbdFrames& source, const MapFrame& f,
       ++out.raw;
       out.scan.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
                          static_cast<float>(p.z()));
-      if (range > o.max_range) continue;
+      if (range > cloud_range) continue;
       pcl::PointXYZRGB q;
       q.x = static_cast<float>(p.x());
       q.y = static_cast<float>(p.y());
@@ -260,6 +261,7 @@ bool OctreeOptions::IsValid(std::string* why) const {
   need(o.clamp_min > 0.0 && o.clamp_min < 0.5 && o.clamp_max > 0.5 && o.clamp_max < 1.0,
        "clamp_min must be in (0, 0.5) and clamp_max in (0.5, 1)");
   need(o.cloud_voxel > 0.0, "cloud_voxel must be > 0");
+  need(o.cloud_max_range >= 0.0, "cloud_max_range must be >= 0 (0: max_range)");
   need(o.outlier_neighbours >= 0 && o.outlier_stddev > 0.0,
        "outlier_neighbours must be >= 0 and outlier_stddev > 0");
   need(o.band_max > o.band_min, "band_max must exceed band_min");

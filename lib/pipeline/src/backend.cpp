@@ -184,11 +184,7 @@ BodyPoseReport BodyPose(const BodyPoseRequest& request) {
   io::WriteBodyPoseCsv(out / "body_pose.csv", rows);
   if (fit) {
     io::WriteBodyPoseCsv(out / "body_pose_mine.csv", mine_rows);
-    std::string buf;
-    buf = fmt::sprintf("control_points_rms_m: %.6f\ncontrol_points_max_m: %.6f\n", fit->rms,
-                       fit->max);
-    const std::string text = buf;
-    io::WriteAtomically(out / "control_fit.txt", [&](std::ostream& o) { o << text; });
+    io::WriteControlFit(out / "control_fit.txt", {fit->T_mine_map, fit->rms, fit->max});
   }
   report.poses = poses;
   report.roadway = roadway;

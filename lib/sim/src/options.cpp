@@ -33,6 +33,17 @@ bool SimOptions::IsValid(std::string* why) const {
     return fail("roadway.junction_width > 2 m and junction_length > width");
   }
   if (r.equipment < 0 || r.rocks < 0) return fail("roadway.equipment and rocks >= 0");
+  for (const BreakSegment& b : r.overbreak) {
+    if (b.side != "left" && b.side != "right" && b.side != "roof" && b.side != "floor") {
+      return fail("roadway.overbreak: side is left, right, roof or floor (not '" + b.side + "')");
+    }
+    if (!(b.to > b.from)) return fail("roadway.overbreak: to must exceed from");
+    // Over-break up to a metre, under-break up to half a metre (rock left standing that the
+    // machine, 2.5 m wide and 2.2 m high here, still passes in a 4.5 x 3.5 m section).
+    if (!(std::abs(b.depth) <= 1.0) || !(b.depth > -0.5)) {
+      return fail("roadway.overbreak: depth in (-0.5, 1] m");
+    }
+  }
   const auto& m = motion;
   if (!(m.speed >= 0.05 && m.speed <= 2.0)) return fail("motion.speed in [0.05, 2] m/s");
   if (!(m.ramp > 0 && m.weave_wavelength > 0 && m.cut_duration >= 0)) {

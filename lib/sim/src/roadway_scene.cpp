@@ -1,5 +1,6 @@
 #include "roadway_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -81,19 +82,35 @@ class Builder {
   std::vector<Triangle>& out_;
 };
 
-// A straight or curved tunnel swept along `frame(s)` for s in [s0, s1]; `keep` decides per quad
-// (by its four corners) whether it is built.
-template <typename Frame, typename Keep>
+// A straight or curved tunnel swept along `frame(s)` for s in [s0, s1], a ring every `step` and
+// one `kEdge` either side of each chainage in `edges`; `shape(s, point)` gives the profile point's
+// (x, z) at chainage s; `keep` decides per quad (by its four corners) whether it is built.
+template <typename Frame, typename Shape, typename Keep>
 void Sweep(Builder& b, const std::vector<ProfilePoint>& profile, double s0, double s1, double step,
-           Frame frame, Keep keep) {
-  const int rings = std::max(1, static_cast<int>(std::ceil((s1 - s0) / step)));
+           const std::vector<double>& edges, Frame frame, Shape shape, Keep keep) {
+  constexpr double kEdge = 0.005;  // metres: a cut's end is a step 1 cm long
+  const int uniform = std::max(1, static_cast<int>(std::ceil((s1 - s0) / step)));
+  std::vector<double> rings;
+  for (int k = 0; k <= uniform; ++k) rings.push_back(s0 + (s1 - s0) * k / uniform);
+  for (double e : edges) {
+    for (double s : {e - kEdge, e + kEdge}) {
+      if (s > s0 && s < s1) rings.push_back(s);
+    }
+  }
+  std::sort(rings.begin(), rings.end());
+  rings.erase(std::unique(rings.begin(), rings.end(),
+                          [](double a, double c) { return std::abs(a - c) < 1e-6; }),
+              rings.end());
   std::vector<Vec> prev, curr;
-  for (int k = 0; k <= rings; ++k) {
-    const double s = s0 + (s1 - s0) * k / rings;
+  for (std::size_t k = 0; k < rings.size(); ++k) {
+    const double s = rings[k];
     Vec origin, right, up;
     frame(s, origin, right, up);
     curr.clear();
-    for (const auto& p : profile) curr.push_back(origin + p.x * right + p.z * up);
+    for (const auto& p : profile) {
+      const Eigen::Vector2d xz = shape(s, p);
+      curr.push_back(origin + xz.x() * right + xz.y() * up);
+    }
     if (k > 0) {
       const std::size_t n = curr.size();
       for (std::size_t j = 0; j < n; ++j) {
@@ -105,6 +122,59 @@ void Sweep(Builder& b, const std::vector<ProfilePoint>& profile, double s0, doub
     std::swap(prev, curr);
   }
 }
+
+// The profile point moved by the cuts in force at chainage s (sim chainage, from the roadway's
+// back end): a side's points, corners included, along its outward normal (the arch's roof
+// radially from the arc's centre).
+class Cuts {
+ public:
+  Cuts(const RoadwayOptions& o, double start_chainage) : o_(o), start_(start_chainage) {}
+
+  std::vector<double> Edges() const {
+    std::vector<double> e;
+    for (const BreakSegment& b : o_.overbreak) {
+      e.push_back(start_ + b.from);
+      e.push_back(start_ + b.to);
+    }
+    return e;
+  }
+
+  // The depth cut at chainage s on `side` (metres, > 0 over-break), for what is fixed to it.
+  double Depth(double s, const std::string& side) const {
+    double d = 0.0;
+    for (const BreakSegment& b : o_.overbreak) {
+      if (b.side == side && s >= start_ + b.from && s <= start_ + b.to) d += b.depth;
+    }
+    return d;
+  }
+
+  Eigen::Vector2d operator()(double s, const ProfilePoint& p) const {
+    Eigen::Vector2d xz(p.x, p.z);
+    constexpr double kOn = 1e-6;  // metres: a point on a side's line
+    const double hw = o_.width / 2.0;
+    for (const BreakSegment& b : o_.overbreak) {
+      if (s < start_ + b.from || s > start_ + b.to) continue;
+      if (b.side == "left" && std::abs(p.x + hw) < kOn) xz.x() -= b.depth;
+      if (b.side == "right" && std::abs(p.x - hw) < kOn) xz.x() += b.depth;
+      if (b.side == "floor" && std::abs(p.z) < kOn) xz.y() -= b.depth;
+      if (b.side == "roof") {
+        if (o_.shape == "arch") {
+          if (p.material != Material::kRoofMesh) continue;
+          const double r = std::max(o_.arch_radius, hw);
+          const Eigen::Vector2d centre(0.0, o_.height - r);
+          xz = centre + (xz - centre) * ((r + b.depth) / r);
+        } else if (std::abs(p.z - o_.height) < kOn) {
+          xz.y() += b.depth;
+        }
+      }
+    }
+    return xz;
+  }
+
+ private:
+  const RoadwayOptions& o_;
+  double start_;
+};
 
 // A wall closing the section at chainage s (fan from the centroid).
 template <typename Frame>
@@ -146,7 +216,8 @@ std::vector<Triangle> BuildRoadwayTriangles(const Midline& midline, const Roadwa
     return o.junction && std::abs(d.dot(j_across)) < o.junction_width / 2.0 &&
            d.dot(j_axis) > hw - 0.05 && p.z() - j_origin.z() < o.height + 0.05;
   };
-  Sweep(b, profile, 0.0, face, o.mesh_step, main_frame, [&](const Vec* q) {
+  const Cuts cuts(o, midline.start_chainage());
+  Sweep(b, profile, 0.0, face, o.mesh_step, cuts.Edges(), main_frame, cuts, [&](const Vec* q) {
     // A wall quad goes only where all its corners lie in the branch's opening: no holes.
     return !(in_opening(q[0]) && in_opening(q[1]) && in_opening(q[2]) && in_opening(q[3]));
   });
@@ -166,8 +237,10 @@ std::vector<Triangle> BuildRoadwayTriangles(const Midline& midline, const Roadwa
       right = branch_right;
       u = up;
     };
-    Sweep(b, branch_profile, hw, o.junction_length, o.mesh_step, branch_frame,
-          [](const Vec*) { return true; });
+    Sweep(
+        b, branch_profile, hw, o.junction_length, o.mesh_step, {}, branch_frame,
+        [](double, const ProfilePoint& p) { return Eigen::Vector2d(p.x, p.z); },
+        [](const Vec*) { return true; });
     Cap(b, branch_profile, o.junction_length, branch_frame, Material::kRock);
   }
 
@@ -184,7 +257,8 @@ std::vector<Triangle> BuildRoadwayTriangles(const Midline& midline, const Roadwa
     Vec f, r;
     frame_at(s, f, r);
     for (double x = -bolt_half_across; x <= bolt_half_across + 1e-9; x += o.bolt_spacing) {
-      const Vec c = midline.Point(s) + x * r + (RoofHeight(o, x) - 0.015) * up;
+      const Vec c =
+          midline.Point(s) + x * r + (RoofHeight(o, x) + cuts.Depth(s, "roof") - 0.015) * up;
       b.Box(c, r, f, up, Vec(0.075, 0.075, 0.012), Material::kBoltPlate);
     }
   }
@@ -197,14 +271,16 @@ std::vector<Triangle> BuildRoadwayTriangles(const Midline& midline, const Roadwa
     Vec f, r;
     frame_at(sm, f, r);
     const Vec m = midline.Point(sm);
+    // Fixed to the wall and the floor they stand on, they follow the cuts.
+    const double left = cuts.Depth(sm, "left"), floor = cuts.Depth(sm, "floor");
     if (o.cable_tray) {
-      const Vec c = m + (-hw + 0.17) * r + tray_z * up;
+      const Vec c = m + (-hw - left + 0.17) * r + tray_z * up;
       if (!in_opening(c)) b.Box(c, r, f, up, Vec(0.15, piece / 2 + 0.005, 0.04), Material::kSteel);
     }
     if (o.conveyor && sm < conveyor_end) {
-      b.Box(m + (hw - 0.4) * r + 0.22 * up, r, f, up, Vec(0.32, piece / 2 + 0.005, 0.22),
+      b.Box(m + (hw - 0.4) * r + (0.22 - floor) * up, r, f, up, Vec(0.32, piece / 2 + 0.005, 0.22),
             Material::kSteel);
-      b.Box(m + (hw - 0.4) * r + 0.48 * up, r, f, up, Vec(0.30, piece / 2 + 0.005, 0.04),
+      b.Box(m + (hw - 0.4) * r + (0.48 - floor) * up, r, f, up, Vec(0.30, piece / 2 + 0.005, 0.04),
             Material::kBelt);
     }
   }
@@ -216,7 +292,8 @@ std::vector<Triangle> BuildRoadwayTriangles(const Midline& midline, const Roadwa
     Vec f, r;
     frame_at(s, f, r);
     const Vec half(0.3 + 0.1 * unit(rng), 0.5 + 0.3 * unit(rng), 0.35 + 0.25 * unit(rng));
-    const Vec c = midline.Point(s) + (-hw + 0.1 + half.x()) * r + half.z() * up;
+    const Vec c = midline.Point(s) + (-hw - cuts.Depth(s, "left") + 0.1 + half.x()) * r +
+                  (half.z() - cuts.Depth(s, "floor")) * up;
     b.Box(c, r, f, up, half, Material::kPaint);
   }
   // Loose rocks at the foot of the left wall and before the face.
@@ -229,8 +306,9 @@ std::vector<Triangle> BuildRoadwayTriangles(const Midline& midline, const Roadwa
     const Vec ex = std::cos(yaw) * r + std::sin(yaw) * f;
     const Vec ey = -std::sin(yaw) * r + std::cos(yaw) * f;
     const bool near_face = s > face - 3.0;
-    const double x = near_face ? (unit(rng) - 0.5) * (o.width - 1.0) : -hw + 0.15 + size;
-    const Vec c = midline.Point(s) + x * r + size * 0.6 * up;
+    const double x =
+        near_face ? (unit(rng) - 0.5) * (o.width - 1.0) : -hw - cuts.Depth(s, "left") + 0.15 + size;
+    const Vec c = midline.Point(s) + x * r + (size * 0.6 - cuts.Depth(s, "floor")) * up;
     if (!in_opening(c)) b.Box(c, ex, ey, up, Vec(size, size * 0.8, size * 0.6), Material::kRock);
   }
   return tris;

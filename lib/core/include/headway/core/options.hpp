@@ -2,9 +2,11 @@
 // One validation style for every stage's Options (Ceres's): `bool IsValid(std::string* why)`,
 // and RequireValid where invalid options are the caller's error.
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace headway::core {
 
@@ -30,6 +32,19 @@ template <typename Options>
 void RequireValid(const Options& options) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
+}
+
+// A list of records of type T inside an options' Fields (`key: [{a: 1, b: 2}, ...]`), each item
+// named by its own Fields(io, T&), for any Io (io::ConfigReader, ConfigWriter, ConfigFlattener).
+template <typename Io, typename T>
+void ListField(Io& io, const std::string& key, std::vector<T>& items) {
+  items.resize(io.BeginList(key, items.size()));
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    io.BeginItem(i);
+    Fields(io, items[i]);
+    io.EndItem();
+  }
+  io.EndList();
 }
 
 }  // namespace headway::core

@@ -35,6 +35,13 @@ class ConfigReader {
   void Field(const std::string& key, bool& value);
   void Field(const std::string& key, std::string& value);
   void Field(const std::string& key, std::vector<double>& value);
+  // A list of records (`key: [{a: 1, b: 2}, ...]`), read through ListField: BeginList returns
+  // how many items the file gives (or `current` when it has no such key); each item is read as
+  // a section between BeginItem and EndItem.
+  std::size_t BeginList(const std::string& key, std::size_t current);
+  void BeginItem(std::size_t index);
+  void EndItem() { EndSection(); }
+  void EndList();
 
   // Throws DataError naming the first key (at any depth) that no Field or Section asked for.
   void Finish();
@@ -65,6 +72,10 @@ class ConfigWriter {
   void Field(const std::string& key, const bool& value);
   void Field(const std::string& key, const std::string& value);
   void Field(const std::string& key, const std::vector<double>& value);
+  std::size_t BeginList(const std::string& key, std::size_t current);
+  void BeginItem(std::size_t index);
+  void EndItem();
+  void EndList();
 
   // The YAML text written so far (sections must be closed).
   std::string Text() const;
@@ -85,6 +96,14 @@ class ConfigFlattener {
   void Field(const std::string& key, const bool& value);
   void Field(const std::string& key, const std::string& value);
   void Field(const std::string& key, const std::vector<double>& value);
+  // Items as "key.0.field", "key.1.field", ...
+  std::size_t BeginList(const std::string& key, std::size_t current) {
+    prefix_.push_back(key);
+    return current;
+  }
+  void BeginItem(std::size_t index) { prefix_.push_back(std::to_string(index)); }
+  void EndItem() { prefix_.pop_back(); }
+  void EndList() { prefix_.pop_back(); }
   const std::map<std::string, std::string>& values() const { return values_; }
 
  private:

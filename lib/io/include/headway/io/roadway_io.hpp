@@ -40,6 +40,15 @@ struct ControlPoint {
 };
 std::vector<ControlPoint> ReadControlPoints(const std::filesystem::path& file);
 
+// control_fit.txt (written by `pose --control`): `control_points_rms_m`, `control_points_max_m`
+// and `T_mine_map: [tx, ty, tz, qx, qy, qz, qw]`, the map frame in the mine survey frame.
+struct ControlFitFile {
+  core::Pose3 T_mine_map;
+  double rms = 0.0, max = 0.0;  // metres
+};
+void WriteControlFit(const std::filesystem::path& file, const ControlFitFile& fit);
+ControlFitFile ReadControlFit(const std::filesystem::path& file);
+
 // Header `timestamp,yaw_deg,pitch_deg,roll_deg,x,y,z,chainage,lateral,vertical,heading_error_deg`.
 std::vector<BodyPoseRow> ReadBodyPoseCsv(const std::filesystem::path& file);
 void WriteBodyPoseCsv(const std::filesystem::path& file, const std::vector<BodyPoseRow>& rows);

@@ -44,7 +44,13 @@ struct OctreeOptions {
   // true: each frame's points are discretised to the map resolution and inserted as one scan
   // (OctoMap's insertPointCloud with discretize); false: one ray per point (the naive baseline).
   bool discretize = true;
-  double cloud_voxel = 0.02;    // cloud.pcd voxel-grid leaf, metres
+  double cloud_voxel = 0.02;  // cloud.pcd voxel-grid leaf, metres
+  // Metres from the camera the readings of cloud.pcd reach (0: max_range). A camera looking
+  // along a 4.5 m wide roadway with a 63-degree field of view (Kinect, TUM) first sees the walls
+  // 4.3 m away, beyond the octree's 4 m: a cloud cut there holds no wall and no profile can be
+  // measured from it. At 6 m the depth noise is about 5 cm a reading, which the profile's
+  // medians over hundreds of readings a section absorb.
+  double cloud_max_range = 6.0;
   int outlier_neighbours = 20;  // statistical outlier removal: k neighbours (0 = off)
   double outlier_stddev = 2.0;  // ... and the threshold in standard deviations of mean distance
   // Height band of octree_grid, along map Z, metres, relative to the first body pose.
@@ -72,6 +78,7 @@ void Fields(Io& io, OctreeOptions& o) {
   io.Field("clamp_max", o.clamp_max);
   io.Field("discretize", o.discretize);
   io.Field("cloud_voxel", o.cloud_voxel);
+  io.Field("cloud_max_range", o.cloud_max_range);
   io.Field("outlier_neighbours", o.outlier_neighbours);
   io.Field("outlier_stddev", o.outlier_stddev);
   io.Field("band_min", o.band_min);

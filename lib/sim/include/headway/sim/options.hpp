@@ -8,7 +8,28 @@
 #include <string>
 #include <vector>
 
+#include "headway/core/options.hpp"
+
 namespace headway::sim {
+
+// A stretch of roadway cut beyond (over-break) or short of (under-break) the design section on
+// one side: chainage from/to in metres from the machine's start (the map origin's projection,
+// as `headway profile` counts it), side one of left, right, roof, floor, and depth in metres
+// along the side's outward normal (> 0 over-break, < 0 under-break). The rendered depth, the
+// laser and the true surface follow the cut; roadway.yaml keeps the design.
+struct BreakSegment {
+  double from = 0.0, to = 0.0;
+  std::string side = "left";
+  double depth = 0.0;
+};
+
+template <typename Io>
+void Fields(Io& io, BreakSegment& b) {
+  io.Field("from", b.from);
+  io.Field("to", b.to);
+  io.Field("side", b.side);
+  io.Field("depth", b.depth);
+}
 
 struct RoadwayOptions {
   std::string shape = "rectangle";  // rectangle | arch
@@ -27,11 +48,12 @@ struct RoadwayOptions {
   double junction_chainage = 6.0;
   double junction_width = 4.0;
   double junction_length = 12.0;
-  double bolt_spacing = 1.0;  // roof bolts along and across
-  bool conveyor = true;       // belt conveyor on the right
-  bool cable_tray = true;     // cable tray on the left wall
-  int equipment = 3;          // boxes of equipment on the left side of the floor
-  int rocks = 12;             // loose rocks along the walls
+  double bolt_spacing = 1.0;            // roof bolts along and across
+  bool conveyor = true;                 // belt conveyor on the right
+  bool cable_tray = true;               // cable tray on the left wall
+  int equipment = 3;                    // boxes of equipment on the left side of the floor
+  int rocks = 12;                       // loose rocks along the walls
+  std::vector<BreakSegment> overbreak;  // cut deviations from the design section (none)
 };
 
 struct MotionOptions {
@@ -130,6 +152,7 @@ void Fields(Io& io, Options& o) {
   io.Field("cable_tray", o.roadway.cable_tray);
   io.Field("equipment", o.roadway.equipment);
   io.Field("rocks", o.roadway.rocks);
+  core::ListField(io, "overbreak", o.roadway.overbreak);
   io.EndSection();
   io.Section("motion");
   io.Field("speed", o.motion.speed);

@@ -1,0 +1,271 @@
+#include "headway/survey/profile.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+
+#include "headway/core/options.hpp"
+
+namespace headway::survey {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Located {
+  double chainage;  // design chainage, metres
+  float across, up;
+};
+
+// Median of v (non-empty); v is reordered.
+double Median(std::vector<double>& v) {
+  const std::size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m), v.end());
+  double med = v[m];
+  if (v.size() % 2 == 0) {
+    med = 0.5 * (med + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(m)));
+  }
+  return med;
+}
+
+// The median of the outermost layer of at least `min_points` values (values no more than `gap`
+// apart), or NaN.
+double OuterLayer(std::vector<double> d, double gap, int min_points) {
+  std::sort(d.begin(), d.end(), std::greater<double>());
+  std::size_t begin = 0;
+  for (std::size_t i = 1; i <= d.size(); ++i) {
+    if (i < d.size() && d[i - 1] - d[i] <= gap) continue;
+    if (static_cast<int>(i - begin) >= min_points) {
+      std::vector<double> layer(d.begin() + static_cast<std::ptrdiff_t>(begin),
+                                d.begin() + static_cast<std::ptrdiff_t>(i));
+      return Median(layer);
+    }
+    begin = i;
+  }
+  return kNaN;
+}
+
+// Marks the points (kept ones only) that have fewer than `min` agreeing neighbours as not kept.
+void DropStrays(std::vector<SectionPoint>& pts, double radius, double gap, int min) {
+  if (min <= 0) return;
+  auto key = [&](double x, double y) {
+    const auto ix = static_cast<std::int64_t>(std::floor(x / radius));
+    const auto iy = static_cast<std::int64_t>(std::floor(y / radius));
+    return (ix << 32) ^ (iy & 0xffffffff);
+  };
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> cells;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (pts[i].kept) cells[key(pts[i].across, pts[i].up)].push_back(i);
+  }
+  std::vector<char> stray(pts.size(), 0);
+  const double r2 = radius * radius;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (!pts[i].kept) continue;
+    int agree = 0;
+    const auto cx = static_cast<std::int64_t>(std::floor(pts[i].across / radius));
+    const auto cy = static_cast<std::int64_t>(std::floor(pts[i].up / radius));
+    for (std::int64_t dx = -1; dx <= 1 && agree < min; ++dx) {
+      for (std::int64_t dy = -1; dy <= 1 && agree < min; ++dy) {
+        const auto it = cells.find(((cx + dx) << 32) ^ ((cy + dy) & 0xffffffff));
+        if (it == cells.end()) continue;
+        for (std::size_t j : it->second) {
+          if (j == i) continue;
+          const double ex = pts[j].across - pts[i].across, ey = pts[j].up - pts[i].up;
+          if (ex * ex + ey * ey <= r2 && std::abs(pts[j].distance - pts[i].distance) <= gap) {
+            if (++agree >= min) break;
+          }
+        }
+      }
+    }
+    stray[i] = agree < min;
+  }
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (stray[i]) pts[i].kept = false;
+  }
+}
+
+Section MeasureSection(double chainage, std::vector<SectionPoint> pts, const DesignOutline& outline,
+                       const ProfileOptions& o) {
+  Section s;
+  s.chainage = chainage;
+  s.design_area = outline.Area();
+  s.points = pts.size();
+  const int bins = std::max(1, static_cast<int>(std::ceil(outline.Length() / o.bin)));
+  const double bin_length = outline.Length() / bins;
+  std::vector<std::vector<double>> in_bin(static_cast<std::size_t>(bins));
+  std::vector<int> bin_of(pts.size(), 0);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const DesignOutline::Nearest n = outline.Locate({pts[i].across, pts[i].up});
+    pts[i].distance = static_cast<float>(n.distance);
+    pts[i].kept = n.distance <= o.max_overbreak && n.distance >= -o.max_underbreak;
+    bin_of[i] = std::clamp(static_cast<int>(n.along / bin_length), 0, bins - 1);
+  }
+  DropStrays(pts, o.neighbour_radius, o.layer_gap, o.min_neighbours);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (!pts[i].kept) continue;
+    in_bin[static_cast<std::size_t>(bin_of[i])].push_back(pts[i].distance);
+    ++s.points_kept;
+  }
+  std::vector<double> surface(static_cast<std::size_t>(bins), kNaN);
+  for (int b = 0; b < bins; ++b) {
+    surface[static_cast<std::size_t>(b)] =
+        OuterLayer(in_bin[static_cast<std::size_t>(b)], o.layer_gap, o.min_bin_points);
+  }
+  // The running median over fixture_width of outline (the outline is closed: it wraps), of the
+  // observed bins in the window; a bin stays unobserved when it was, or when most of its window
+  // is.
+  const int half = std::max(0, static_cast<int>(std::lround(o.fixture_width / bin_length / 2.0)));
+  s.bin_distance.assign(static_cast<std::size_t>(bins), kNaN);
+  std::vector<double> window;
+  for (int b = 0; b < bins; ++b) {
+    if (std::isnan(surface[static_cast<std::size_t>(b)])) continue;
+    window.clear();
+    for (int k = -half; k <= half; ++k) {
+      const double v = surface[static_cast<std::size_t>(((b + k) % bins + bins) % bins)];
+      if (!std::isnan(v)) window.push_back(v);
+    }
+    // A majority of the window observed, or no telling a break from a fixture seen alone.
+    if (static_cast<int>(window.size()) > half) {
+      s.bin_distance[static_cast<std::size_t>(b)] = Median(window);
+    }
+  }
+  std::vector<double> by_part[4];
+  int observed = 0;
+  for (int b = 0; b < bins; ++b) {
+    const double d = s.bin_distance[static_cast<std::size_t>(b)];
+    if (std::isnan(d)) continue;
+    ++observed;
+    const double along = (b + 0.5) * bin_length;
+    const OutlinePlace place{outline.PartAt(along), outline.AngleAt(along), along};
+    by_part[static_cast<int>(place.part)].push_back(d);
+    if (d > 0.0) {
+      s.overbreak_area += d * bin_length;
+      if (d > s.max_overbreak) {
+        s.max_overbreak = d;
+        s.max_overbreak_at = place;
+      }
+    } else {
+      s.underbreak_area += -d * bin_length;
+      if (-d > s.max_underbreak) {
+        s.max_underbreak = -d;
+        s.max_underbreak_at = place;
+      }
+    }
+  }
+  s.coverage = static_cast<double>(observed) / bins;
+  s.measured_area = s.design_area + s.overbreak_area - s.underbreak_area;
+  auto median_of = [&](OutlinePart p) {
+    std::vector<double>& v = by_part[static_cast<int>(p)];
+    return v.empty() ? kNaN : Median(v);
+  };
+  s.centre_offset_across =
+      0.5 * (median_of(OutlinePart::kRightWall) - median_of(OutlinePart::kLeftWall));
+  s.centre_offset_up = 0.5 * (median_of(OutlinePart::kRoof) - median_of(OutlinePart::kFloor));
+  s.samples = std::move(pts);
+  return s;
+}
+
+}  // namespace
+
+bool ProfileOptions::IsValid(std::string* why) const {
+  core::OptionChecks need("profile option ");
+  need(every > 0.0, "every must be > 0 m");
+  need(slice > 0.0 && slice <= every * 4.0, "slice must be in (0, 4 x every] m");
+  need(bin >= 0.01 && bin <= 1.0, "bin must be in [0.01, 1] m");
+  need(min_bin_points >= 1, "min_bin_points must be >= 1");
+  need(layer_gap > 0.0, "layer_gap must be > 0 m");
+  need(fixture_width >= 0.0, "fixture_width must be >= 0 m");
+  need(neighbour_radius > 0.0 && min_neighbours >= 0,
+       "neighbour_radius must be > 0 m and min_neighbours >= 0");
+  need(max_overbreak > 0.0 && max_underbreak > 0.0, "max_overbreak and max_underbreak must be > 0");
+  need(to >= from, "to must not be below from");
+  need(tolerance > 0.0, "tolerance must be > 0 m");
+  return need.Passed(why);
+}
+
+ProfileResult ComputeProfiles(const std::vector<Eigen::Vector3f>& points,
+                              const core::RoadwayDesign& design, const Eigen::Vector3d& origin,
+                              const ProfileOptions& o) {
+  core::RequireValid(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  const DesignOutline outline(design.section());
+  ProfileResult result;
+  result.origin_chainage = design.Locate(origin).chainage;
+  const double c0 = result.origin_chainage;
+  std::vector<Located> located;
+  located.reserve(points.size());
+  for (const Eigen::Vector3f& p : points) {
+    if (!p.allFinite()) continue;
+    const core::MidlineOffset off = design.Locate(p.cast<double>());
+    located.push_back(
+        {off.chainage, static_cast<float>(off.lateral), static_cast<float>(off.vertical)});
+  }
+  std::sort(located.begin(), located.end(),
+            [](const Located& a, const Located& b) { return a.chainage < b.chainage; });
+  result.summary.points = located.size();
+  if (located.empty()) return result;
+  // Sections lie on the design, half a slice in from its ends (points past an end project onto
+  // it), and where the cloud is, or in [from, to].
+  double lo = std::max(located.front().chainage, o.slice / 2.0) - c0;
+  double hi = std::min(located.back().chainage, design.Length() - o.slice / 2.0) - c0;
+  if (o.to > o.from) {
+    lo = std::max(lo, o.from);
+    hi = std::min(hi, o.to);
+  }
+  const auto k_lo = static_cast<long>(std::ceil(lo / o.every - 1e-9));
+  const auto k_hi = static_cast<long>(std::floor(hi / o.every + 1e-9));
+  for (long k = k_lo; k <= k_hi; ++k) {
+    const double chainage = static_cast<double>(k) * o.every;
+    const double c = chainage + c0;
+    const auto first = std::lower_bound(located.begin(), located.end(), c - o.slice / 2.0,
+                                        [](const Located& a, double v) { return a.chainage < v; });
+    std::vector<SectionPoint> pts;
+    for (auto it = first; it != located.end() && it->chainage <= c + o.slice / 2.0; ++it) {
+      pts.push_back({it->across, it->up, 0.0f, false});
+    }
+    if (pts.empty()) continue;
+    result.sections.push_back(MeasureSection(chainage, std::move(pts), outline, o));
+  }
+  ProfileSummary& sum = result.summary;
+  sum.sections = result.sections.size();
+  for (std::size_t i = 0; i < result.sections.size(); ++i) {
+    const Section& s = result.sections[i];
+    sum.mean_coverage += s.coverage / static_cast<double>(result.sections.size());
+    if (i == 0) continue;
+    const Section& p = result.sections[i - 1];
+    const double ds = s.chainage - p.chainage;
+    if (ds > o.every * 1.5) continue;  // a gap without points: not integrated
+    sum.overbreak_volume += 0.5 * (p.overbreak_area + s.overbreak_area) * ds;
+    sum.underbreak_volume += 0.5 * (p.underbreak_area + s.underbreak_area) * ds;
+    sum.design_volume += 0.5 * (p.design_area + s.design_area) * ds;
+  }
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+std::vector<float> DeviationFromDesign(const std::vector<Eigen::Vector3f>& points,
+                                       const core::RoadwayDesign& design) {
+  const DesignOutline outline(design.section());
+  std::vector<float> out(points.size(), std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) continue;
+    const core::MidlineOffset off = design.Locate(points[i].cast<double>());
+    out[i] = static_cast<float>(outline.Locate({off.lateral, off.vertical}).distance);
+  }
+  return out;
+}
+
+Eigen::Matrix<std::uint8_t, 3, 1> DeviationColour(double d, double scale, double limit) {
+  if (!std::isfinite(d) || std::abs(d) > limit) return {160, 160, 160};
+  // Blue (under) - cyan - green (on the design) - yellow - red (over).
+  const double t = std::clamp(d / scale, -1.0, 1.0);
+  auto u8 = [](double v) { return static_cast<std::uint8_t>(std::lround(255.0 * v)); };
+  if (t < 0.0) {
+    const double a = -t;
+    return {0, u8(a > 0.5 ? 2.0 * (1.0 - a) : 1.0), u8(std::min(1.0, 2.0 * a))};
+  }
+  return {u8(std::min(1.0, 2.0 * t)), u8(t > 0.5 ? 2.0 * (1.0 - t) : 1.0), 0};
+}
+
+}  // namespace headway::survey
