@@ -19,6 +19,7 @@
 #include "headway/pipeline/maps.hpp"
 #include "headway/pipeline/navigation.hpp"
 #include "headway/pipeline/report.hpp"
+#include "headway/pipeline/survey.hpp"
 #include "headway/pipeline/workspace.hpp"
 
 namespace headway::pipeline {
@@ -34,6 +35,7 @@ struct RunOptions {
   backend::OptimizeOptions optimize;
   std::string weights = "full", init = "chordal", loss = "auto";  // optimize's names
   octree::OctreeOptions octree;
+  survey::ProfileOptions profile;
   laser::GridOptions grid;
   navigation::CostmapOptions costmap;
   PlanOptions plan;
@@ -60,6 +62,7 @@ RunOptions LoadRunOptions(const fs::path& config, const fs::path& ws) {
       if (stage == "loopclose") io::LoadOptions(file, o.loopclose);
       if (stage == "optimize") io::LoadOptions(file, o.optimize, o.weights, o.init, o.loss);
       if (stage == "octree") io::LoadOptions(file, o.octree);
+      if (stage == "profile") io::LoadOptions(file, o.profile);
       if (stage == "grid") io::LoadOptions(file, o.grid);
       if (stage == "costmap") io::LoadOptions(file, o.costmap);
       if (stage == "plan") io::LoadOptions(file, o.plan);
@@ -147,6 +150,7 @@ std::string RunStage(const std::string& stage, const RunRequest& request, const 
   }
   if (stage == "pose") BodyPose({ws, {}, {}, {}, {}, true});
   if (stage == "octree") Octree({ws, {}, false, o.octree}, progress);
+  if (stage == "profile") Profile({ws, seq / "roadway.yaml", {}, o.profile});
   if (stage == "grid") {
     GridRequest r;
     r.input = ws;
@@ -176,14 +180,15 @@ std::string RunStage(const std::string& stage, const RunRequest& request, const 
 
 const std::vector<std::string>& RunStages() {
   static const std::vector<std::string> stages = {"extract",  "match", "odometry", "loopclose",
-                                                  "optimize", "pose",  "octree",   "grid",
-                                                  "costmap",  "plan",  "evaluate"};
+                                                  "optimize", "pose",  "octree",   "profile",
+                                                  "grid",     "costmap", "plan",  "evaluate"};
   return stages;
 }
 
 const std::vector<std::string>& RunSections() {
   static const std::vector<std::string> sections = {
-      "extract", "match", "odometry", "loopclose", "optimize", "octree", "grid", "costmap", "plan"};
+      "extract", "match", "odometry", "loopclose", "optimize", "octree", "profile", "grid",
+      "costmap", "plan"};
   return sections;
 }
 
@@ -219,6 +224,10 @@ RunReport Run(const RunRequest& request, RunObserver& observer) {
     if (stage == "grid" && !fs::exists(seq / "laser.txt")) {
       r.status = "not applicable";
       r.message = "the sequence has no laser.txt";
+    }
+    if (stage == "profile" && !fs::exists(seq / "roadway.yaml")) {
+      r.status = "not applicable";
+      r.message = "the sequence has no roadway.yaml";
     }
     if (stage == "evaluate" && !fs::exists(seq / "groundtruth.txt")) {
       r.status = "not applicable";
@@ -256,7 +265,7 @@ RunReport Run(const RunRequest& request, RunObserver& observer) {
     if (r.status == "failed") {
       report.failed = true;
       // Later stages need this one's files; plan and evaluate failures leave the rest valid.
-      if (stage != "plan" && stage != "evaluate" && stage != "pose") break;
+      if (stage != "plan" && stage != "evaluate" && stage != "pose" && stage != "profile") break;
     }
   }
   report.seconds =

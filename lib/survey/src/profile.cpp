@@ -46,42 +46,60 @@ double OuterLayer(std::vector<double> d, double gap, int min_points) {
   return kNaN;
 }
 
-// Marks the points (kept ones only) that have fewer than `min` agreeing neighbours as not kept.
-void DropStrays(std::vector<SectionPoint>& pts, double radius, double gap, int min) {
-  if (min <= 0) return;
-  auto key = [&](double x, double y) {
-    const auto ix = static_cast<std::int64_t>(std::floor(x / radius));
-    const auto iy = static_cast<std::int64_t>(std::floor(y / radius));
-    return (ix << 32) ^ (iy & 0xffffffff);
-  };
+// Marks as not kept the points (kept ones only) with fewer than `min` neighbours within `radius`
+// whose signed distance agrees within `gap` (strays), and those whose neighbourhood runs across
+// the outline rather than along it (the face of an object standing on the floor or in front of a
+// wall, the underside of a tray): a break's surface follows the design's. `tangent[i]`: the
+// outline's direction at point i's nearest outline point.
+void DropStraysAndFaces(std::vector<SectionPoint>& pts, const std::vector<Eigen::Vector2d>& tangent,
+                        double radius, double gap, int min, double max_angle_deg) {
+  auto cell = [&](double v) { return static_cast<std::int64_t>(std::floor(v / radius)); };
+  auto key = [](std::int64_t x, std::int64_t y) { return (x << 32) ^ (y & 0xffffffff); };
   std::unordered_map<std::int64_t, std::vector<std::size_t>> cells;
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (pts[i].kept) cells[key(pts[i].across, pts[i].up)].push_back(i);
+    if (pts[i].kept) cells[key(cell(pts[i].across), cell(pts[i].up))].push_back(i);
   }
-  std::vector<char> stray(pts.size(), 0);
+  const double cos_max = std::cos(max_angle_deg * M_PI / 180.0);
+  std::vector<char> drop(pts.size(), 0);
   const double r2 = radius * radius;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (!pts[i].kept) continue;
-    int agree = 0;
-    const auto cx = static_cast<std::int64_t>(std::floor(pts[i].across / radius));
-    const auto cy = static_cast<std::int64_t>(std::floor(pts[i].up / radius));
-    for (std::int64_t dx = -1; dx <= 1 && agree < min; ++dx) {
-      for (std::int64_t dy = -1; dy <= 1 && agree < min; ++dy) {
-        const auto it = cells.find(((cx + dx) << 32) ^ ((cy + dy) & 0xffffffff));
+    int agree = 0, near = 0;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d outer = Eigen::Matrix2d::Zero();
+    const std::int64_t cx = cell(pts[i].across), cy = cell(pts[i].up);
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const auto it = cells.find(key(cx + dx, cy + dy));
         if (it == cells.end()) continue;
         for (std::size_t j : it->second) {
-          if (j == i) continue;
-          const double ex = pts[j].across - pts[i].across, ey = pts[j].up - pts[i].up;
-          if (ex * ex + ey * ey <= r2 && std::abs(pts[j].distance - pts[i].distance) <= gap) {
-            if (++agree >= min) break;
-          }
+          const Eigen::Vector2d e(pts[j].across - pts[i].across, pts[j].up - pts[i].up);
+          if (e.squaredNorm() > r2) continue;
+          ++near;
+          sum += e;
+          outer += e * e.transpose();
+          if (j != i && std::abs(pts[j].distance - pts[i].distance) <= gap) ++agree;
         }
       }
     }
-    stray[i] = agree < min;
+    if (agree < min) {
+      drop[i] = 1;
+      continue;
+    }
+    // The neighbourhood's principal direction, where it is a line (one eigenvalue dominant).
+    const Eigen::Vector2d mean = sum / near;
+    const Eigen::Matrix2d cov = outer / near - mean * mean.transpose();
+    const double tr = cov.trace(), det = cov.determinant();
+    const double l1 = 0.5 * tr + std::sqrt(std::max(0.0, 0.25 * tr * tr - det)), l2 = tr - l1;
+    if (!(l1 > 4.0 * std::max(l2, 0.0))) continue;
+    Eigen::Vector2d dir = std::abs(cov(0, 1)) > 1e-12 ? Eigen::Vector2d(cov(0, 1), l1 - cov(0, 0))
+                          : cov(0, 0) >= cov(1, 1)    ? Eigen::Vector2d(1.0, 0.0)
+                                                      : Eigen::Vector2d(0.0, 1.0);
+    dir.normalize();
+    if (std::abs(dir.dot(tangent[i])) < cos_max) drop[i] = 1;
   }
   for (std::size_t i = 0; i < pts.size(); ++i) {
-    if (stray[i]) pts[i].kept = false;
+    if (drop[i]) pts[i].kept = false;
   }
 }
 
@@ -95,13 +113,17 @@ Section MeasureSection(double chainage, std::vector<SectionPoint> pts, const Des
   const double bin_length = outline.Length() / bins;
   std::vector<std::vector<double>> in_bin(static_cast<std::size_t>(bins));
   std::vector<int> bin_of(pts.size(), 0);
+  std::vector<Eigen::Vector2d> tangent(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const DesignOutline::Nearest n = outline.Locate({pts[i].across, pts[i].up});
+    const Eigen::Vector2d normal = outline.NormalAt(n.along);
+    tangent[i] = Eigen::Vector2d(-normal.y(), normal.x());
     pts[i].distance = static_cast<float>(n.distance);
     pts[i].kept = n.distance <= o.max_overbreak && n.distance >= -o.max_underbreak;
     bin_of[i] = std::clamp(static_cast<int>(n.along / bin_length), 0, bins - 1);
   }
-  DropStrays(pts, o.neighbour_radius, o.layer_gap, o.min_neighbours);
+  DropStraysAndFaces(pts, tangent, o.neighbour_radius, o.layer_gap, o.min_neighbours,
+                     o.max_face_angle);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     if (!pts[i].kept) continue;
     in_bin[static_cast<std::size_t>(bin_of[i])].push_back(pts[i].distance);

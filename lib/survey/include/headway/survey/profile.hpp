@@ -39,6 +39,10 @@ struct ProfileOptions {
   // (metres, in the section) have a signed distance within `layer_gap` of its own.
   double neighbour_radius = 0.1;
   int min_neighbours = 3;
+  // Degrees: a point whose neighbourhood (within neighbour_radius) runs more than this across
+  // the outline is on an object's face (equipment on the floor, a tray's underside), not on a
+  // break, whose surface follows the design's. 60: a corner's neighbourhood (45) stays.
+  double max_face_angle = 60.0;
   // Metres beyond the design a point may lie and still be the roadway's wall (farther: a
   // junction's mouth, a cross-cut, a stray), and inside it and still be rock: deeper are objects
   // in the roadway (equipment, the conveyor, people), left out of the measured outline. 0.5 m
@@ -65,6 +69,7 @@ void Fields(Io& io, ProfileOptions& o) {
   io.Field("fixture_width", o.fixture_width);
   io.Field("neighbour_radius", o.neighbour_radius);
   io.Field("min_neighbours", o.min_neighbours);
+  io.Field("max_face_angle", o.max_face_angle);
   io.Field("max_overbreak", o.max_overbreak);
   io.Field("max_underbreak", o.max_underbreak);
   io.Field("tolerance", o.tolerance);
