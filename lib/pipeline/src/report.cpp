@@ -192,6 +192,30 @@ void WriteHtml(const RunReport& run) {
   if (!pictures.str().empty()) {
     html << "<h2>Pictures</h2><div class=\"pics\">" << pictures.str() << "</div>";
   }
+  if (fs::exists(ws / "profiles_summary.txt")) {
+    // The survey: over- and under-break along the chainage, the worst sections, the summary.
+    html << "<h2>Roadway survey</h2><table>";
+    for (const char* key : {"sections", "mean_coverage", "overbreak_volume_m3",
+                            "underbreak_volume_m3", "tolerance_m"}) {
+      html << "<tr><td>" << key << "</td><td>" << Html(summary_value("profiles_summary.txt", key))
+           << "</td></tr>";
+    }
+    html << "</table>";
+    if (fs::exists(ws / "profiles_chainage.png")) {
+      html << "<figure><img alt=\"breaks along the chainage\" src=\"data:image/png;base64,"
+           << Base64(file_bytes("profiles_chainage.png"))
+           << "\"><figcaption>Over- and under-break along the chainage</figcaption></figure>";
+    }
+    if (fs::exists(ws / "profiles_worst.png")) {
+      html << "<figure><img alt=\"worst sections\" src=\"data:image/png;base64,"
+           << Base64(file_bytes("profiles_worst.png"))
+           << "\"><figcaption>The worst sections: three of over-break, three of under-break "
+              "(profiles.svg has them all)</figcaption></figure>";
+    }
+    html << "<details><summary>Survey summary: runs beyond the tolerance, worst sections"
+            "</summary><pre>"
+         << Html(ReadText(ws / "profiles_summary.txt")) << "</pre></details>";
+  }
   html << "<h2>Stages</h2><table><tr><th>stage</th><th>status</th><th>seconds</th>"
           "<th>peak memory (MB)</th><th>note</th></tr>";
   for (const auto& s : run.stages) {

@@ -12,11 +12,13 @@
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/cloud_io.hpp"
 #include "headway/io/error.hpp"
+#include "headway/io/image_io.hpp"
 #include "headway/io/manifest.hpp"
 #include "headway/io/roadway_io.hpp"
 #include "headway/io/survey_io.hpp"
 #include "headway/io/trajectory_io.hpp"
 #include "headway/pipeline/workspace.hpp"
+#include "headway/render/profile_images.hpp"
 #include "headway/survey/sheet.hpp"
 
 namespace headway::pipeline {
@@ -222,9 +224,33 @@ ProfileReport Profile(const ProfileRequest& request) {
     coloured[i].r = c[0], coloured[i].g = c[1], coloured[i].b = c[2];
   }
   io::WritePly(out / "deviation.ply", coloured, &deviation, "deviation");
+  // Pictures for the report: the breaks along the chainage, and the three worst sections each
+  // way.
+  io::WriteBytesAtomically(
+      out / "profiles_chainage.png",
+      io::EncodePicture(render::RenderChainagePlot(result, request.options.tolerance)));
+  std::vector<std::size_t> worst;
+  for (const bool over : {true, false}) {
+    std::vector<std::size_t> order(result.sections.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      const auto& A = result.sections[a];
+      const auto& B = result.sections[b];
+      return over ? A.max_overbreak > B.max_overbreak : A.max_underbreak > B.max_underbreak;
+    });
+    std::size_t added = 0;  // three a way, none twice
+    for (std::size_t i = 0; i < order.size() && added < 3; ++i) {
+      if (std::find(worst.begin(), worst.end(), order[i]) != worst.end()) continue;
+      worst.push_back(order[i]);
+      ++added;
+    }
+  }
+  io::WriteBytesAtomically(out / "profiles_worst.png",
+                           io::EncodePicture(render::RenderSectionPanels(result, outline, worst)));
   if (out == ws) {
     io::RecordStage(ws, "profile", FlattenOptions(request.options), {report.cloud, report.design},
-                    {"profiles.csv", "profiles_summary.txt", "profiles.svg", "deviation.ply"});
+                    {"profiles.csv", "profiles_summary.txt", "profiles.svg", "deviation.ply",
+                     "profiles_chainage.png", "profiles_worst.png"});
   }
   for (auto& s : result.sections) s.samples.clear();
   report.result = std::move(result);

@@ -134,21 +134,25 @@ Section MeasureSection(double chainage, std::vector<SectionPoint> pts, const Des
     surface[static_cast<std::size_t>(b)] =
         OuterLayer(in_bin[static_cast<std::size_t>(b)], o.layer_gap, o.min_bin_points);
   }
-  // The running median over fixture_width of outline (the outline is closed: it wraps), of the
-  // observed bins in the window; a bin stays unobserved when it was, or when most of its window
-  // is.
+  // The running median over fixture_width of observed outline (the outline is closed: it wraps):
+  // for each observed bin, the nearest 2 * half + 1 observed bins (itself, then outward, skipping
+  // unobserved ones) within twice that span. A fixture whose surroundings are partly hidden (the
+  // wall in a cable tray's shadow) is still outvoted by the wall seen beyond the shadow; a bin
+  // without that many observed neighbours stays unobserved.
   const int half = std::max(0, static_cast<int>(std::lround(o.fixture_width / bin_length / 2.0)));
+  const int need = 2 * half + 1;
   s.bin_distance.assign(static_cast<std::size_t>(bins), kNaN);
   std::vector<double> window;
+  auto at = [&](int b) { return surface[static_cast<std::size_t>(((b % bins) + bins) % bins)]; };
   for (int b = 0; b < bins; ++b) {
-    if (std::isnan(surface[static_cast<std::size_t>(b)])) continue;
-    window.clear();
-    for (int k = -half; k <= half; ++k) {
-      const double v = surface[static_cast<std::size_t>(((b + k) % bins + bins) % bins)];
-      if (!std::isnan(v)) window.push_back(v);
+    if (std::isnan(at(b))) continue;
+    window.assign(1, at(b));
+    for (int k = 1; k <= 2 * half && static_cast<int>(window.size()) < need; ++k) {
+      for (const int c : {b - k, b + k}) {
+        if (!std::isnan(at(c)) && static_cast<int>(window.size()) < need) window.push_back(at(c));
+      }
     }
-    // A majority of the window observed, or no telling a break from a fixture seen alone.
-    if (static_cast<int>(window.size()) > half) {
+    if (static_cast<int>(window.size()) == need) {
       s.bin_distance[static_cast<std::size_t>(b)] = Median(window);
     }
   }
