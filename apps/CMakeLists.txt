@@ -1,4 +1,4 @@
-add_executable(headway main.cpp heap.cpp commands/evaluate.cpp commands/simulate.cpp commands/extract.cpp
+add_executable(headway main.cpp heap.cpp commands/evaluate.cpp commands/simulate.cpp commands/import.cpp commands/extract.cpp
   commands/match.cpp commands/odometry.cpp commands/optimize.cpp commands/pose.cpp commands/loopclose.cpp
   commands/octree.cpp commands/profile.cpp commands/export.cpp commands/grid.cpp commands/costmap.cpp commands/plan.cpp commands/run.cpp)
 target_include_directories(headway PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

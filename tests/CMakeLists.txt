@@ -90,3 +90,7 @@ add_subdirectory(bench)
 headway_add_test(survey_test
   SOURCES unit/survey/profile_test.cpp
   DEPENDS headway::survey)
+
+# Writes sequence folders into ROS 1 bags for the import tests.
+add_executable(headway_bag_fixture tools/bag_fixture.cpp)
+target_link_libraries(headway_bag_fixture PRIVATE headway::rosbag1 headway::io headway_settings)

@@ -17,6 +17,7 @@ struct NotConverged : std::runtime_error {
 
 void AddEvaluateCommand(CLI::App& root);
 void AddSimulateCommand(CLI::App& root);
+void AddImportCommand(CLI::App& root);
 void AddExtractCommand(CLI::App& root);
 void AddMatchCommand(CLI::App& root);
 void AddOdometryCommand(CLI::App& root);

@@ -20,6 +20,7 @@
 #include "commands/footprint.hpp"
 #include "commands/progress.hpp"
 #include "headway/io/error.hpp"
+#include "headway/pipeline/import.hpp"
 
 #ifndef HEADWAY_DATASETS_DIR
 #define HEADWAY_DATASETS_DIR "datasets"
@@ -31,6 +32,7 @@ namespace headway::apps {
 
 void AddAllCommands(CLI::App& root) {
   AddSimulateCommand(root);
+  AddImportCommand(root);
   AddExtractCommand(root);
   AddMatchCommand(root);
   AddOdometryCommand(root);
@@ -105,6 +107,21 @@ void Run(const RunArgs& a) {
   }
   pipeline::RunRequest request;
   request.sequence = a.sequence;
+  // A recording: imported into WS/sequence first (once; a later run reuses it).
+  if (pipeline::IsRecording(a.sequence)) {
+    const fs::path seq = fs::path(a.out) / "sequence";
+    if (!fs::exists(seq)) {
+      pipeline::ImportRequest import;
+      import.bag = a.sequence;
+      import.out = seq;
+      const pipeline::ImportReport r = pipeline::Import(import);
+      if (!a.quiet) {
+        std::printf("run: imported %zu colour and %zu depth frames from %s into %s\n", r.rgb,
+                    r.depth, a.sequence.c_str(), seq.c_str());
+      }
+    }
+    request.sequence = seq;
+  }
   request.workspace = a.out;
   request.config = a.config;
   request.vocabulary = fs::path(HEADWAY_DATASETS_DIR) / "vocabulary.hwv";

@@ -7,7 +7,7 @@
 set(HEADWAY_REGRESSION_TIMEOUT 600 CACHE STRING "Timeout of each regression script, seconds")
 add_executable(headway_baseline baseline_compare.cpp)
 target_link_libraries(headway_baseline PRIVATE yaml-cpp headway_settings)
-foreach(script evaluate_cli options_cli simulate_cli frontend_cli backend_cli maps_cli grid_cli navigation_cli run_cli survey_cli)
+foreach(script evaluate_cli options_cli simulate_cli frontend_cli backend_cli maps_cli grid_cli navigation_cli run_cli survey_cli import_cli)
   add_test(NAME regression.${script}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}.sh $<TARGET_FILE:headway>
                    ${PROJECT_SOURCE_DIR} $<TARGET_FILE:headway_baseline>)

@@ -38,10 +38,17 @@ Eigen::Vector3d RoadwayDesign::TangentAt(double s) const {
 }
 
 MidlineOffset RoadwayDesign::Locate(const Eigen::Vector3d& p) const {
-  // Nearest point over all segments (horizontal distance first, so a grade does not bias it).
+  std::vector<std::size_t> all(Segments());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return LocateAmong(p, all);
+}
+
+MidlineOffset RoadwayDesign::LocateAmong(const Eigen::Vector3d& p,
+                                         const std::vector<std::size_t>& segments) const {
+  // Nearest point over the segments (horizontal distance first, so a grade does not bias it).
   double best = 1e300;
   MidlineOffset out;
-  for (std::size_t i = 0; i + 1 < midline_.size(); ++i) {
+  for (const std::size_t i : segments) {
     const Eigen::Vector3d a = midline_[i], d = midline_[i + 1] - midline_[i];
     const Eigen::Vector2d d2 = d.head<2>();
     double f = d2.squaredNorm() > 1e-12 ? (p - a).head<2>().dot(d2) / d2.squaredNorm() : 0.0;

@@ -179,16 +179,16 @@ std::string RunStage(const std::string& stage, const RunRequest& request, const 
 }  // namespace
 
 const std::vector<std::string>& RunStages() {
-  static const std::vector<std::string> stages = {"extract",  "match", "odometry", "loopclose",
-                                                  "optimize", "pose",  "octree",   "profile",
-                                                  "grid",     "costmap", "plan",  "evaluate"};
+  static const std::vector<std::string> stages = {"extract",  "match",   "odometry", "loopclose",
+                                                  "optimize", "pose",    "octree",   "profile",
+                                                  "grid",     "costmap", "plan",     "evaluate"};
   return stages;
 }
 
 const std::vector<std::string>& RunSections() {
-  static const std::vector<std::string> sections = {
-      "extract", "match", "odometry", "loopclose", "optimize", "octree", "profile", "grid",
-      "costmap", "plan"};
+  static const std::vector<std::string> sections = {"extract",  "match",  "odometry", "loopclose",
+                                                    "optimize", "octree", "profile",  "grid",
+                                                    "costmap",  "plan"};
   return sections;
 }
 

@@ -197,8 +197,9 @@ ProfileReport Profile(const ProfileRequest& request) {
   const io::ColorCloud cloud = io::ReadPointCloudPcd(report.cloud);
   const std::vector<Eigen::Vector3f> points = CloudPoints(cloud);
   // Profile chainage 0: the map origin, the body at the first frame.
+  std::vector<float> deviation;
   survey::ProfileResult result =
-      survey::ComputeProfiles(points, design, Eigen::Vector3d::Zero(), request.options);
+      survey::ComputeProfiles(points, design, Eigen::Vector3d::Zero(), request.options, &deviation);
   if (result.sections.empty()) {
     throw io::DataError(
         report.cloud, "",
@@ -214,7 +215,6 @@ ProfileReport Profile(const ProfileRequest& request) {
   const std::string svg = survey::ProfileSheetSvg(result, outline);
   io::WriteAtomically(out / "profiles.svg", [&](std::ostream& o) { o << svg; });
   // The cloud coloured by its distance to the design; grey where it is no rock (objects, strays).
-  const std::vector<float> deviation = survey::DeviationFromDesign(points, design);
   std::vector<io::SurveyPoint> coloured(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const double d = deviation[i];

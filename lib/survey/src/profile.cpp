@@ -103,6 +103,61 @@ void DropStraysAndFaces(std::vector<SectionPoint>& pts, const std::vector<Eigen:
   }
 }
 
+// RoadwayDesign::Locate for many points: a grid of `kCell` cells over the midline's plan, each
+// listing the segments within kReach + half a cell's diagonal of its centre. A point whose nearest
+// candidate lies within kReach has its true nearest among them (any nearer segment is within
+// kReach of the point, so listed); others (strays far off the roadway) take the full search.
+class MidlineLocator {
+ public:
+  explicit MidlineLocator(const core::RoadwayDesign& design) : design_(design) {
+    const auto& m = design.midline();
+    lo_ = hi_ = m.front().head<2>();
+    for (const auto& p : m) {
+      lo_ = lo_.cwiseMin(p.head<2>());
+      hi_ = hi_.cwiseMax(p.head<2>());
+    }
+    lo_ -= Eigen::Vector2d::Constant(kReach + kCell);
+    hi_ += Eigen::Vector2d::Constant(kReach + kCell);
+    nx_ = static_cast<int>(std::ceil((hi_.x() - lo_.x()) / kCell));
+    ny_ = static_cast<int>(std::ceil((hi_.y() - lo_.y()) / kCell));
+    cells_.resize(static_cast<std::size_t>(nx_) * ny_);
+    const double reach = kReach + kCell * std::sqrt(0.5);
+    for (int y = 0; y < ny_; ++y) {
+      for (int x = 0; x < nx_; ++x) {
+        const Eigen::Vector2d c = lo_ + kCell * Eigen::Vector2d(x + 0.5, y + 0.5);
+        auto& list = cells_[static_cast<std::size_t>(y) * nx_ + x];
+        for (std::size_t i = 0; i + 1 < m.size(); ++i) {
+          const Eigen::Vector2d a = m[i].head<2>(), d = m[i + 1].head<2>() - a;
+          const double f = std::clamp((c - a).dot(d) / std::max(1e-12, d.squaredNorm()), 0.0, 1.0);
+          if ((a + f * d - c).norm() <= reach) list.push_back(i);
+        }
+      }
+    }
+  }
+
+  core::MidlineOffset Locate(const Eigen::Vector3d& p) const {
+    const int x = static_cast<int>(std::floor((p.x() - lo_.x()) / kCell));
+    const int y = static_cast<int>(std::floor((p.y() - lo_.y()) / kCell));
+    if (x >= 0 && y >= 0 && x < nx_ && y < ny_) {
+      const auto& list = cells_[static_cast<std::size_t>(y) * nx_ + x];
+      if (!list.empty()) {
+        const core::MidlineOffset off = design_.LocateAmong(p, list);
+        const Eigen::Vector3d q = design_.PointAt(off.chainage);
+        if ((p - q).head<2>().norm() <= kReach) return off;
+      }
+    }
+    return design_.Locate(p);
+  }
+
+ private:
+  static constexpr double kCell = 1.0;   // metres
+  static constexpr double kReach = 8.0;  // metres: beyond any roadway's half width and height
+  const core::RoadwayDesign& design_;
+  Eigen::Vector2d lo_, hi_;
+  int nx_ = 0, ny_ = 0;
+  std::vector<std::vector<std::size_t>> cells_;
+};
+
 Section MeasureSection(double chainage, std::vector<SectionPoint> pts, const DesignOutline& outline,
                        const ProfileOptions& o) {
   Section s;
@@ -212,20 +267,26 @@ bool ProfileOptions::IsValid(std::string* why) const {
 
 ProfileResult ComputeProfiles(const std::vector<Eigen::Vector3f>& points,
                               const core::RoadwayDesign& design, const Eigen::Vector3d& origin,
-                              const ProfileOptions& o) {
+                              const ProfileOptions& o, std::vector<float>* deviation) {
   core::RequireValid(o);
   const auto t0 = std::chrono::steady_clock::now();
   const DesignOutline outline(design.section());
   ProfileResult result;
   result.origin_chainage = design.Locate(origin).chainage;
   const double c0 = result.origin_chainage;
+  const MidlineLocator locator(design);
   std::vector<Located> located;
   located.reserve(points.size());
-  for (const Eigen::Vector3f& p : points) {
+  if (deviation) deviation->assign(points.size(), std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3f& p = points[i];
     if (!p.allFinite()) continue;
-    const core::MidlineOffset off = design.Locate(p.cast<double>());
+    const core::MidlineOffset off = locator.Locate(p.cast<double>());
     located.push_back(
         {off.chainage, static_cast<float>(off.lateral), static_cast<float>(off.vertical)});
+    if (deviation) {
+      (*deviation)[i] = static_cast<float>(outline.Locate({off.lateral, off.vertical}).distance);
+    }
   }
   std::sort(located.begin(), located.end(),
             [](const Located& a, const Located& b) { return a.chainage < b.chainage; });
@@ -268,18 +329,6 @@ ProfileResult ComputeProfiles(const std::vector<Eigen::Vector3f>& points,
   }
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
-}
-
-std::vector<float> DeviationFromDesign(const std::vector<Eigen::Vector3f>& points,
-                                       const core::RoadwayDesign& design) {
-  const DesignOutline outline(design.section());
-  std::vector<float> out(points.size(), std::numeric_limits<float>::quiet_NaN());
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!points[i].allFinite()) continue;
-    const core::MidlineOffset off = design.Locate(points[i].cast<double>());
-    out[i] = static_cast<float>(outline.Locate({off.lateral, off.vertical}).distance);
-  }
-  return out;
 }
 
 Eigen::Matrix<std::uint8_t, 3, 1> DeviationColour(double d, double scale, double limit) {

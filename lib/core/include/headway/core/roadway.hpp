@@ -45,6 +45,11 @@ class RoadwayDesign {
   Eigen::Vector3d TangentAt(double chainage) const;
   // Offset of `p` from the nearest point of the midline.
   MidlineOffset Locate(const Eigen::Vector3d& p) const;
+  // The same over the segments `segments` only (indices into the midline, ascending; segment i
+  // runs from point i to i + 1): for callers that know which segments can be nearest.
+  MidlineOffset LocateAmong(const Eigen::Vector3d& p,
+                            const std::vector<std::size_t>& segments) const;
+  std::size_t Segments() const { return midline_.empty() ? 0 : midline_.size() - 1; }
 
  private:
   std::size_t SegmentAt(double chainage) const;

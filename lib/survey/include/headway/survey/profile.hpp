@@ -121,15 +121,13 @@ struct ProfileResult {
 };
 
 // `points`: the map (metres, map frame); `origin`: the point whose projection on the midline is
-// profile chainage 0 (the first body pose; the map origin).
+// profile chainage 0 (the first body pose; the map origin). `deviation`, when given, gets each
+// point's signed distance to the design surface (metres; the section through the point; NaN for
+// a point that is not finite), for a deviation colouring.
 ProfileResult ComputeProfiles(const std::vector<Eigen::Vector3f>& points,
                               const core::RoadwayDesign& design, const Eigen::Vector3d& origin,
-                              const ProfileOptions& options);
-
-// The signed distance of each point to the design surface (metres; the section through the
-// point), for a deviation colouring.
-std::vector<float> DeviationFromDesign(const std::vector<Eigen::Vector3f>& points,
-                                       const core::RoadwayDesign& design);
+                              const ProfileOptions& options,
+                              std::vector<float>* deviation = nullptr);
 
 // A colour for a signed distance (metres): blue under-break, green on the design, red
 // over-break, saturated at ±`scale`; grey beyond ±`limit` (objects, strays). RGB.
