@@ -2,6 +2,7 @@
 
 #include <fmt/printf.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -41,10 +42,14 @@ std::string OctreeSummary(const octree::OctreeStats& s, const fs::path& poses,
 }  // namespace
 
 OctreeReport Octree(const OctreeRequest& request, const core::ProgressFn& progress) {
-  const octree::OctreeOptions& o = request.options;
+  octree::OctreeOptions o = request.options;
   core::RequireValid(o);
   const fs::path& ws = request.workspace;
   const io::Manifest manifest = io::ReadManifest(ws);
+  // A roadway to survey: the cloud reaches the walls (OctreeOptions::cloud_max_range).
+  if (o.cloud_max_range == 0.0 && fs::exists(manifest.sequence / "roadway.yaml")) {
+    o.cloud_max_range = std::max(o.max_range, octree::kSurveyCloudRange);
+  }
   const io::Sequence seq = io::ReadWorkspaceSequence(manifest);
   const fs::path poses = request.poses.empty() ? DefaultPosesFile(ws) : request.poses;
   if (!fs::exists(poses)) {

@@ -13,21 +13,13 @@
 #include <map>
 
 #include "headway/io/error.hpp"
+#include "ros_time.hpp"
 
 namespace headway::rosbag1 {
 namespace {
 
-double Seconds(const ros::Time& t) { return t.sec + 1e-9 * t.nsec; }
-
-// ros::Time of a stamp in seconds, exact to the microsecond the sequences' 6-decimal stamps hold.
-ros::Time ToTime(double seconds) {
-  const double whole = std::floor(seconds);
-  auto nsec = static_cast<std::int64_t>(std::llround((seconds - whole) * 1e9));
-  auto sec = static_cast<std::int64_t>(whole);
-  if (nsec >= 1000000000) sec += 1, nsec -= 1000000000;
-  return ros::Time(static_cast<std::uint32_t>(std::max<std::int64_t>(0, sec)),
-                   static_cast<std::uint32_t>(nsec));
-}
+using internal::Seconds;
+using internal::ToTime;
 
 std::string Frame(std::string id) {
   if (!id.empty() && id[0] == '/') id.erase(0, 1);

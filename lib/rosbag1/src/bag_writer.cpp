@@ -11,16 +11,12 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ros_time.hpp"
+
 namespace headway::rosbag1 {
 namespace {
 
-ros::Time ToTime(double seconds) {
-  const double whole = std::floor(seconds);
-  auto nsec = static_cast<std::int64_t>(std::llround((seconds - whole) * 1e9));
-  auto sec = static_cast<std::int64_t>(whole);
-  if (nsec >= 1000000000) sec += 1, nsec -= 1000000000;
-  return ros::Time(static_cast<std::uint32_t>(sec), static_cast<std::uint32_t>(nsec));
-}
+using internal::ToTime;
 
 std_msgs::Header Header(double stamp, const std::string& frame) {
   std_msgs::Header h;

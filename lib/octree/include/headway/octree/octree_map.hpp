@@ -21,6 +21,11 @@
 
 namespace headway::octree {
 
+// Metres the cloud reaches for a roadway survey (see cloud_max_range): the walls from 4.3 m,
+// with the depth noise at 6 m about 5 cm a reading, which the profile's medians over hundreds of
+// readings a section absorb.
+constexpr double kSurveyCloudRange = 6.0;
+
 struct OctreeOptions {
   double resolution = 0.05;  // octree leaf edge, metres
   // Metres from the camera: nearer readings are inserted as hits and go into the cloud, farther
@@ -45,12 +50,11 @@ struct OctreeOptions {
   // (OctoMap's insertPointCloud with discretize); false: one ray per point (the naive baseline).
   bool discretize = true;
   double cloud_voxel = 0.02;  // cloud.pcd voxel-grid leaf, metres
-  // Metres from the camera the readings of cloud.pcd reach (0: max_range). A camera looking
-  // along a 4.5 m wide roadway with a 63-degree field of view (Kinect, TUM) first sees the walls
-  // 4.3 m away, beyond the octree's 4 m: a cloud cut there holds no wall and no profile can be
-  // measured from it. At 6 m the depth noise is about 5 cm a reading, which the profile's
-  // medians over hundreds of readings a section absorb.
-  double cloud_max_range = 6.0;
+  // Metres from the camera the readings of cloud.pcd reach; 0: max_range, except that the
+  // octree stage of a sequence with a roadway design (roadway.yaml) makes it
+  // kSurveyCloudRange, for `profile`: a camera looking along a 4.5 m wide roadway with a
+  // 63-degree field of view first sees the walls 4.3 m away, beyond the octree's 4 m.
+  double cloud_max_range = 0.0;
   int outlier_neighbours = 20;  // statistical outlier removal: k neighbours (0 = off)
   double outlier_stddev = 2.0;  // ... and the threshold in standard deviations of mean distance
   // Height band of octree_grid, along map Z, metres, relative to the first body pose.
