@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job on data Headway makes itself, after scripts/setup.sh has built it: simulate the
 # `small` roadway (RGB-D, laser, track odometry, ground truth), run every stage on it (extract,
-# match, odometry, loopclose, optimize, pose, octree, grid, costmap, plan) and evaluate the
+# match, odometry, loopclose, optimize, pose, octree, profile, export, grid, costmap, plan) and
+# evaluate the
 # trajectories and the track odometry against the truth. With the shared real data (HEADWAY_DATA, default
 # ../shared/data) it also runs the front end on the real 7-Scenes frames.
 # Outputs go to demo/ (or $1).
@@ -24,6 +25,9 @@ echo "== loopclose, optimize, pose"
 "$HEADWAY" pose "$OUT/ws"
 echo "== octree: cloud.pcd, map.bt, octree_grid; grid: the laser map at the camera poses"
 "$HEADWAY" octree "$OUT/ws"
+echo "== profile: cross-sections against the design, over- and under-break; export: LAS and PLY"
+"$HEADWAY" profile "$OUT/ws"
+"$HEADWAY" export "$OUT/ws" --las "$OUT/ws/cloud.las" --ply "$OUT/ws/cloud.ply"
 "$HEADWAY" grid "$OUT/ws"
 echo "== grid: laser SLAM from the track odometry alone"
 "$HEADWAY" grid "$OUT/small" --out "$OUT/laser_slam"
