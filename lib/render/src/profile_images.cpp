@@ -88,8 +88,9 @@ cv::Mat RenderSectionPanels(const survey::ProfileResult& r, const survey::Design
     for (const auto& q : s.samples) {
       const auto c = survey::DeviationColour(q.kept ? q.distance : 1e9, 0.3, 1e8);
       const cv::Point p = P({q.across, q.up});
-      if (p.x >= x0 && p.y >= y0 && p.x < x0 + px && p.y < y0 + px) {
-        img.at<cv::Vec3b>(p) = cv::Vec3b(c[2], c[1], c[0]);
+      if (p.x >= x0 && p.y >= y0 && p.x + 1 < x0 + px && p.y + 1 < y0 + px) {
+        // A 2 x 2 dot: one pixel a point is too faint to read the colours by.
+        cv::rectangle(img, p, p + cv::Point(1, 1), cv::Scalar(c[2], c[1], c[0]), cv::FILLED);
       }
     }
     std::vector<cv::Point> design;
@@ -109,7 +110,7 @@ cv::Mat RenderSectionPanels(const survey::ProfileResult& r, const survey::Design
     const std::string title =
         fmt::sprintf("ch %.2f m  over %.3f  under %.3f  cov %.0f%%", s.chainage, s.max_overbreak,
                      s.max_underbreak, 100.0 * s.coverage);
-    cv::putText(img, title, {x0 + 6, y0 + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.42, kInk, 1,
+    cv::putText(img, title, {x0 + 6, y0 + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.37, kInk, 1,
                 cv::LINE_AA);
   }
   return img;
