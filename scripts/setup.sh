@@ -12,7 +12,9 @@ PACKAGES=(
   mpi-default-dev libpng-dev libjpeg-dev liboctomap-dev octomap-tools libcli11-dev libyaml-cpp-dev libgtest-dev zlib1g-dev
   nlohmann-json3-dev libfmt-dev jq
   librosbag-dev librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libtf2-msgs-dev
-  libgeometry-msgs-dev libstd-msgs-dev pluginlib-dev
+  libgeometry-msgs-dev libstd-msgs-dev pluginlib-dev libroscpp-core-dev libclass-loader-dev
+  libconsole-bridge-dev libboost-filesystem-dev librcpputils-dev librcutils-dev
+  libament-index-cpp-dev
 )
 
 missing=()
