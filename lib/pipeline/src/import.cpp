@@ -29,11 +29,6 @@ namespace headway::pipeline {
 namespace fs = std::filesystem;
 namespace {
 
-std::string Frame(std::string id) {
-  if (!id.empty() && id[0] == '/') id.erase(0, 1);
-  return id;
-}
-
 std::string ListTopics(const std::vector<io::TopicInfo>& topics) {
   std::string out;
   for (const auto& t : topics) {
@@ -82,14 +77,14 @@ class Importer {
   void Odometry(const io::RecordedOdometry& o) { odom_.Add(o.stamp, o.T_odom_child); }
   void Transforms(const std::vector<io::RecordedTransform>& list) {
     for (const auto& t : list) {
-      if (t.parent == Frame(r_.body_frame)) mounts_[t.child] = t.T_parent_child;
+      if (t.parent == io::FrameId(r_.body_frame)) mounts_[t.child] = t.T_parent_child;
       if (t.parent == parent_ && t.child == child_) gt_.Add(t.stamp, t.T_parent_child);
       if (t.parent == child_ && t.child == parent_) gt_.Add(t.stamp, t.T_parent_child.Inverse());
     }
   }
   void SetGroundTruth(std::string parent, std::string child) {
-    parent_ = Frame(std::move(parent));
-    child_ = Frame(std::move(child));
+    parent_ = io::FrameId(std::move(parent));
+    child_ = io::FrameId(std::move(child));
   }
 
   ImportReport Finish(const fs::path& bag) {

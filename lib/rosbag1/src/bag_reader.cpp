@@ -21,11 +21,6 @@ namespace {
 using internal::Seconds;
 using internal::ToTime;
 
-std::string Frame(std::string id) {
-  if (!id.empty() && id[0] == '/') id.erase(0, 1);
-  return id;
-}
-
 core::Pose3 ToPose(const geometry_msgs::Vector3& t, const geometry_msgs::Quaternion& q) {
   return core::Pose3(Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized(),
                      Eigen::Vector3d(t.x, t.y, t.z));
@@ -107,7 +102,7 @@ class BagReader : public io::RecordingReader {
       const auto msg = m.instantiate<sensor_msgs::CameraInfo>();
       io::RecordedCameraInfo info;
       info.stamp = Seconds(msg->header.stamp);
-      info.frame = Frame(msg->header.frame_id);
+      info.frame = io::FrameId(msg->header.frame_id);
       info.width = msg->width;
       info.height = msg->height;
       info.distortion_model = msg->distortion_model;
@@ -128,7 +123,7 @@ class BagReader : public io::RecordingReader {
       for (float& r : s.ranges) {
         if (!std::isfinite(r) || r > msg->range_max) r = msg->range_max;
       }
-      v.scan(topic, s, Frame(msg->header.frame_id));
+      v.scan(topic, s, io::FrameId(msg->header.frame_id));
     } else if (type == "nav_msgs/Odometry" && v.odometry) {
       const auto msg = m.instantiate<nav_msgs::Odometry>();
       io::RecordedOdometry o;
@@ -142,7 +137,8 @@ class BagReader : public io::RecordingReader {
       const auto msg = m.instantiate<tf2_msgs::TFMessage>();
       std::vector<io::RecordedTransform> out;
       for (const auto& t : msg->transforms) {
-        out.push_back({Seconds(t.header.stamp), Frame(t.header.frame_id), Frame(t.child_frame_id),
+        out.push_back({Seconds(t.header.stamp), io::FrameId(t.header.frame_id),
+                       io::FrameId(t.child_frame_id),
                        ToPose(t.transform.translation, t.transform.rotation)});
       }
       v.transforms(topic, out);

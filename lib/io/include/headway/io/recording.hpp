@@ -19,6 +19,12 @@
 
 namespace headway::io {
 
+// A frame id as the recordings compare them: without ROS 1's leading '/' ("/world" = "world").
+inline std::string FrameId(std::string id) {
+  if (!id.empty() && id[0] == '/') id.erase(0, 1);
+  return id;
+}
+
 struct RecordedImage {
   double stamp = 0.0;
   // Raw (sensor_msgs/Image): width, height, encoding (rgb8, bgr8, mono8, 16UC1, 32FC1, ...),
