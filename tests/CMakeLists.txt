@@ -51,7 +51,7 @@ headway_add_test(sim_test
   DEPENDS headway::sim headway::pipeline headway::io ${OpenCV_LIBS})
 
 headway_add_test(features_test
-  SOURCES unit/features/features_test.cpp
+  SOURCES unit/features/features_test.cpp unit/features/hamming_test.cpp
   DEPENDS headway::features headway::io ${OpenCV_LIBS})
 
 headway_add_test(odometry_test

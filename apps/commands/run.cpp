@@ -56,6 +56,7 @@ namespace {
 struct RunArgs {
   std::string sequence, out, config, from = "extract", to = "evaluate", start, goal;
   bool quiet = false, verbose = false, force = false;
+  std::size_t depth_cache_mb = pipeline::RunRequest{}.depth_cache_mb;
 };
 
 // Prints the run's progress: a line as each stage starts and ends, a progress bar over its
@@ -130,6 +131,7 @@ void Run(const RunArgs& a) {
   if (!a.start.empty()) request.start = ParsePose("--start", a.start);
   if (!a.goal.empty()) request.goal = ParsePose("--goal", a.goal);
   request.force = a.force;
+  request.depth_cache_mb = a.depth_cache_mb;
   RunPrinter printer(a, a.out);
   const pipeline::RunReport report = pipeline::Run(request, printer);
   if (!a.quiet) {
@@ -223,6 +225,9 @@ void AddRunCommand(CLI::App& root) {
   cmd->add_option("--start", a->start, "Plan start x,y,yaw (default the first keyframe)");
   cmd->add_option("--goal", a->goal, "Plan goal x,y,yaw (default the last keyframe)");
   cmd->add_flag("--force", a->force, "Run every stage even when up to date");
+  cmd->add_option("--depth-cache", a->depth_cache_mb,
+                  "MiB of decoded depth images kept for the later stages (0: none)")
+      ->capture_default_str();
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
   cmd->add_flag("-v,--verbose", a->verbose, "Print every stage's own output");
   cmd->callback([a]() { Run(*a); });

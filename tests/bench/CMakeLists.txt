@@ -16,3 +16,5 @@ target_link_libraries(headway_bench_navigation PRIVATE headway::navigation headw
 add_executable(headway_bench_scenarios navigation_scenarios.cpp)
 target_link_libraries(headway_bench_scenarios PRIVATE headway::navigation headway::sim
                       headway::render headway::io headway_settings)
+add_executable(headway_bench_decode image_decode.cpp)
+target_link_libraries(headway_bench_decode PRIVATE headway::io ${OpenCV_LIBS} headway_settings)

@@ -7,12 +7,13 @@
 #include <stdexcept>
 #include <thread>
 
+#include "hamming.hpp"
 #include "headway/core/options.hpp"
 
 namespace headway::features {
 namespace {
 
-constexpr int kWords = 4;  // a 256-bit ORB descriptor as four 64-bit words
+using internal::kWords;
 
 std::vector<std::uint64_t> Words(const core::FrameFeatures& f) {
   std::vector<std::uint64_t> w(f.keypoints.size() * kWords);
@@ -20,48 +21,6 @@ std::vector<std::uint64_t> Words(const core::FrameFeatures& f) {
     std::memcpy(&w[i * kWords], f.keypoints[i].descriptor.data(), sizeof(core::Descriptor));
   }
   return w;
-}
-
-// Best and second best distance of every row of `a` over `b`, and the best row of `a` for every
-// element of `b`: the full brute-force distance matrix, one pass, never stored. Ties go to the
-// lowest index, as cv::BFMatcher's; the popcount instruction where the CPU has it.
-struct Nearest {
-  std::vector<int> row_best, row_arg, row_second;  // per element of a
-  std::vector<int> col_best, col_arg;              // per element of b
-};
-
-__attribute__((target_clones("popcnt", "default"))) void ScanDistances(const std::uint64_t* a,
-                                                                       std::size_t na,
-                                                                       const std::uint64_t* b,
-                                                                       std::size_t nb, Nearest& n) {
-  n.row_best.assign(na, 257);
-  n.row_second.assign(na, 257);
-  n.row_arg.assign(na, -1);
-  n.col_best.assign(nb, 257);
-  n.col_arg.assign(nb, -1);
-  for (std::size_t i = 0; i < na; ++i) {
-    const std::uint64_t* x = a + i * kWords;
-    int best = 257, second = 257, arg = -1;
-    for (std::size_t j = 0; j < nb; ++j) {
-      const std::uint64_t* y = b + j * kWords;
-      const int d = __builtin_popcountll(x[0] ^ y[0]) + __builtin_popcountll(x[1] ^ y[1]) +
-                    __builtin_popcountll(x[2] ^ y[2]) + __builtin_popcountll(x[3] ^ y[3]);
-      if (d < best) {
-        second = best;
-        best = d;
-        arg = static_cast<int>(j);
-      } else if (d < second) {
-        second = d;
-      }
-      if (d < n.col_best[j]) {
-        n.col_best[j] = d;
-        n.col_arg[j] = static_cast<int>(i);
-      }
-    }
-    n.row_best[i] = best;
-    n.row_second[i] = second;
-    n.row_arg[i] = arg;
-  }
 }
 
 }  // namespace
@@ -86,8 +45,8 @@ core::FrameMatches MatchPair(const core::FrameFeatures& a, const core::FrameFeat
   out.frame_b = b.frame;
   if (a.keypoints.empty() || b.keypoints.empty()) return out;
   const std::vector<std::uint64_t> wa = Words(a), wb = Words(b);
-  Nearest n;
-  ScanDistances(wa.data(), a.keypoints.size(), wb.data(), b.keypoints.size(), n);
+  internal::Nearest n;
+  internal::ScanDistances(wa.data(), a.keypoints.size(), wb.data(), b.keypoints.size(), n);
   struct Candidate {
     std::uint32_t query, train;
     int distance;

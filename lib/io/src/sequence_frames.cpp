@@ -22,14 +22,45 @@ core::ColorImage SequenceFrames::Color(std::size_t i) const {
   return ToColorImage(ReadColour(sequence_.frames.at(i).rgb, ImageMode::kColor));
 }
 
+bool DepthCache::Find(const std::filesystem::path& file, core::DepthImage& out) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = images_.find(file);
+  if (it == images_.end()) return false;
+  out = it->second;
+  ++hits_;
+  return true;
+}
+
+void DepthCache::Offer(const std::filesystem::path& file, const core::DepthImage& image) {
+  const std::size_t size = image.data.size() * sizeof(std::uint16_t);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (bytes_ + size > budget_ || images_.count(file)) return;
+  images_.emplace(file, image);
+  bytes_ += size;
+}
+
+std::size_t DepthCache::bytes() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return bytes_;
+}
+
+std::size_t DepthCache::hits() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return hits_;
+}
+
 core::DepthImage SequenceFrames::Depth(std::size_t i) const {
   const std::filesystem::path& file = sequence_.frames.at(i).depth;
+  core::DepthImage image;
+  if (cache_ && cache_->Find(file, image)) return image;
   cv::Mat raw = ReadImage(file, ImageMode::kUnchanged);
   if (raw.empty()) throw DataError(file, "", "cannot read the depth image");
   if (raw.type() != CV_16UC1) {
     throw DataError(file, "", "depth must be a 16-bit single-channel image");
   }
-  return ToDepthImage(raw);
+  image = ToDepthImage(raw);
+  if (cache_) cache_->Offer(file, image);
+  return image;
 }
 
 }  // namespace headway::io

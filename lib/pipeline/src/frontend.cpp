@@ -100,7 +100,8 @@ void CheckFeaturesAndMatches(const fs::path& ws, const io::Sequence& seq,
 }  // namespace
 
 ExtractReport Extract(const fs::path& sequence, const fs::path& ws,
-                      const features::ExtractOptions& options, const core::ProgressFn& progress) {
+                      const features::ExtractOptions& options, const core::ProgressFn& progress,
+                      io::DepthCache* depth_cache) {
   io::Sequence seq = io::ReadSequence(sequence);
   ExtractReport report;
   report.camera_source = seq.camera_source;
@@ -109,8 +110,8 @@ ExtractReport Extract(const fs::path& sequence, const fs::path& ws,
   // When it finds one pinhole right, its sampled frames' features are already extract's.
   std::vector<core::FrameFeatures> known;
   if (!seq.camera.intrinsics.color && options.color_calibration.enabled) {
-    odometry::ColorFocalEstimate c =
-        odometry::EstimateColorFocal(io::SequenceFrames(seq), seq.camera.intrinsics, options);
+    odometry::ColorFocalEstimate c = odometry::EstimateColorFocal(
+        io::SequenceFrames(seq, depth_cache), seq.camera.intrinsics, options);
     if (c.applied) {
       seq.camera.intrinsics.color = c.color;
     } else {
@@ -118,8 +119,9 @@ ExtractReport Extract(const fs::path& sequence, const fs::path& ws,
     }
     report.color_focal_summary = c.summary;
   }
-  report.result = features::ExtractFeatures(io::SequenceFrames(seq), seq.camera.intrinsics, options,
-                                            progress, std::move(known));
+  report.result =
+      features::ExtractFeatures(io::SequenceFrames(seq, depth_cache), seq.camera.intrinsics,
+                                options, progress, std::move(known));
   fs::create_directories(ws);
   io::WriteFeatures(ws / "features.hwf", report.result.frames);
   io::Manifest m;
@@ -152,7 +154,7 @@ MatchReport Match(const fs::path& ws, const features::MatchOptions& options,
 }
 
 OdometryReport Odometry(const fs::path& ws, const odometry::OdometryOptions& options,
-                        const core::ProgressFn& progress) {
+                        const core::ProgressFn& progress, io::DepthCache* depth_cache) {
   const auto t0 = std::chrono::steady_clock::now();
   const io::Manifest manifest = io::ReadManifest(ws);
   io::RequireCurrent(ws, manifest, "match", "matches.hwm");
@@ -165,8 +167,8 @@ OdometryReport Odometry(const fs::path& ws, const odometry::OdometryOptions& opt
   CheckFeaturesAndMatches(ws, seq, frames, matches);
   OdometryReport report;
   report.read_seconds = Since(t0);
-  report.result = odometry::RunOdometry(io::SequenceFrames(seq), seq.camera, frames, matches,
-                                        options, progress);
+  report.result = odometry::RunOdometry(io::SequenceFrames(seq, depth_cache), seq.camera, frames,
+                                        matches, options, progress);
   const odometry::OdometryResult& r = report.result;
   io::WriteTumTrajectory(ws / "odometry.txt", r.trajectory);
   io::WriteKeyframes(ws / "keyframes.txt", r.keyframes);
@@ -180,7 +182,8 @@ OdometryReport Odometry(const fs::path& ws, const odometry::OdometryOptions& opt
 }
 
 LoopcloseReport Loopclose(const fs::path& ws, const fs::path& vocabulary_file,
-                          const loopclose::LoopOptions& options, const core::ProgressFn& progress) {
+                          const loopclose::LoopOptions& options, const core::ProgressFn& progress,
+                          io::DepthCache* depth_cache) {
   const io::Manifest manifest = io::ReadManifest(ws);
   const io::Sequence seq = io::ReadWorkspaceSequence(manifest);
   const auto frames = io::ReadFeatures(ws / "features.hwf");
@@ -192,8 +195,9 @@ LoopcloseReport Loopclose(const fs::path& ws, const fs::path& vocabulary_file,
   const core::Vocabulary vocabulary = io::ReadVocabulary(vocabulary_file);
   LoopcloseReport report;
   report.keyframes = keyframes.size();
-  report.result = loopclose::DetectLoops(io::SequenceFrames(seq), seq.camera.intrinsics, frames,
-                                         keyframes, graph, vocabulary, options, {}, progress);
+  report.result =
+      loopclose::DetectLoops(io::SequenceFrames(seq, depth_cache), seq.camera.intrinsics, frames,
+                             keyframes, graph, vocabulary, options, {}, progress);
   core::PoseGraph3 with_loops = graph;
   std::string table = "# from to score inliers\n";
   for (const auto& l : report.result.loops) {

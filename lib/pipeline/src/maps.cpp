@@ -68,7 +68,7 @@ OctreeReport Octree(const OctreeRequest& request, const core::ProgressFn& progre
     for (const auto& k : io::ReadKeyframes(ws / "keyframes.txt")) keyframes.push_back(k.frame);
   }
   std::size_t repeating = 0;  // frames left out as repeating the last one's rays (min_shift)
-  const io::SequenceFrames source(seq);
+  const io::SequenceFrames source(seq, request.depth_cache);
   const auto frames = octree::SelectMapFrames(
       source, T_map_camera, o.keyframes_only ? &keyframes : nullptr, o, &repeating);
   if (frames.empty()) {

@@ -93,6 +93,7 @@ void WriteJson(const RunReport& run) {
   doc["sequence"] = run.sequence.string();
   doc["workspace"] = ws.string();
   doc["seconds_total"] = run.seconds;
+  doc["depth_cache"] = {{"megabytes", run.depth_cache_mb}, {"hits", run.depth_cache_hits}};
   doc["stages"] = Json::array();
   for (const auto& s : run.stages) {
     doc["stages"].push_back({{"name", s.name},

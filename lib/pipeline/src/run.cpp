@@ -12,6 +12,7 @@
 #include "headway/io/config.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/manifest.hpp"
+#include "headway/io/sequence_frames.hpp"
 #include "headway/pipeline/backend.hpp"
 #include "headway/pipeline/evaluation.hpp"
 #include "headway/pipeline/frontend.hpp"
@@ -132,11 +133,12 @@ fs::path CostmapGrid(const fs::path& ws) {
 // Runs one stage; returns a warning for the report (empty when none). Throws what the stage
 // throws.
 std::string RunStage(const std::string& stage, const RunRequest& request, const fs::path& seq,
-                     const fs::path& ws, const RunOptions& o, const core::ProgressFn& progress) {
-  if (stage == "extract") Extract(seq, ws, o.extract, progress);
+                     const fs::path& ws, const RunOptions& o, const core::ProgressFn& progress,
+                     io::DepthCache& depth) {
+  if (stage == "extract") Extract(seq, ws, o.extract, progress, &depth);
   if (stage == "match") Match(ws, o.match, progress);
-  if (stage == "odometry") Odometry(ws, o.odometry, progress);
-  if (stage == "loopclose") Loopclose(ws, request.vocabulary, o.loopclose, progress);
+  if (stage == "odometry") Odometry(ws, o.odometry, progress, &depth);
+  if (stage == "loopclose") Loopclose(ws, request.vocabulary, o.loopclose, progress, &depth);
   if (stage == "optimize") {
     OptimizeRequest r{ws, {}, {}, o.optimize, o.weights, o.init, o.loss};
     ResolveOptimizeNames(r);
@@ -149,7 +151,7 @@ std::string RunStage(const std::string& stage, const RunRequest& request, const 
     }
   }
   if (stage == "pose") BodyPose({ws, {}, {}, {}, {}, true});
-  if (stage == "octree") Octree({ws, {}, false, o.octree}, progress);
+  if (stage == "octree") Octree({ws, {}, false, o.octree, &depth}, progress);
   if (stage == "profile") Profile({ws, seq / "roadway.yaml", {}, o.profile});
   if (stage == "grid") {
     GridRequest r;
@@ -216,6 +218,7 @@ RunReport Run(const RunRequest& request, RunObserver& observer) {
 
   const auto t_start = std::chrono::steady_clock::now();
   const std::size_t n = static_cast<std::size_t>(to - from) + 1;
+  io::DepthCache depth(request.depth_cache_mb << 20);
   for (auto it = from; it <= to; ++it) {
     const std::string& stage = *it;
     const std::size_t index = static_cast<std::size_t>(it - from) + 1;
@@ -248,7 +251,7 @@ RunReport Run(const RunRequest& request, RunObserver& observer) {
       observer.Starting(index, n, stage);
       const auto t0 = std::chrono::steady_clock::now();
       try {
-        r.message = RunStage(stage, request, seq, ws, options, observer.Progress(stage));
+        r.message = RunStage(stage, request, seq, ws, options, observer.Progress(stage), depth);
         r.status = "ran";
         StoreRunHash(ws, stage, hash);
       } catch (const std::exception& e) {
@@ -270,6 +273,8 @@ RunReport Run(const RunRequest& request, RunObserver& observer) {
   }
   report.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  report.depth_cache_mb = static_cast<double>(depth.bytes()) / (1 << 20);
+  report.depth_cache_hits = depth.hits();
   WriteRunReports(report);
   return report;
 }

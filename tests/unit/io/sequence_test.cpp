@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "headway/io/error.hpp"
+#include "headway/io/sequence_frames.hpp"
 #include "test_helpers.hpp"
 
 namespace headway::io {
@@ -132,6 +133,27 @@ TEST(Sequence, Real7Scenes) {
   EXPECT_EQ(seq.frames.size(), 600u);
   EXPECT_DOUBLE_EQ(seq.camera.intrinsics.fx, 585.0);
   EXPECT_DOUBLE_EQ(seq.camera.intrinsics.depth_scale, 1000.0);
+}
+
+// The depth cache serves the decoded image, up to its budget, and the frames past the budget
+// are decoded from their files as before.
+TEST(DepthCache, ServesWhatTheFileHoldsWithinItsBudget) {
+  HEADWAY_REQUIRE_DATA(root, "tum/rgbd_dataset_freiburg1_desk_excerpt9");
+  const Sequence seq = ReadSequence(root);
+  const SequenceFrames plain(seq);
+  const std::size_t frame_bytes = 640 * 480 * sizeof(std::uint16_t);
+  DepthCache cache(3 * frame_bytes + 1);  // room for three frames
+  const SequenceFrames cached(seq, &cache);
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t i = 0; i < seq.frames.size(); ++i) {
+      const core::DepthImage a = plain.Depth(i), b = cached.Depth(i);
+      ASSERT_EQ(a.width, b.width);
+      ASSERT_EQ(a.height, b.height);
+      ASSERT_EQ(a.data, b.data) << "frame " << i << ", pass " << pass;
+    }
+  }
+  EXPECT_EQ(cache.bytes(), 3 * frame_bytes);
+  EXPECT_EQ(cache.hits(), 3u);  // the second pass's first three frames
 }
 
 }  // namespace

@@ -1,16 +1,46 @@
 #pragma once
 // A sequence folder's frames served to the stages (core::RgbdFrames): images read from their
-// files on each call.
+// files on each call, or depth images kept decoded for the stages after the first (DepthCache).
+
+#include <cstddef>
+#include <filesystem>
+#include <map>
+#include <mutex>
 
 #include "headway/core/rgbd_frames.hpp"
 #include "headway/io/sequence.hpp"
 
 namespace headway::io {
 
+// Decoded depth images shared by the stages of one process (`headway run`: extract, odometry,
+// loopclose and octree each read every depth image; a 16-bit PNG takes about 3 ms to decode,
+// ten times what copying it takes). Holds images up to `budget_bytes` and then keeps what it
+// has: the stages read the frames in order, so over a sequence longer than the budget the
+// first frames stay, which serves as many reads as any policy can. Keyed by file name; results
+// are those of decoding the file. Safe to use from several threads.
+class DepthCache {
+ public:
+  explicit DepthCache(std::size_t budget_bytes) : budget_(budget_bytes) {}
+  // True and the image when `file` is held.
+  bool Find(const std::filesystem::path& file, core::DepthImage& out) const;
+  // Keeps a copy when it fits in the budget.
+  void Offer(const std::filesystem::path& file, const core::DepthImage& image);
+  std::size_t bytes() const;
+  std::size_t hits() const;
+
+ private:
+  std::size_t budget_;
+  mutable std::mutex mutex_;
+  std::map<std::filesystem::path, core::DepthImage> images_;
+  std::size_t bytes_ = 0;
+  mutable std::size_t hits_ = 0;
+};
+
 class SequenceFrames : public core::RgbdFrames {
  public:
-  // `sequence` must outlive this.
-  explicit SequenceFrames(const Sequence& sequence) : sequence_(sequence) {}
+  // `sequence` and `cache` (optional) must outlive this.
+  explicit SequenceFrames(const Sequence& sequence, DepthCache* cache = nullptr)
+      : sequence_(sequence), cache_(cache) {}
 
   std::size_t size() const override { return sequence_.frames.size(); }
   double Stamp(std::size_t i) const override { return sequence_.frames.at(i).rgb_stamp; }
@@ -28,6 +58,7 @@ class SequenceFrames : public core::RgbdFrames {
 
  private:
   const Sequence& sequence_;
+  DepthCache* cache_;
 };
 
 }  // namespace headway::io

@@ -8,6 +8,10 @@
 #include "headway/core/progress.hpp"
 #include "headway/octree/octree_map.hpp"
 
+namespace headway::io {
+class DepthCache;
+}
+
 namespace headway::pipeline {
 
 struct OctreeRequest {
@@ -15,6 +19,7 @@ struct OctreeRequest {
   std::filesystem::path poses;  // camera poses, TUM; empty: the workspace's (DefaultPosesFile)
   bool ply = false;             // also cloud.ply
   octree::OctreeOptions options;
+  io::DepthCache* depth_cache = nullptr;  // optional, as in frontend.hpp
 };
 
 struct OctreeReport {

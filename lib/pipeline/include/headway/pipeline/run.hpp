@@ -24,6 +24,10 @@ struct RunRequest {
   std::string from = "extract", to = "evaluate";
   std::optional<Eigen::Vector3d> start, goal;  // plan; default the first and last keyframe
   bool force = false;                          // run every stage even when up to date
+  // Decoded depth images kept for the stages after the first to read them (io::DepthCache), in
+  // MiB; 0: each stage decodes its own. 1024 MiB hold the depth of 1747 640x480 frames (58 s
+  // at 30 Hz) and save two decodes of 3 ms per frame; longer recordings keep their first frames.
+  std::size_t depth_cache_mb = 1024;
 };
 
 struct StageResult {
@@ -47,7 +51,9 @@ struct RunReport {
   std::filesystem::path sequence, workspace;  // resolved (canonical)
   std::vector<StageResult> stages;
   double seconds = 0.0;
-  bool failed = false;  // some stage failed (its message says why)
+  bool failed = false;               // some stage failed (its message says why)
+  double depth_cache_mb = 0.0;       // what the depth cache held at the end
+  std::size_t depth_cache_hits = 0;  // depth images served without decoding
 };
 
 // The whole config is loaded before the first stage, so a bad section fails at once naming the
