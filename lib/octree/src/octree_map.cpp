@@ -195,6 +195,9 @@ FramePoints LoadFrame(const core::RgbdFrames& source, const MapFrame& f,
   FramePoints out;
   out.origin = octomap::point3d(c.x(), c.y(), c.z());
   auto cloud = std::make_shared<pointcloud::ColorCloud>();
+  const std::size_t samples = static_cast<std::size_t>(rays.rows) * rays.cols;
+  cloud->reserve(samples);
+  out.scan.reserve(samples);
   const double scale = 1.0 / k.depth_scale;
   const double cloud_range = o.cloud_max_range > 0.0 ? o.cloud_max_range : o.max_range;
   for (int r = 0; r < rays.rows; ++r) {
@@ -240,8 +243,8 @@ FramePoints LoadFrame(const core::RgbdFrames& source, const MapFrame& f,
 // Free cells first, then occupied, as insertPointCloud applies them.
 void InsertFrame(const FramePoints& f, const OctreeOptions& o, octomap::OcTree& tree) {
   if (o.discretize) {
-    for (const auto& key : f.free_keys) tree.updateNode(key, false);
-    for (const auto& key : f.occupied_keys) tree.updateNode(key, true);
+    for (const auto& key : f.free_keys) tree.updateNode(key, false, /*lazy_eval=*/true);
+    for (const auto& key : f.occupied_keys) tree.updateNode(key, true, /*lazy_eval=*/true);
     return;
   }
   for (const auto& p : f.scan) tree.insertRay(f.origin, p, o.max_range);
@@ -326,7 +329,10 @@ OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFram
   const int threads = o.threads > 0
                           ? o.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  auto accumulated = std::make_shared<pointcloud::ColorCloud>();
+  // The frames' filtered clouds, concatenated once at the end (growing one cloud frame by frame
+  // copied it a dozen times over).
+  std::vector<pointcloud::ColorCloud> frame_clouds;
+  frame_clouds.reserve(frames.size());
   OctreeStats& s = result.stats;
   s.frames = frames.size();
 
@@ -339,12 +345,12 @@ OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFram
   std::future<void> insertion;
   auto insert_chunk = [&]() {
     const auto t_insert = Clock::now();
-    for (const FramePoints& f : inserting) {
+    for (FramePoints& f : inserting) {
       InsertFrame(f, o, tree);
       if (progress) progress(++inserted, frames.size());
       s.points_inserted += o.discretize ? f.endpoints : f.scan.size();
       s.cloud_points_raw += f.raw;
-      *accumulated += f.cloud;
+      frame_clouds.push_back(std::move(f.cloud));
     }
     s.seconds_octree += Seconds(t_insert);
   };
@@ -396,9 +402,19 @@ OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFram
   }
 
   const auto t_cloud = Clock::now();
+  auto accumulated = std::make_shared<pointcloud::ColorCloud>();
+  std::size_t total = 0;
+  for (const auto& c : frame_clouds) total += c.size();
+  accumulated->reserve(total);
+  for (auto& c : frame_clouds) {
+    *accumulated += c;
+    pointcloud::ColorCloud().swap(c);
+  }
   auto filtered = std::make_shared<pointcloud::ColorCloud>();
   VoxelFilter(accumulated, o.cloud_voxel, *filtered);
+  s.cloud_points_voxel_input = accumulated->size();
   accumulated.reset();
+  s.seconds_cloud_voxel = Seconds(t_cloud);
   if (o.outlier_neighbours > 0 &&
       filtered->size() > static_cast<std::size_t>(o.outlier_neighbours)) {
     result.cloud =

@@ -6,6 +6,13 @@
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
+#include <pcl/search/kdtree.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+#include <vector>
 
 #include "plugin_api.hpp"
 
@@ -63,7 +70,80 @@ int VoxelGrid(const ColorCloud::ConstPtr& in, float leaf, ColorCloud& out) {
   }
 }
 
+// pcl::StatisticalOutlierRemoval's rule (PCL 1.13, filters/impl/statistical_outlier_removal.hpp)
+// with its neighbour searches spread over the cores: the same k-d tree (pcl::search::KdTree,
+// unsorted results, whose searches are const), the same sums in the same order, so the same
+// points are kept. A point's distance is the mean distance to its mean_k nearest neighbours; a
+// point is an outlier when its distance exceeds the mean of all distances plus stddev_mul of
+// their standard deviation. PCL's own filter searches on one thread (5.9 s of a 9 s cloud step
+// on 1.1 M points).
 int OutlierRemoval(const ColorCloud::ConstPtr& in, int mean_k, double stddev_mul, ColorCloud& out) {
+  try {
+    const std::size_t n = in->size();
+    out.clear();
+    out.header = in->header;
+    out.sensor_origin_ = in->sensor_origin_;
+    out.sensor_orientation_ = in->sensor_orientation_;
+    if (n == 0) return 0;
+    pcl::search::KdTree<pcl::PointXYZRGB> tree(false);
+    tree.setInputCloud(in);
+    const int searcher_k = mean_k + 1;  // the results include the query point
+    std::vector<float> distances(n, 0.0f);
+    std::vector<char> valid(n, 0);
+    const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+    std::atomic<std::size_t> next{0};
+    constexpr std::size_t kBlock = 4096;
+    auto work = [&]() {
+      pcl::Indices nn_indices(searcher_k);
+      std::vector<float> nn_dists(searcher_k);
+      for (std::size_t begin = next.fetch_add(kBlock); begin < n; begin = next.fetch_add(kBlock)) {
+        const std::size_t end = std::min(n, begin + kBlock);
+        for (std::size_t i = begin; i < end; ++i) {
+          const auto& p = (*in)[i];
+          if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+          if (tree.nearestKSearch(static_cast<pcl::index_t>(i), searcher_k, nn_indices, nn_dists) ==
+              0) {
+            continue;
+          }
+          double dist_sum = 0.0;
+          for (int k = 1; k < searcher_k; ++k)
+            dist_sum += std::sqrt(static_cast<double>(nn_dists[k]));
+          distances[i] = static_cast<float>(dist_sum / mean_k);
+          valid[i] = 1;
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    double sum = 0, sq_sum = 0;
+    int valid_distances = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      sum += distances[i];
+      sq_sum += distances[i] * distances[i];
+      valid_distances += valid[i];
+    }
+    const double mean = sum / static_cast<double>(valid_distances);
+    const double variance = (sq_sum - sum * sum / static_cast<double>(valid_distances)) /
+                            (static_cast<double>(valid_distances) - 1);
+    const double threshold = mean + stddev_mul * std::sqrt(variance);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (distances[i] > threshold) continue;
+      out.push_back((*in)[i]);
+    }
+    out.width = static_cast<std::uint32_t>(out.size());
+    out.height = 1;
+    out.is_dense = in->is_dense;
+    return 0;
+  } catch (...) {
+    return 1;
+  }
+}
+
+// PCL's own filter, for the test that the parallel one keeps the same points.
+int OutlierRemovalPcl(const ColorCloud::ConstPtr& in, int mean_k, double stddev_mul,
+                      ColorCloud& out) {
   try {
     pcl::StatisticalOutlierRemoval<pcl::PointXYZRGB> sor;
     sor.setInputCloud(in);
@@ -76,7 +156,8 @@ int OutlierRemoval(const ColorCloud::ConstPtr& in, int mean_k, double stddev_mul
   }
 }
 
-constexpr PluginApi kApi{kPluginAbi, SavePcd, SavePly, ReadPcd, VoxelGrid, OutlierRemoval};
+constexpr PluginApi kApi{kPluginAbi, SavePcd,        SavePly,          ReadPcd,
+                         VoxelGrid,  OutlierRemoval, OutlierRemovalPcl};
 
 }  // namespace
 }  // namespace headway::pointcloud

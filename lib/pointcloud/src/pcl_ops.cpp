@@ -115,4 +115,13 @@ ColorCloud RemoveStatisticalOutliers(const ColorCloud::ConstPtr& in, int mean_k,
   return out;
 }
 
+ColorCloud RemoveStatisticalOutliersWithPcl(const ColorCloud::ConstPtr& in, int mean_k,
+                                            double stddev_mul) {
+  ColorCloud out;
+  if (Plugin().outlier_removal_pcl(in, mean_k, stddev_mul, out) != 0) {
+    throw std::runtime_error("PCL's statistical outlier removal failed");
+  }
+  return out;
+}
+
 }  // namespace headway::pointcloud

@@ -6,7 +6,7 @@
 
 namespace headway::pointcloud {
 
-inline constexpr int kPluginAbi = 1;
+inline constexpr int kPluginAbi = 2;
 
 struct PluginApi {
   int abi;
@@ -18,6 +18,8 @@ struct PluginApi {
   int (*voxel_grid)(const ColorCloud::ConstPtr& in, float leaf, ColorCloud& out);
   int (*outlier_removal)(const ColorCloud::ConstPtr& in, int mean_k, double stddev_mul,
                          ColorCloud& out);
+  int (*outlier_removal_pcl)(const ColorCloud::ConstPtr& in, int mean_k, double stddev_mul,
+                             ColorCloud& out);
 };
 
 }  // namespace headway::pointcloud

@@ -114,9 +114,11 @@ struct OctreeStats {
   std::size_t cloud_points_raw = 0;                  // back-projected, before any filter
   std::size_t cloud_points = 0;                      // in cloud.pcd
   std::size_t occupied_leaves = 0, free_leaves = 0;  // after pruning, at any depth
-  double seconds_loading = 0.0;  // reading and back-projecting (wall, in parallel)
-  double seconds_octree = 0.0;   // insertion
-  double seconds_cloud = 0.0;    // voxel grid and outlier removal
+  double seconds_loading = 0.0;              // reading and back-projecting (wall, in parallel)
+  double seconds_octree = 0.0;               // insertion
+  double seconds_cloud = 0.0;                // voxel grid and outlier removal
+  double seconds_cloud_voxel = 0.0;          // of which the voxel grid
+  std::size_t cloud_points_voxel_input = 0;  // the frames' filtered clouds, concatenated
   double seconds_total = 0.0;
 };
 
