@@ -163,4 +163,23 @@ int SweepStaleTemporaries(const std::filesystem::path& dir) {
   return removed;
 }
 
+int RemoveStaleFolders(const std::filesystem::path& dir, const std::string& prefix) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return 0;
+  int removed = 0;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0 || name.size() == prefix.size()) continue;
+    const std::string pid_text = name.substr(prefix.size());
+    if (pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
+    if (!entry.is_directory(ec) || entry.is_symlink(ec)) continue;
+    if (fs::remove_all(entry.path(), ec) > 0) ++removed;
+  }
+  return removed;
+}
+
 }  // namespace headway::io

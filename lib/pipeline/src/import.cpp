@@ -323,16 +323,7 @@ ImportReport Import(const ImportRequest& request) {
   fs::create_directories(parent);
   // A killed import (a signal cannot remove a folder safely) leaves `.NAME.import.PID`: removed
   // here once its process is gone.
-  const std::string prefix = "." + out.filename().string() + ".import.";
-  for (const auto& entry : fs::directory_iterator(parent)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind(prefix, 0) != 0) continue;
-    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
-    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
-      std::error_code ec;
-      fs::remove_all(entry.path(), ec);
-    }
-  }
+  io::RemoveStaleFolders(parent, "." + out.filename().string() + ".import.");
   FolderGuard guard{parent / fmt::format(".{}.import.{}", out.filename().string(), getpid())};
   fs::remove_all(guard.dir);
   fs::create_directories(guard.dir / "rgb");

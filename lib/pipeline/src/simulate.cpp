@@ -29,6 +29,8 @@ class TempFolder {
   explicit TempFolder(const fs::path& target)
       : path_(target.parent_path() /
               ("." + target.filename().string() + ".partial." + std::to_string(::getpid()))) {
+    // A simulate killed by a signal leaves its folder: removed once its process is gone.
+    io::RemoveStaleFolders(target.parent_path(), "." + target.filename().string() + ".partial.");
     fs::remove_all(path_);
     fs::create_directories(path_ / "rgb");
     fs::create_directories(path_ / "depth");

@@ -69,6 +69,27 @@ TEST(AtomicFile, SweepRemovesTemporariesOfDeadProcessesOnly) {
   fs::remove_all(dir);
 }
 
+TEST(AtomicFile, StaleFoldersOfDeadProcessesAreRemovedOnly) {
+  const fs::path dir = Scratch("folders");
+  const pid_t gone = ::fork();
+  if (gone == 0) ::_exit(0);
+  ::waitpid(gone, nullptr, 0);
+  const std::string dead = ".seq.partial." + std::to_string(gone);
+  const std::string alive = ".seq.partial." + std::to_string(::getppid());
+  const std::string other = ".other.partial." + std::to_string(gone);
+  for (const auto& n : {dead, alive, other}) {
+    fs::create_directories(dir / n / "rgb");
+    std::ofstream(dir / n / "rgb" / "1.png") << "x";
+  }
+  std::ofstream(dir / (".seq.partial." + std::to_string(gone) + "x")) << "x";  // not a PID
+  EXPECT_EQ(RemoveStaleFolders(dir, ".seq.partial."), 1);
+  EXPECT_FALSE(fs::exists(dir / dead));
+  EXPECT_TRUE(fs::exists(dir / alive));
+  EXPECT_TRUE(fs::exists(dir / other));
+  EXPECT_TRUE(fs::exists(dir / (".seq.partial." + std::to_string(gone) + "x")));
+  fs::remove_all(dir);
+}
+
 TEST(AtomicFile, NeverReplacesWhatIsNotARegularFile) {
   const fs::path dir = Scratch("special");
   ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);

@@ -39,6 +39,11 @@ class AtomicFile {
 // workspace written from two machines at once (a shared network folder) is not supported.
 int SweepStaleTemporaries(const std::filesystem::path& dir);
 
+// Removes the folders `PREFIX<PID>` in `dir` whose process is gone: the temporary output folders
+// of a simulate or import killed by a signal (a signal handler cannot remove a folder safely).
+// Returns how many.
+int RemoveStaleFolders(const std::filesystem::path& dir, const std::string& prefix);
+
 // Writes `target` through a stream, atomically; throws std::runtime_error naming the file on an
 // I/O failure (the target is left as it was).
 void WriteAtomically(const std::filesystem::path& target,
