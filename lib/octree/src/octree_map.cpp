@@ -17,6 +17,7 @@
 #include "headway/core/error.hpp"
 #include "headway/core/options.hpp"
 #include "headway/pointcloud/pcl_ops.hpp"
+#include "voxel_accumulator.hpp"
 
 namespace headway::octree {
 namespace {
@@ -329,10 +330,8 @@ OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFram
   const int threads = o.threads > 0
                           ? o.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  // The frames' filtered clouds, concatenated once at the end (growing one cloud frame by frame
-  // copied it a dozen times over).
-  std::vector<pointcloud::ColorCloud> frame_clouds;
-  frame_clouds.reserve(frames.size());
+  // The frames' filtered clouds, voxel-gridded again as they come (voxel_accumulator.hpp).
+  internal::VoxelAccumulator voxels(o.cloud_voxel);
   OctreeStats& s = result.stats;
   s.frames = frames.size();
 
@@ -350,7 +349,8 @@ OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFram
       if (progress) progress(++inserted, frames.size());
       s.points_inserted += o.discretize ? f.endpoints : f.scan.size();
       s.cloud_points_raw += f.raw;
-      frame_clouds.push_back(std::move(f.cloud));
+      voxels.Add(f.cloud);
+      pointcloud::ColorCloud().swap(f.cloud);
     }
     s.seconds_octree += Seconds(t_insert);
   };
@@ -402,18 +402,9 @@ OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFram
   }
 
   const auto t_cloud = Clock::now();
-  auto accumulated = std::make_shared<pointcloud::ColorCloud>();
-  std::size_t total = 0;
-  for (const auto& c : frame_clouds) total += c.size();
-  accumulated->reserve(total);
-  for (auto& c : frame_clouds) {
-    *accumulated += c;
-    pointcloud::ColorCloud().swap(c);
-  }
-  auto filtered = std::make_shared<pointcloud::ColorCloud>();
-  VoxelFilter(accumulated, o.cloud_voxel, *filtered);
-  s.cloud_points_voxel_input = accumulated->size();
-  accumulated.reset();
+  auto filtered = std::make_shared<pointcloud::ColorCloud>(voxels.Centroids());
+  s.cloud_points_voxel_input = voxels.points();
+  voxels = internal::VoxelAccumulator(o.cloud_voxel);  // its memory, before the outlier filter's
   s.seconds_cloud_voxel = Seconds(t_cloud);
   if (o.outlier_neighbours > 0 &&
       filtered->size() > static_cast<std::size_t>(o.outlier_neighbours)) {

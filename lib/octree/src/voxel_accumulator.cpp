@@ -1,0 +1,72 @@
+#include "voxel_accumulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+#include <vector>
+
+namespace headway::octree::internal {
+
+std::size_t VoxelAccumulator::KeyHash::operator()(const Key& key) const {
+  // splitmix64's finaliser over the three indices packed in 64 bits (collisions between far
+  // voxels only cost a probe).
+  std::uint64_t h = static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.i)) ^
+                    (static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.j)) << 21) ^
+                    (static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.k)) << 42);
+  h ^= h >> 30;
+  h *= 0xbf58476d1ce4e5b9ULL;
+  h ^= h >> 27;
+  h *= 0x94d049bb133111ebULL;
+  h ^= h >> 31;
+  return static_cast<std::size_t>(h);
+}
+
+VoxelAccumulator::VoxelAccumulator(double leaf)
+    // As pcl::VoxelGrid::setLeafSize(float) and its inverse_leaf_size_.
+    : inverse_leaf_(1.0f / static_cast<float>(leaf)) {}
+
+void VoxelAccumulator::Add(const pointcloud::ColorCloud& cloud) {
+  for (const auto& p : cloud.points) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+    const Key key{static_cast<std::int32_t>(std::floor(p.x * inverse_leaf_)),
+                  static_cast<std::int32_t>(std::floor(p.y * inverse_leaf_)),
+                  static_cast<std::int32_t>(std::floor(p.z * inverse_leaf_))};
+    Sum& s = sums_[key];
+    s.x += p.x;
+    s.y += p.y;
+    s.z += p.z;
+    s.r += static_cast<float>(p.r);
+    s.g += static_cast<float>(p.g);
+    s.b += static_cast<float>(p.b);
+    s.a += static_cast<float>(p.a);
+    ++s.n;
+    ++points_;
+  }
+}
+
+pointcloud::ColorCloud VoxelAccumulator::Centroids() const {
+  std::vector<std::pair<Key, const Sum*>> voxels;
+  voxels.reserve(sums_.size());
+  for (const auto& [key, sum] : sums_) voxels.emplace_back(key, &sum);
+  std::sort(voxels.begin(), voxels.end(), [](const auto& u, const auto& v) {
+    return std::tie(u.first.k, u.first.j, u.first.i) < std::tie(v.first.k, v.first.j, v.first.i);
+  });
+  pointcloud::ColorCloud out;
+  out.resize(voxels.size());
+  for (std::size_t m = 0; m < voxels.size(); ++m) {
+    const Sum& s = *voxels[m].second;
+    const float n = static_cast<float>(s.n);
+    pcl::PointXYZRGB& q = out[m];
+    q.x = s.x / n;
+    q.y = s.y / n;
+    q.z = s.z / n;
+    q.rgba = static_cast<std::uint32_t>(s.a / n) << 24 | static_cast<std::uint32_t>(s.r / n) << 16 |
+             static_cast<std::uint32_t>(s.g / n) << 8 | static_cast<std::uint32_t>(s.b / n);
+  }
+  out.width = static_cast<std::uint32_t>(out.size());
+  out.height = 1;
+  out.is_dense = true;
+  return out;
+}
+
+}  // namespace headway::octree::internal
