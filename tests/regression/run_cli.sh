@@ -91,6 +91,17 @@ require_data tum/rgbd_dataset_freiburg1_desk_excerpt9
   --config "$WORK/run.yaml" >"$WORK/tum.out" || { cat "$WORK/tum.out"; fail "run on TUM failed"; }
 metric tum_run.ate_rmse_m \
   "$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/tum_ws/evaluation.txt")"
+# The depth cache serves the later stages (every frame after extract) and changes no output:
+# the same run without it writes the same bytes.
+hits=$(jq -r '.depth_cache.hits' "$WORK/tum_ws/report.json")
+[ "$hits" -ge 18 ] || fail "the depth cache served $hits depth reads, expected >= 18 (odometry and octree)"
+"$HEADWAY" run "$DATA/tum/rgbd_dataset_freiburg1_desk_excerpt9" --out "$WORK/tum_nocache" \
+  --config "$WORK/run.yaml" --depth-cache 0 -q || fail "run --depth-cache 0 failed"
+[ "$(jq -r '.depth_cache.hits' "$WORK/tum_nocache/report.json")" = 0 ] ||
+  fail "--depth-cache 0 still cached"
+for f in features.hwf odometry.txt keyframes.txt graph.g2o loops.txt trajectory.txt cloud.pcd map.bt; do
+  cmp -s "$WORK/tum_ws/$f" "$WORK/tum_nocache/$f" || fail "$f differs with and without the depth cache"
+done
 
 compare_baseline
 finish
