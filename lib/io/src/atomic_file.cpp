@@ -137,49 +137,69 @@ void WriteBytesAtomically(const std::filesystem::path& target,
       true);
 }
 
-int SweepStaleTemporaries(const std::filesystem::path& dir) {
-  namespace fs = std::filesystem;
+namespace {
+
+// The process id a temporary's name holds (all digits), when that process is gone: neither this
+// one nor any running one.
+bool WriterGone(const std::string& pid_text) {
+  if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) {
+    return false;
+  }
+  const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
+  if (pid <= 0 || pid == ::getpid()) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
+
+// Calls remove(entry) for every entry of `dir` whose name `pid_of` maps to a gone writer's id;
+// returns how many it removed.
+template <typename PidOf, typename Remove>
+int RemoveOfGoneWriters(const std::filesystem::path& dir, const PidOf& pid_of,
+                        const Remove& remove) {
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return 0;
+  if (!std::filesystem::is_directory(dir, ec)) return 0;
   int removed = 0;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    // .NAME.tmp.PID.N
-    const auto at = name.rfind(".tmp.");
-    if (name.empty() || name[0] != '.' || at == std::string::npos) continue;
-    const std::string rest = name.substr(at + 5);
-    const auto dot = rest.find('.');
-    if (dot == std::string::npos || dot == 0) continue;
-    const std::string pid_text = rest.substr(0, dot), n_text = rest.substr(dot + 1);
-    if (pid_text.find_first_not_of("0123456789") != std::string::npos || n_text.empty() ||
-        n_text.find_first_not_of("0123456789") != std::string::npos)
-      continue;
-    const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
-    if (pid <= 0 || pid == ::getpid()) continue;
-    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // writer alive
-    if (!entry.is_regular_file(ec)) continue;
-    if (fs::remove(entry.path(), ec)) ++removed;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string pid_text = pid_of(entry.path().filename().string());
+    if (WriterGone(pid_text) && remove(entry)) ++removed;
   }
   return removed;
 }
 
+}  // namespace
+
+int SweepStaleTemporaries(const std::filesystem::path& dir) {
+  return RemoveOfGoneWriters(
+      dir,
+      [](const std::string& name) -> std::string {
+        // .NAME.tmp.PID.N
+        const auto at = name.rfind(".tmp.");
+        if (name.empty() || name[0] != '.' || at == std::string::npos) return "";
+        const std::string rest = name.substr(at + 5);
+        const auto dot = rest.find('.');
+        if (dot == std::string::npos || dot == 0) return "";
+        const std::string n_text = rest.substr(dot + 1);
+        if (n_text.empty() || n_text.find_first_not_of("0123456789") != std::string::npos) {
+          return "";
+        }
+        return rest.substr(0, dot);
+      },
+      [](const std::filesystem::directory_entry& entry) {
+        std::error_code ec;
+        return entry.is_regular_file(ec) && std::filesystem::remove(entry.path(), ec);
+      });
+}
+
 int RemoveStaleFolders(const std::filesystem::path& dir, const std::string& prefix) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return 0;
-  int removed = 0;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind(prefix, 0) != 0 || name.size() == prefix.size()) continue;
-    const std::string pid_text = name.substr(prefix.size());
-    if (pid_text.find_first_not_of("0123456789") != std::string::npos) continue;
-    const long pid = std::strtol(pid_text.c_str(), nullptr, 10);
-    if (pid <= 0 || pid == ::getpid()) continue;
-    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
-    if (!entry.is_directory(ec) || entry.is_symlink(ec)) continue;
-    if (fs::remove_all(entry.path(), ec) > 0) ++removed;
-  }
-  return removed;
+  return RemoveOfGoneWriters(
+      dir,
+      [&](const std::string& name) -> std::string {
+        return name.rfind(prefix, 0) == 0 ? name.substr(prefix.size()) : "";
+      },
+      [](const std::filesystem::directory_entry& entry) {
+        std::error_code ec;
+        return entry.is_directory(ec) && !entry.is_symlink(ec) &&
+               std::filesystem::remove_all(entry.path(), ec) > 0;
+      });
 }
 
 }  // namespace headway::io

@@ -241,7 +241,9 @@ FramePoints LoadFrame(const core::RgbdFrames& source, const MapFrame& f,
   return out;
 }
 
-// Free cells first, then occupied, as insertPointCloud applies them.
+// Free cells first, then occupied, as insertPointCloud applies them. Lazily: the inner nodes
+// are computed once, by updateInnerOccupancy before pruning; the leaves, and so the pruned tree,
+// are those of eager updates (map.bt byte-identical on 7-Scenes and the simulated `small`).
 void InsertFrame(const FramePoints& f, const OctreeOptions& o, octomap::OcTree& tree) {
   if (o.discretize) {
     for (const auto& key : f.free_keys) tree.updateNode(key, false, /*lazy_eval=*/true);
