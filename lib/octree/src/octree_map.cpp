@@ -30,6 +30,7 @@ double Seconds(Clock::time_point since) {
 // Normalised undistorted ray (x, y, 1) of every sampled pixel, row-major over the sample grid.
 struct RayTable {
   int step = 1, cols = 0, rows = 0;
+  int ray_every = 1;  // of the sampled pixels, every n-th along u and v starts an octree ray
   std::vector<cv::Point2f> rays;
 };
 
@@ -215,8 +216,10 @@ FramePoints LoadFrame(const core::RgbdFrames& source, const MapFrame& f,
       if (range < o.min_range) continue;
       const Eigen::Vector3d p = T * p_cam;
       ++out.raw;
-      out.scan.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                         static_cast<float>(p.z()));
+      if (r % rays.ray_every == 0 && col % rays.ray_every == 0) {
+        out.scan.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                           static_cast<float>(p.z()));
+      }
       if (range > cloud_range) continue;
       pcl::PointXYZRGB q;
       q.x = static_cast<float>(p.x());
@@ -261,6 +264,7 @@ bool OctreeOptions::IsValid(std::string* why) const {
   need(o.resolution > 0.001 && o.resolution <= 10.0, "resolution must be in (0.001, 10] m");
   need(o.max_range > o.min_range && o.min_range >= 0.0, "max_range must exceed min_range >= 0");
   need(o.pixel_step >= 1, "pixel_step must be >= 1");
+  need(o.ray_spacing >= 0.0 && o.ray_spacing <= 100.0, "ray_spacing must be in [0, 100] voxels");
   need(o.min_shift >= 0.0, "min_shift must be >= 0");
   need(o.prob_hit > 0.5 && o.prob_hit < 1.0, "prob_hit must be in (0.5, 1)");
   need(o.prob_miss > 0.0 && o.prob_miss < 0.5, "prob_miss must be in (0, 0.5)");
@@ -328,7 +332,13 @@ OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFram
   tree.setClampingThresMin(o.clamp_min);
   tree.setClampingThresMax(o.clamp_max);
 
-  const RayTable rays = MakeRayTable(camera, o.pixel_step);
+  RayTable rays = MakeRayTable(camera, o.pixel_step);
+  if (o.ray_spacing > 0.0) {
+    rays.ray_every =
+        std::max(1, static_cast<int>(std::floor(o.ray_spacing * o.resolution * camera.fx /
+                                                (o.max_range * o.pixel_step))));
+  }
+  result.stats.ray_every = rays.ray_every;
   const int threads = o.threads > 0
                           ? o.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));

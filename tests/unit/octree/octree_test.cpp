@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -92,6 +93,21 @@ std::string Bytes(const octomap::OcTree& tree) {
 
 // The figures on a simulated roadway at the true poses (a 3 Hz version of `small`,
 // rendered into memory: no files), and output independent of the thread count.
+void CheckSparseRays(const testing::SimulatedFrames& sim, const std::vector<MapFrame>& frames,
+                     const core::CameraIntrinsics& camera, const OctreeOptions& o) {
+  OctreeOptions sparse = o;
+  sparse.ray_spacing = 0.7;
+  const OctreeResult all = BuildMaps(sim.frames, frames, camera, o);
+  const OctreeResult some = BuildMaps(sim.frames, frames, camera, sparse);
+  EXPECT_EQ(all.stats.ray_every, 1);
+  EXPECT_EQ(some.stats.ray_every, static_cast<int>(std::floor(0.7 * 0.05 * camera.fx / 8.0)));
+  EXPECT_LT(some.stats.points_inserted, all.stats.points_inserted * 3 / 4);
+  ASSERT_EQ(some.cloud.size(), all.cloud.size());
+  for (std::size_t i = 0; i < all.cloud.size(); ++i) {
+    ASSERT_EQ(some.cloud[i].getVector3fMap(), all.cloud[i].getVector3fMap());
+  }
+}
+
 TEST(BuildMaps, SimulatedRoadwayAgainstTrueSurfaces) {
   sim::SimOptions s = sim::Preset("small");
   s.camera.rate = 3.0;
@@ -126,6 +142,10 @@ TEST(BuildMaps, SimulatedRoadwayAgainstTrueSurfaces) {
   for (std::size_t i = 0; i < r1.cloud.size(); i += 97) {
     EXPECT_EQ(r1.cloud[i].getVector3fMap(), r2.cloud[i].getVector3fMap());
   }
+
+  // Fewer octree rays (ray_spacing): the cloud is untouched, the octree gets fewer endpoints and
+  // still lies on the surfaces. At 0.7 voxels and 525 px: rays from every 2nd sampled pixel.
+  CheckSparseRays(sim, some, camera, o);
 }
 
 }  // namespace

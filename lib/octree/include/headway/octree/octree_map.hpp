@@ -34,6 +34,12 @@ struct OctreeOptions {
   double max_range = 4.0;
   double min_range = 0.1;  // metres; nearer readings are dropped
   int pixel_step = 2;      // back-project every n-th pixel along u and v
+  // Voxels (0 = every back-projected pixel): the octree's rays start from every k-th
+  // back-projected pixel along u and v, the largest k that keeps neighbouring rays at most this
+  // many voxels apart at max_range (k = floor(ray_spacing * resolution * fx /
+  // (max_range * pixel_step)), at least 1); the cloud keeps every back-projected pixel. Nearer
+  // rays hit the same voxels and add the same hits and misses again.
+  double ray_spacing = 0.0;
   bool keyframes_only = false;
   // Voxels (0 = every frame): a frame is inserted only when some reading within max_range could
   // land this many voxels from where it would from the last inserted frame's pose, bounded by
@@ -74,6 +80,7 @@ void Fields(Io& io, OctreeOptions& o) {
   io.Field("max_range", o.max_range);
   io.Field("min_range", o.min_range);
   io.Field("pixel_step", o.pixel_step);
+  io.Field("ray_spacing", o.ray_spacing);
   io.Field("keyframes_only", o.keyframes_only);
   io.Field("min_shift", o.min_shift);
   io.Field("prob_hit", o.prob_hit);
@@ -119,6 +126,7 @@ struct OctreeStats {
   double seconds_cloud = 0.0;                // voxel grid and outlier removal
   double seconds_cloud_voxel = 0.0;          // of which the voxel grid
   std::size_t cloud_points_voxel_input = 0;  // the frames' filtered clouds, concatenated
+  int ray_every = 1;                         // octree rays from every n-th sampled pixel
   double seconds_total = 0.0;
 };
 
