@@ -227,6 +227,7 @@ void AddRunCommand(CLI::App& root) {
   cmd->add_flag("--force", a->force, "Run every stage even when up to date");
   cmd->add_option("--depth-cache", a->depth_cache_mb,
                   "MiB of decoded depth images kept for the later stages (0: none)")
+      ->check(CLI::Range(0.0, 1048576.0))  // up to 1 TiB; a negative one is refused
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
   cmd->add_flag("-v,--verbose", a->verbose, "Print every stage's own output");

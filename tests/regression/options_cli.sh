@@ -34,4 +34,7 @@ check "plan --astar" "    astar: true" plan --astar --config "$WORK/plan.yaml"
 # A bad config still fails with its file and line, whatever the flags.
 printf 'extract:\n  featurez: 3\n' >"$WORK/bad.yaml"
 expect_exit 1 "bad.yaml:2" "$HEADWAY" extract --features 500 --config "$WORK/bad.yaml" --dump-config
+# A negative cache size is a usage error before anything runs (it once wrapped to 2^64 - 5).
+expect_exit 2 "depth-cache" "$HEADWAY" run "$WORK" --out "$WORK/no_ws" --depth-cache -5
+[ ! -e "$WORK/no_ws" ] || fail "run --depth-cache -5 created its workspace"
 finish
