@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <stdexcept>
+#include <string>
 
 namespace headway::apps {
 
@@ -14,6 +15,20 @@ constexpr int kExitNotConverged = 3;
 struct NotConverged : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// For options stored unsigned (seeds, counts): CLI11 converts "-1" to 2^64 - 1 without a word,
+// so a negative value is refused here, as a usage error naming the option.
+inline CLI::Validator NonNegative() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(text, v) || !(v >= 0.0)) {
+          return "must be a number >= 0, not " + text;
+        }
+        return {};
+      },
+      "NON-NEGATIVE");
+}
 
 void AddEvaluateCommand(CLI::App& root);
 void AddSimulateCommand(CLI::App& root);

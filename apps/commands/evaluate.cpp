@@ -131,11 +131,14 @@ void AddEvaluateCommand(CLI::App& root) {
                   "Write relations sampled from --gt: consecutive poses and random pairs");
   cmd->add_option("--relations-random", args->make.random_pairs,
                   "Random pairs for --make-relations (0: as many as poses)")
+      ->check(NonNegative())
       ->capture_default_str();
   cmd->add_option("--relations-max-dist", args->make.max_distance,
                   "Maximum distance between the poses of a random pair, metres")
       ->capture_default_str();
-  cmd->add_option("--seed", args->make.seed, "Seed for --make-relations")->capture_default_str();
+  cmd->add_option("--seed", args->make.seed, "Seed for --make-relations")
+      ->check(NonNegative())
+      ->capture_default_str();
   cmd->add_option("--loops", args->loops,
                   "Workspace: precision and recall of loops.g2o's loops against --gt (a loop is "
                   "true within --loop-tolerance of the truth; a revisit is a keyframe within "

@@ -66,7 +66,8 @@ void AddGridCommand(CLI::App& root) {
   cmd->add_option("--odom", a->odom, "Odometry prior for SLAM, TUM T_odom_body");
   cmd->add_option("--noisy-odometry", a->noisy_seed,
                   "SLAM benchmark: odometry made from the log's poses with seeded errors "
-                  "(section grid.odometry_noise)");
+                  "(section grid.odometry_noise)")
+      ->check(NonNegative());
   cmd->add_flag("--no-odometry", a->no_odometry, "SLAM without an odometry prior");
   cmd->add_option("--resolution", a->options.occupancy.resolution, "Grid cell, metres")
       ->capture_default_str();

@@ -50,7 +50,9 @@ void AddOdometryCommand(CLI::App& root) {
                   "Motion index (w_t |t| + w_r angle) that makes a keyframe")
       ->capture_default_str();
   cmd->add_flag("--no-icp", a->no_icp, "Features only (RANSAC + SVD), no ICP refinement");
-  cmd->add_option("--seed", a->options.seed, "RANSAC seed")->capture_default_str();
+  cmd->add_option("--seed", a->options.seed, "RANSAC seed")
+      ->check(NonNegative())
+      ->capture_default_str();
   cmd->add_flag("--dump-config", a->dump_config, "Print the options and exit");
   cmd->add_flag("-q,--quiet", a->quiet, "Print nothing on success");
   AddProgressFlag(cmd, &a->progress);

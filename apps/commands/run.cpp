@@ -242,7 +242,8 @@ void AddBatchCommand(CLI::App& root) {
       "most --jobs at once");
   cmd->add_option("LIST", a->list, "Text file of sequences")->required();
   cmd->add_option("--config", a->config, "Run config for every sequence");
-  cmd->add_option("--jobs", a->jobs, "Runs at once (default: the number of cores)");
+  cmd->add_option("--jobs", a->jobs, "Runs at once (default: the number of cores)")
+      ->check(NonNegative());
   cmd->callback([a]() { Batch(*a); });
 }
 

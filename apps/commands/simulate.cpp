@@ -150,6 +150,7 @@ void AddSimulateCommand(CLI::App& root) {
                   "YAML options on top of the preset (see --dump-config; with --laser-map, "
                   "section map_laser)");
   cmd->add_option("--seed", args->seed, "Seed of every random choice and noise")
+      ->check(NonNegative())
       ->each([args](const std::string&) { args->seed_given = true; });
   cmd->add_option("--threads", args->threads, "Render threads (0: all cores)")
       ->excludes(laser_map)

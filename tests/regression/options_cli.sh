@@ -37,4 +37,8 @@ expect_exit 1 "bad.yaml:2" "$HEADWAY" extract --features 500 --config "$WORK/bad
 # A negative cache size is a usage error before anything runs (it once wrapped to 2^64 - 5).
 expect_exit 2 "depth-cache" "$HEADWAY" run "$WORK" --out "$WORK/no_ws" --depth-cache -5
 [ ! -e "$WORK/no_ws" ] || fail "run --depth-cache -5 created its workspace"
+# So is a negative seed or count, which unsigned options once took as 2^64 - 1.
+expect_exit 2 "must be a number >= 0" "$HEADWAY" simulate --preset small --out "$WORK/no_seq" --seed -1
+expect_exit 2 "must be a number >= 0" "$HEADWAY" batch /dev/null --jobs -2
+[ ! -e "$WORK/no_seq" ] || fail "simulate --seed -1 created its folder"
 finish
