@@ -19,6 +19,12 @@ awk -v a="$ate" 'BEGIN { exit !(a > 0 && a < 0.10) }' || fail "ATE $ate m out of
 metric 7scenes_run.ate_rmse_m "$ate"
 metric 7scenes_run.rpe_trans_rmse_m \
   "$(awk '$1 == "translational_error.rmse" { print $2 }' "$WORK/ws/evaluation.txt")"
+# Memory: the whole run peaked at 0.60 GB (the depth cache 0.35 GB of it); 1.10 GB while the
+# octree concatenated every frame's cloud before its last voxel grid (13.5 GB on the simulated
+# roadway). Bounded at 0.9 GB so that a cloud held whole again fails here.
+peak=$(jq -r '[.stages[].peak_rss_mb] | max' "$WORK/ws/report.json")
+echo "7-Scenes through run: peak memory $peak MB"
+awk -v m="$peak" 'BEGIN { exit !(m > 0 && m < 900) }' || fail "run peaked at $peak MB (bound 900)"
 metric 7scenes_run.octree_occupied_leaves \
   "$(awk '$1 == "occupied_leaves:" { print $2 }' "$WORK/ws/octree_summary.txt")"
 
