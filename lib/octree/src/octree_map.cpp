@@ -17,6 +17,7 @@
 #include "headway/core/error.hpp"
 #include "headway/core/options.hpp"
 #include "headway/pointcloud/pcl_ops.hpp"
+#include "log_odds_map.hpp"
 #include "voxel_accumulator.hpp"
 
 namespace headway::octree {
@@ -244,15 +245,8 @@ FramePoints LoadFrame(const core::RgbdFrames& source, const MapFrame& f,
   return out;
 }
 
-// Free cells first, then occupied, as insertPointCloud applies them. Lazily: the inner nodes
-// are computed once, by updateInnerOccupancy before pruning; the leaves, and so the pruned tree,
-// are those of eager updates (map.bt byte-identical on 7-Scenes and the simulated `small`).
-void InsertFrame(const FramePoints& f, const OctreeOptions& o, octomap::OcTree& tree) {
-  if (o.discretize) {
-    for (const auto& key : f.free_keys) tree.updateNode(key, false, /*lazy_eval=*/true);
-    for (const auto& key : f.occupied_keys) tree.updateNode(key, true, /*lazy_eval=*/true);
-    return;
-  }
+// Without discretize: one ray per point into the tree (the naive baseline).
+void InsertRays(const FramePoints& f, const OctreeOptions& o, octomap::OcTree& tree) {
   for (const auto& p : f.scan) tree.insertRay(f.origin, p, o.max_range);
 }
 
@@ -354,10 +348,15 @@ OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFram
   std::vector<FramePoints> loading, inserting;
   std::size_t inserted = 0;
   std::future<void> insertion;
+  internal::LogOddsMap log_odds(tree);
   auto insert_chunk = [&]() {
     const auto t_insert = Clock::now();
     for (FramePoints& f : inserting) {
-      InsertFrame(f, o, tree);
+      if (o.discretize) {
+        log_odds.Apply(f.free_keys, f.occupied_keys);
+      } else {
+        InsertRays(f, o, tree);
+      }
       if (progress) progress(++inserted, frames.size());
       s.points_inserted += o.discretize ? f.endpoints : f.scan.size();
       s.cloud_points_raw += f.raw;
@@ -402,6 +401,8 @@ OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFram
     throw;
   }
   const auto t_prune = Clock::now();
+  if (o.discretize) log_odds.WriteTo(tree);
+  log_odds = internal::LogOddsMap(tree);  // its memory, before the cloud's
   tree.updateInnerOccupancy();
   tree.prune();
   s.seconds_octree += Seconds(t_prune);

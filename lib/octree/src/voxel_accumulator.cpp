@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <tuple>
 #include <vector>
 
@@ -10,15 +11,10 @@ namespace headway::octree::internal {
 std::size_t VoxelAccumulator::KeyHash::operator()(const Key& key) const {
   // splitmix64's finaliser over the three indices packed in 64 bits (collisions between far
   // voxels only cost a probe).
-  std::uint64_t h = static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.i)) ^
-                    (static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.j)) << 21) ^
-                    (static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.k)) << 42);
-  h ^= h >> 30;
-  h *= 0xbf58476d1ce4e5b9ULL;
-  h ^= h >> 27;
-  h *= 0x94d049bb133111ebULL;
-  h ^= h >> 31;
-  return static_cast<std::size_t>(h);
+  const std::uint64_t h = static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.i)) ^
+                          (static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.j)) << 21) ^
+                          (static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.k)) << 42);
+  return static_cast<std::size_t>(Mix64(h));
 }
 
 VoxelAccumulator::VoxelAccumulator(double leaf)
@@ -26,11 +22,26 @@ VoxelAccumulator::VoxelAccumulator(double leaf)
     : inverse_leaf_(1.0f / static_cast<float>(leaf)) {}
 
 void VoxelAccumulator::Add(const pointcloud::ColorCloud& cloud) {
-  for (const auto& p : cloud.points) {
+  // A frame's points are distinct voxels scattered over a table larger than the caches; visited
+  // in the order of their home slots, the lookups walk it forwards. Points of one voxel share a
+  // home slot and keep their order (the sort key ends in the point's index), so a voxel's sums
+  // still grow in the order its points arrive.
+  if (cloud.size() >> 32) throw std::length_error("VoxelAccumulator: a cloud of 2^32 points");
+  std::vector<std::pair<std::uint64_t, Key>> order;
+  order.reserve(cloud.size());
+  for (std::size_t n = 0; n < cloud.size(); ++n) {
+    const auto& p = cloud.points[n];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-    const Key key{static_cast<std::int32_t>(std::floor(p.x * inverse_leaf_)),
-                  static_cast<std::int32_t>(std::floor(p.y * inverse_leaf_)),
-                  static_cast<std::int32_t>(std::floor(p.z * inverse_leaf_))};
+    order.push_back({n, Key{static_cast<std::int32_t>(std::floor(p.x * inverse_leaf_)),
+                            static_cast<std::int32_t>(std::floor(p.y * inverse_leaf_)),
+                            static_cast<std::int32_t>(std::floor(p.z * inverse_leaf_))}});
+  }
+  sums_.Reserve(sums_.size() + order.size());
+  for (auto& [rank, key] : order) rank |= static_cast<std::uint64_t>(sums_.Home(key)) << 32;
+  std::sort(order.begin(), order.end(),
+            [](const auto& u, const auto& v) { return u.first < v.first; });
+  for (const auto& [rank, key] : order) {
+    const auto& p = cloud.points[rank & 0xffffffffu];
     Sum& s = sums_[key];
     s.x += p.x;
     s.y += p.y;
@@ -47,7 +58,7 @@ void VoxelAccumulator::Add(const pointcloud::ColorCloud& cloud) {
 pointcloud::ColorCloud VoxelAccumulator::Centroids() const {
   std::vector<std::pair<Key, const Sum*>> voxels;
   voxels.reserve(sums_.size());
-  for (const auto& [key, sum] : sums_) voxels.emplace_back(key, &sum);
+  sums_.ForEach([&](const Key& key, const Sum& sum) { voxels.emplace_back(key, &sum); });
   std::sort(voxels.begin(), voxels.end(), [](const auto& u, const auto& v) {
     return std::tie(u.first.k, u.first.j, u.first.i) < std::tie(v.first.k, v.first.j, v.first.i);
   });

@@ -13,8 +13,8 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <unordered_map>
 
+#include "flat_map.hpp"
 #include "headway/pointcloud/pcl_ops.hpp"
 
 namespace headway::octree::internal {
@@ -41,7 +41,7 @@ class VoxelAccumulator {
   };
   float inverse_leaf_;
   std::size_t points_ = 0;
-  std::unordered_map<Key, Sum, KeyHash> sums_;
+  FlatMap<Key, Sum, KeyHash> sums_;
 };
 
 }  // namespace headway::octree::internal

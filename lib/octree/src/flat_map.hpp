@@ -1,0 +1,92 @@
+#pragma once
+// An open-addressing hash map (linear probing, power-of-two capacity, at most half full) for
+// the octree's per-voxel accumulators: millions of small keys inserted and never erased, where
+// std::unordered_map's node per entry and pointer chase per lookup cost more than the update
+// itself (the 7-Scenes octree: 12.8 % of its samples in the cloud's unordered_map alone).
+//
+// Contract: Hash maps a key to 64 well-mixed bits; keys compare with ==. Entries are never
+// removed; references stay valid until the next insertion of a new key. Iteration order is the
+// slots' and depends on the capacity history, so callers that need an order sort.
+
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace headway::octree::internal {
+
+// splitmix64's finaliser: spreads packed indices over all 64 bits.
+inline std::uint64_t Mix64(std::uint64_t h) {
+  h ^= h >> 30;
+  h *= 0xbf58476d1ce4e5b9ULL;
+  h ^= h >> 27;
+  h *= 0x94d049bb133111ebULL;
+  h ^= h >> 31;
+  return h;
+}
+
+template <typename Key, typename Value, typename Hash>
+class FlatMap {
+ public:
+  explicit FlatMap(std::size_t expected = 0) { Rehash(CapacityFor(expected)); }
+
+  // The value of `key`, value-initialised on first use.
+  Value& operator[](const Key& key) {
+    if (2 * (size_ + 1) > slots_.size()) Rehash(2 * slots_.size());
+    std::size_t i = hash_(key) & mask_;
+    while (used_[i]) {
+      if (slots_[i].first == key) return slots_[i].second;
+      i = (i + 1) & mask_;
+    }
+    used_[i] = 1;
+    slots_[i] = {key, Value{}};
+    ++size_;
+    return slots_[i].second;
+  }
+
+  std::size_t size() const { return size_; }
+
+  // Room for `n` entries without a rehash, so that Home() stays valid while they are added.
+  void Reserve(std::size_t n) {
+    if (2 * n > slots_.size()) Rehash(CapacityFor(n));
+  }
+  // The slot a key's probe starts at: keys visited in this order walk the table forwards.
+  std::size_t Home(const Key& key) const { return hash_(key) & mask_; }
+
+  // Calls f(key, value) for every entry, in slot order.
+  template <typename F>
+  void ForEach(F&& f) const {
+    for (std::size_t i = 0; i < slots_.size(); ++i) {
+      if (used_[i]) f(slots_[i].first, slots_[i].second);
+    }
+  }
+
+ private:
+  static std::size_t CapacityFor(std::size_t n) {
+    std::size_t c = 16;
+    while (c < 2 * n) c *= 2;
+    return c;
+  }
+  void Rehash(std::size_t capacity) {
+    std::vector<std::pair<Key, Value>> old_slots(capacity);
+    std::vector<std::uint8_t> old_used(capacity, 0);
+    old_slots.swap(slots_);
+    old_used.swap(used_);
+    mask_ = capacity - 1;
+    for (std::size_t i = 0; i < old_slots.size(); ++i) {
+      if (!old_used[i]) continue;
+      std::size_t j = hash_(old_slots[i].first) & mask_;
+      while (used_[j]) j = (j + 1) & mask_;
+      used_[j] = 1;
+      slots_[j] = std::move(old_slots[i]);
+    }
+  }
+
+  Hash hash_{};
+  std::vector<std::pair<Key, Value>> slots_;
+  std::vector<std::uint8_t> used_;
+  std::size_t mask_ = 0;
+  std::size_t size_ = 0;
+};
+
+}  // namespace headway::octree::internal
