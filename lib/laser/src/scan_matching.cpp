@@ -392,11 +392,29 @@ Match BranchAndBoundMatcher::Search(const std::vector<Eigen::Vector2d>& points,
     int angle, dx, dy;
     double score;
   };
+  // A point that lies beyond the grid at every level for every candidate of the window (a scan
+  // reaches past its submap) reads `outside` whatever the candidate: it is counted once per
+  // rotation and not looked up (the scores are integer sums, so they are the same). Level d reads
+  // cell p + shift + offset_d of a grid of size + offset_d cells, with offset_d < 2^top and
+  // shifts within [-window, window].
+  const int stride = 1 << top;
+  std::vector<int> always_outside(rotated.size(), 0);
+  for (auto& points_a : rotated) {
+    const auto a = static_cast<std::size_t>(&points_a - rotated.data());
+    const auto beyond = [&](const Eigen::Vector2i& p) {
+      return p.x() + window + stride - 1 < 0 || p.y() + window + stride - 1 < 0 ||
+             p.x() - window >= grid_.width() || p.y() - window >= grid_.height();
+    };
+    const auto kept = std::remove_if(points_a.begin(), points_a.end(), beyond);
+    always_outside[a] = static_cast<int>(points_a.end() - kept);
+    points_a.erase(kept, points_a.end());
+  }
   // Each rotation's cell bounding box: a candidate whose shifted box lies inside a level reads
   // it without bounds checks (the same values either way).
   std::vector<Eigen::Vector2i> box_lo(rotated.size()), box_hi(rotated.size());
   for (std::size_t a = 0; a < rotated.size(); ++a) {
-    Eigen::Vector2i lo = rotated[a].front(), hi = rotated[a].front();
+    Eigen::Vector2i lo(0, 0), hi(-1, -1);  // no point left: every candidate is in bounds
+    if (!rotated[a].empty()) lo = hi = rotated[a].front();
     for (const auto& p : rotated[a]) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
     box_lo[a] = lo;
     box_hi[a] = hi;
@@ -406,7 +424,7 @@ Match BranchAndBoundMatcher::Search(const std::vector<Eigen::Vector2d>& points,
     const Level& l = levels_[static_cast<std::size_t>(level)];
     const auto a = static_cast<std::size_t>(c.angle);
     const int dx = c.dx + l.offset, dy = c.dy + l.offset;
-    int sum = 0;
+    int sum = always_outside[a] * l.outside;
     if (box_lo[a].x() + dx >= 0 && box_lo[a].y() + dy >= 0 && box_hi[a].x() + dx < l.width &&
         box_hi[a].y() + dy < l.height) {
       const std::uint8_t* v = l.value.data();
@@ -415,7 +433,17 @@ Match BranchAndBoundMatcher::Search(const std::vector<Eigen::Vector2d>& points,
                  static_cast<std::size_t>(p.x() + dx)];
       }
     } else {
-      for (const auto& p : rotated[a]) sum += l.At(p.x() + c.dx, p.y() + c.dy);
+      // Level::At without its branches: a scan reaching past the submap puts most candidates
+      // here, where the bounds test mispredicts (half of a loop search's time on freiburg-079).
+      const std::uint8_t* v = l.value.data();
+      const auto w = static_cast<unsigned>(l.width), h = static_cast<unsigned>(l.height);
+      for (const auto& p : rotated[a]) {
+        const auto x = static_cast<unsigned>(p.x() + dx), y = static_cast<unsigned>(p.y() + dy);
+        const bool inside = x < w && y < h;
+        const std::size_t i = inside ? static_cast<std::size_t>(y) * w + x : 0;
+        const int cell = v[i];
+        sum += inside ? cell : l.outside;
+      }
     }
     c.score = sum * inv_n;
   };
@@ -432,7 +460,6 @@ Match BranchAndBoundMatcher::Search(const std::vector<Eigen::Vector2d>& points,
     return a.dy < b.dy;
   };
   std::vector<Candidate> roots;
-  const int stride = 1 << top;
   for (int a = 0; a < static_cast<int>(rotated.size()); ++a) {
     for (int dy = -window; dy <= window; dy += stride) {
       for (int dx = -window; dx <= window; dx += stride) {
