@@ -1,11 +1,15 @@
 #include "headway/core/vocabulary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
 namespace headway::core {
 
-int Hamming(const Descriptor& a, const Descriptor& b) {
+// The POPCNT instruction where the processor has it (a libgcc call per word otherwise: 6 % of
+// `loopclose` on 7-Scenes, descending the vocabulary tree).
+__attribute__((target_clones("popcnt", "default"))) int Hamming(const Descriptor& a,
+                                                                const Descriptor& b) {
   int d = 0;
   for (std::size_t i = 0; i < a.size(); i += 8) {
     std::uint64_t x, y;
@@ -39,9 +43,17 @@ std::int32_t Vocabulary::WordOf(const Descriptor& d) const {
 BowVector Vocabulary::Transform(const std::vector<Keypoint>& keypoints) const {
   BowVector v;
   if (empty() || keypoints.empty()) return v;
+  std::vector<std::int32_t> words;
+  words.reserve(keypoints.size());
   for (const auto& k : keypoints) {
     const std::int32_t w = WordOf(k.descriptor);
-    if (w >= 0) v[w] += idf[static_cast<std::size_t>(w)];
+    if (w >= 0) words.push_back(w);
+  }
+  std::sort(words.begin(), words.end());
+  // A word's weight is its idf added once per keypoint (equal addends: any order sums alike).
+  for (const std::int32_t w : words) {
+    if (v.empty() || v.back().first != w) v.emplace_back(w, 0.0f);
+    v.back().second += idf[static_cast<std::size_t>(w)];
   }
   double total = 0.0;
   for (const auto& [w, x] : v) total += x;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
 
 #include "headway/backend/optimize.hpp"
@@ -42,7 +43,22 @@ TEST(Vocabulary, TrainsAndRoundTrips) {
   EXPECT_LE(v.words(), 64u);
   EXPECT_GT(v.words(), 16u);
   const auto a = v.Transform(frames[0].keypoints);
+  // Words in increasing order, once each, weighted by count x idf and L1-normalised.
+  std::map<std::int32_t, double> expected;
+  double total = 0.0;
+  for (const auto& kp : frames[0].keypoints) {
+    const std::int32_t w = v.WordOf(kp.descriptor);
+    expected[w] += v.idf[static_cast<std::size_t>(w)];
+    total += v.idf[static_cast<std::size_t>(w)];
+  }
+  ASSERT_EQ(a.size(), expected.size());
+  auto e = expected.begin();
+  for (std::size_t k = 0; k < a.size(); ++k, ++e) {
+    EXPECT_EQ(a[k].first, e->first);
+    EXPECT_NEAR(a[k].second, e->second / total, 1e-6);
+  }
   EXPECT_NEAR(core::BowScore(a, a), 1.0, 1e-6);
+  EXPECT_NEAR(core::BowScore(a, {}), 0.0, 1e-12);
   EXPECT_LT(core::BowScore(a, v.Transform(frames[1].keypoints)), 0.9);
   testing::TempDir dir;
   io::WriteVocabulary(dir / "v.hwv", v);

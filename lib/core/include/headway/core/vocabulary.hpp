@@ -4,7 +4,7 @@
 // `levels` levels, leaves are words with an inverse-document-frequency weight.
 
 #include <cstdint>
-#include <map>
+#include <utility>
 #include <vector>
 
 #include "headway/core/features.hpp"
@@ -17,8 +17,10 @@ struct VocabularyNode {
   std::int32_t word = -1;         // word id of a leaf
 };
 
-// Sparse L1-normalised tf-idf vector: word -> weight.
-using BowVector = std::map<std::int32_t, float>;
+// Sparse L1-normalised tf-idf vector: (word, weight) pairs in increasing word order. A sorted
+// array rather than a std::map: loop detection scores every keyframe against every earlier one,
+// and walking two maps in step was 28 % of `loopclose` on 7-Scenes.
+using BowVector = std::vector<std::pair<std::int32_t, float>>;
 
 struct Vocabulary {
   int branching = 0;
