@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "flat_map.hpp"
+#include "headway/core/flat_map.hpp"
 
 namespace headway::octree::internal {
 
@@ -50,9 +50,6 @@ class LogOddsMap {
     float log_odds = 0.0f;  // a new OcTreeNode's
     bool exists = false;
   };
-  struct PackedHash {
-    std::size_t operator()(std::uint64_t k) const { return static_cast<std::size_t>(Mix64(k)); }
-  };
 
   // OccupancyOcTreeBase::updateNode and updateNodeLogOdds, in the same float arithmetic.
   void Update(const octomap::OcTreeKey& key, float delta) {
@@ -73,7 +70,7 @@ class LogOddsMap {
   }
 
   float hit_, miss_, lo_, hi_;
-  FlatMap<std::uint64_t, Leaf, PackedHash> values_;
+  core::FlatMap<std::uint64_t, Leaf, core::Mix64Hash> values_;
 };
 
 }  // namespace headway::octree::internal

@@ -14,7 +14,7 @@ std::size_t VoxelAccumulator::KeyHash::operator()(const Key& key) const {
   const std::uint64_t h = static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.i)) ^
                           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.j)) << 21) ^
                           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(key.k)) << 42);
-  return static_cast<std::size_t>(Mix64(h));
+  return static_cast<std::size_t>(core::Mix64(h));
 }
 
 VoxelAccumulator::VoxelAccumulator(double leaf)

@@ -14,7 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "flat_map.hpp"
+#include "headway/core/flat_map.hpp"
 #include "headway/pointcloud/pcl_ops.hpp"
 
 namespace headway::octree::internal {
@@ -41,7 +41,7 @@ class VoxelAccumulator {
   };
   float inverse_leaf_;
   std::size_t points_ = 0;
-  FlatMap<Key, Sum, KeyHash> sums_;
+  core::FlatMap<Key, Sum, KeyHash> sums_;
 };
 
 }  // namespace headway::octree::internal

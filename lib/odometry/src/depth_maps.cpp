@@ -4,7 +4,8 @@
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
-#include <unordered_set>
+
+#include "headway/core/flat_map.hpp"
 
 namespace headway::odometry::internal {
 
@@ -79,7 +80,7 @@ DepthMaps DepthLoader::Build(const cv::Mat& raw) const {
     }
   }
   // Source cloud: the first valid vertex (with a normal) of each voxel, in pixel order.
-  std::unordered_set<std::uint64_t> seen;
+  core::FlatMap<std::uint64_t, char, core::Mix64Hash> seen(m.vertices.size() / 4);
   const float inv = static_cast<float>(1.0 / voxel_);
   for (std::size_t i = 0; i < m.vertices.size(); ++i) {
     if (m.normals[i].isZero()) continue;
@@ -90,7 +91,7 @@ DepthMaps DepthLoader::Build(const cv::Mat& raw) const {
     const std::uint64_t key = (static_cast<std::uint64_t>(kx) << 42) ^
                               (static_cast<std::uint64_t>(ky) << 21) ^
                               static_cast<std::uint64_t>(kz);
-    if (seen.insert(key).second) {
+    if (seen.Insert(key)) {
       m.cloud.push_back(p);
       m.cloud_normals.push_back(m.normals[i]);
     }

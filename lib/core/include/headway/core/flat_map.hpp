@@ -1,6 +1,6 @@
 #pragma once
 // An open-addressing hash map (linear probing, power-of-two capacity, at most half full) for
-// the octree's per-voxel accumulators: millions of small keys inserted and never erased, where
+// per-voxel accumulators and sets: many small keys inserted and never erased, where
 // std::unordered_map's node per entry and pointer chase per lookup cost more than the update
 // itself (the 7-Scenes octree: 12.8 % of its samples in the cloud's unordered_map alone).
 //
@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-namespace headway::octree::internal {
+namespace headway::core {
 
 // splitmix64's finaliser: spreads packed indices over all 64 bits.
 inline std::uint64_t Mix64(std::uint64_t h) {
@@ -25,24 +25,21 @@ inline std::uint64_t Mix64(std::uint64_t h) {
   return h;
 }
 
+// Hash of keys already packed into 64 bits.
+struct Mix64Hash {
+  std::size_t operator()(std::uint64_t k) const { return static_cast<std::size_t>(Mix64(k)); }
+};
+
 template <typename Key, typename Value, typename Hash>
 class FlatMap {
  public:
   explicit FlatMap(std::size_t expected = 0) { Rehash(CapacityFor(expected)); }
 
   // The value of `key`, value-initialised on first use.
-  Value& operator[](const Key& key) {
-    if (2 * (size_ + 1) > slots_.size()) Rehash(2 * slots_.size());
-    std::size_t i = hash_(key) & mask_;
-    while (used_[i]) {
-      if (slots_[i].first == key) return slots_[i].second;
-      i = (i + 1) & mask_;
-    }
-    used_[i] = 1;
-    slots_[i] = {key, Value{}};
-    ++size_;
-    return slots_[i].second;
-  }
+  Value& operator[](const Key& key) { return *Emplace(key).first; }
+
+  // True when `key` was not in the map (it is now, with a value-initialised value).
+  bool Insert(const Key& key) { return Emplace(key).second; }
 
   std::size_t size() const { return size_; }
 
@@ -62,6 +59,18 @@ class FlatMap {
   }
 
  private:
+  std::pair<Value*, bool> Emplace(const Key& key) {
+    if (2 * (size_ + 1) > slots_.size()) Rehash(2 * slots_.size());
+    std::size_t i = hash_(key) & mask_;
+    while (used_[i]) {
+      if (slots_[i].first == key) return {&slots_[i].second, false};
+      i = (i + 1) & mask_;
+    }
+    used_[i] = 1;
+    slots_[i] = {key, Value{}};
+    ++size_;
+    return {&slots_[i].second, true};
+  }
   static std::size_t CapacityFor(std::size_t n) {
     std::size_t c = 16;
     while (c < 2 * n) c *= 2;
@@ -89,4 +98,4 @@ class FlatMap {
   std::size_t size_ = 0;
 };
 
-}  // namespace headway::octree::internal
+}  // namespace headway::core
