@@ -42,6 +42,8 @@ class PointIndex {
       order_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[i])]++)] =
           static_cast<int>(i);
     }
+    sorted_.reserve(points.size());
+    for (const int i : order_) sorted_.push_back(points[static_cast<std::size_t>(i)]);
   }
 
   // Calls f(index) for every point in the 3 x 3 cells around q.
@@ -58,18 +60,25 @@ class PointIndex {
     }
   }
 
-  // The nearest point within `max_distance` (<= the cell size), or -1.
+  // The nearest point within `max_distance` (<= the cell size), or -1. The three cells of a row
+  // are one run of the cell-ordered copy, read in ForNear's order (the same point on ties).
   int Nearest(const Eigen::Vector2d& q, double max_distance) const {
+    const Eigen::Vector2i c = CellOf(q);
+    const int x0 = std::max(0, c.x() - 1), x1 = std::min(width_ - 1, c.x() + 1);
     int best = -1;
     double best_d2 = max_distance * max_distance;
-    ForNear(q, [&](int i) {
-      const double d2 = (points_[static_cast<std::size_t>(i)] - q).squaredNorm();
-      if (d2 < best_d2) {
-        best_d2 = d2;
-        best = i;
+    for (int y = std::max(0, c.y() - 1); x0 <= x1 && y <= std::min(height_ - 1, c.y() + 1); ++y) {
+      const std::size_t row = static_cast<std::size_t>(y) * width_;
+      const int end = start_[row + static_cast<std::size_t>(x1) + 1];
+      for (int k = start_[row + static_cast<std::size_t>(x0)]; k < end; ++k) {
+        const double d2 = (sorted_[static_cast<std::size_t>(k)] - q).squaredNorm();
+        if (d2 < best_d2) {
+          best_d2 = d2;
+          best = k;
+        }
       }
-    });
-    return best;
+    }
+    return best < 0 ? -1 : order_[static_cast<std::size_t>(best)];
   }
 
  private:
@@ -85,6 +94,7 @@ class PointIndex {
   int width_ = 0, height_ = 0;
   std::vector<int> start_{0};
   std::vector<int> order_;
+  std::vector<Eigen::Vector2d> sorted_;  // points_ in order_: a cell's points side by side
 };
 
 // A node's points (referenced, not copied) and their unit normals: across the line fitted to the
