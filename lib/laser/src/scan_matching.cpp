@@ -433,8 +433,10 @@ Match BranchAndBoundMatcher::Search(const std::vector<Eigen::Vector2d>& points,
                  static_cast<std::size_t>(p.x() + dx)];
       }
     } else {
-      // Level::At without its branches: a scan reaching past the submap puts most candidates
-      // here, where the bounds test mispredicts (half of a loop search's time on freiburg-079).
+      // Level::At inlined, one unsigned comparison per axis: a scan reaching past the submap puts
+      // most candidates here (half of a loop search's time on freiburg-079). Tried and slower:
+      // masks instead of the branch, and reading the points `window` cells inside the grid
+      // unchecked for every candidate.
       const std::uint8_t* v = l.value.data();
       const auto w = static_cast<unsigned>(l.width), h = static_cast<unsigned>(l.height);
       for (const auto& p : rotated[a]) {
