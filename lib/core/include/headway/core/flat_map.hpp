@@ -1,5 +1,5 @@
 #pragma once
-// An open-addressing hash map (linear probing, power-of-two capacity, at most half full) for
+// An open-addressing hash map (linear probing, power-of-two capacity, at most 3/4 full) for
 // per-voxel accumulators and sets: many small keys inserted and never erased, where
 // std::unordered_map's node per entry and pointer chase per lookup cost more than the update
 // itself (the 7-Scenes octree: 12.8 % of its samples in the cloud's unordered_map alone).
@@ -45,7 +45,7 @@ class FlatMap {
 
   // Room for `n` entries without a rehash, so that Home() stays valid while they are added.
   void Reserve(std::size_t n) {
-    if (2 * n > slots_.size()) Rehash(CapacityFor(n));
+    if (4 * n > 3 * slots_.size()) Rehash(CapacityFor(n));
   }
   // The slot a key's probe starts at: keys visited in this order walk the table forwards.
   std::size_t Home(const Key& key) const { return hash_(key) & mask_; }
@@ -60,7 +60,7 @@ class FlatMap {
 
  private:
   std::pair<Value*, bool> Emplace(const Key& key) {
-    if (2 * (size_ + 1) > slots_.size()) Rehash(2 * slots_.size());
+    if (4 * (size_ + 1) > 3 * slots_.size()) Rehash(2 * slots_.size());
     std::size_t i = hash_(key) & mask_;
     while (used_[i]) {
       if (slots_[i].first == key) return {&slots_[i].second, false};
@@ -73,7 +73,7 @@ class FlatMap {
   }
   static std::size_t CapacityFor(std::size_t n) {
     std::size_t c = 16;
-    while (c < 2 * n) c *= 2;
+    while (3 * c < 4 * n) c *= 2;
     return c;
   }
   void Rehash(std::size_t capacity) {
