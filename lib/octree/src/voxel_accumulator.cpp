@@ -56,16 +56,38 @@ void VoxelAccumulator::Add(const pointcloud::ColorCloud& cloud) {
 }
 
 pointcloud::ColorCloud VoxelAccumulator::Centroids() const {
-  std::vector<std::pair<Key, const Sum*>> voxels;
-  voxels.reserve(sums_.size());
-  sums_.ForEach([&](const Key& key, const Sum& sum) { voxels.emplace_back(key, &sum); });
-  std::sort(voxels.begin(), voxels.end(), [](const auto& u, const auto& v) {
-    return std::tie(u.first.k, u.first.j, u.first.i) < std::tie(v.first.k, v.first.j, v.first.i);
+  // PCL's order (z index, then y, then x). Indices within +-2^20 (21 km at 2 cm) sort as one
+  // integer, biased and packed z-y-x, which orders them alike and sorts twice as fast (9 M voxels
+  // of the simulated roadway); beyond that, as a tuple.
+  constexpr std::int64_t kBias = std::int64_t{1} << 20;
+  bool packable = true;
+  sums_.ForEach([&](const Key& key, const Sum&) {
+    for (const std::int32_t v : {key.i, key.j, key.k}) packable &= v >= -kBias && v < kBias;
   });
+  std::vector<std::pair<std::uint64_t, const Sum*>> packed;
+  std::vector<std::pair<Key, const Sum*>> voxels;
+  if (packable) {
+    packed.reserve(sums_.size());
+    sums_.ForEach([&](const Key& key, const Sum& sum) {
+      packed.emplace_back(static_cast<std::uint64_t>(key.k + kBias) << 42 |
+                              static_cast<std::uint64_t>(key.j + kBias) << 21 |
+                              static_cast<std::uint64_t>(key.i + kBias),
+                          &sum);
+    });
+    std::sort(packed.begin(), packed.end(),
+              [](const auto& u, const auto& v) { return u.first < v.first; });
+  } else {
+    voxels.reserve(sums_.size());
+    sums_.ForEach([&](const Key& key, const Sum& sum) { voxels.emplace_back(key, &sum); });
+    std::sort(voxels.begin(), voxels.end(), [](const auto& u, const auto& v) {
+      return std::tie(u.first.k, u.first.j, u.first.i) < std::tie(v.first.k, v.first.j, v.first.i);
+    });
+  }
+  const std::size_t count = sums_.size();
   pointcloud::ColorCloud out;
-  out.resize(voxels.size());
-  for (std::size_t m = 0; m < voxels.size(); ++m) {
-    const Sum& s = *voxels[m].second;
+  out.resize(count);
+  for (std::size_t m = 0; m < count; ++m) {
+    const Sum& s = packable ? *packed[m].second : *voxels[m].second;
     const float n = static_cast<float>(s.n);
     pcl::PointXYZRGB& q = out[m];
     q.x = s.x / n;

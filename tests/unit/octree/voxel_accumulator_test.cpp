@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <tuple>
 
 namespace headway::octree::internal {
 namespace {
@@ -48,6 +49,33 @@ TEST(VoxelAccumulator, IsPclsVoxelGridOfTheConcatenation) {
       ASSERT_EQ(ours[i].rgba, pcl[i].rgba) << "voxel " << i;
     }
     EXPECT_LT(worst, 1e-5) << "metres, at 40 m from the origin";
+  }
+}
+
+// Voxel indices beyond +-2^20 (here 30 km from the origin at 2 cm) take the tuple sort: the same
+// order, z index then y then x, as the packed sort nearer the origin.
+TEST(VoxelAccumulator, FarVoxelsInTheSameOrder) {
+  for (const float far : {0.0f, 30000.0f}) {
+    VoxelAccumulator acc(0.02);
+    pointcloud::ColorCloud cloud;
+    for (const float z : {0.5f, -0.5f}) {
+      for (const float y : {-1.0f, 1.0f}) {
+        for (const float x : {far + 0.3f, -far - 0.3f, 0.1f}) {
+          pcl::PointXYZRGB p;
+          p.x = x;
+          p.y = y;
+          p.z = z;
+          cloud.push_back(p);
+        }
+      }
+    }
+    acc.Add(cloud);
+    const pointcloud::ColorCloud out = acc.Centroids();
+    ASSERT_EQ(out.size(), cloud.size()) << far;
+    for (std::size_t m = 1; m < out.size(); ++m) {
+      const auto before = std::make_tuple(out[m - 1].z, out[m - 1].y, out[m - 1].x);
+      EXPECT_LT(before, std::make_tuple(out[m].z, out[m].y, out[m].x)) << far << " voxel " << m;
+    }
   }
 }
 
