@@ -106,22 +106,27 @@ ColorCloud VoxelGrid(const ColorCloud::ConstPtr& in, float leaf) {
   return out;
 }
 
-ColorCloud RemoveStatisticalOutliers(const ColorCloud::ConstPtr& in, int mean_k,
-                                     double stddev_mul) {
+namespace {
+// One of the plugin's two outlier filters (the parallel one or PCL's own), as a cloud or an error.
+using OutlierFn = int (*)(const ColorCloud::ConstPtr&, int, double, ColorCloud&);
+ColorCloud Outliers(OutlierFn PluginApi::*fn, const ColorCloud::ConstPtr& in, int mean_k,
+                    double stddev_mul) {
   ColorCloud out;
-  if (Plugin().outlier_removal(in, mean_k, stddev_mul, out) != 0) {
+  if ((Plugin().*fn)(in, mean_k, stddev_mul, out) != 0) {
     throw std::runtime_error("PCL's statistical outlier removal failed");
   }
   return out;
 }
+}  // namespace
+
+ColorCloud RemoveStatisticalOutliers(const ColorCloud::ConstPtr& in, int mean_k,
+                                     double stddev_mul) {
+  return Outliers(&PluginApi::outlier_removal, in, mean_k, stddev_mul);
+}
 
 ColorCloud RemoveStatisticalOutliersWithPcl(const ColorCloud::ConstPtr& in, int mean_k,
                                             double stddev_mul) {
-  ColorCloud out;
-  if (Plugin().outlier_removal_pcl(in, mean_k, stddev_mul, out) != 0) {
-    throw std::runtime_error("PCL's statistical outlier removal failed");
-  }
-  return out;
+  return Outliers(&PluginApi::outlier_removal_pcl, in, mean_k, stddev_mul);
 }
 
 }  // namespace headway::pointcloud
