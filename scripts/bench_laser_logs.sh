@@ -5,15 +5,19 @@
 # and rotational error and the maximum translational error (a gross failure shows there first).
 # Also scans per second and, where the log's stamps are real, the multiple of real time, and how
 # the front end carried the scans (matched / degenerate / odometry). Measures only.
+# With JUDGE=1 it also asks scripts/laser_worst_relations.py (python3-numpy, python3-scipy) which
+# of the relations over 0.3 m the scans themselves put down to the reference, and adds the
+# maximum error over the rest.
 #   scripts/bench_laser_logs.sh [LOG ...]   (default: every *-corrected.log.gz; SEEDS="1 2 3";
 #                                            DATA from HEADWAY_DATA or ../shared/data; extra grid
-#                                            flags in GRID_FLAGS)
+#                                            flags in GRID_FLAGS; JUDGE=1)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DATA=${HEADWAY_DATA:-../shared/data}
 H=${HEADWAY:-build/apps/headway}
 SEEDS=${SEEDS:-"1 2 3"}
 GRID_FLAGS=${GRID_FLAGS:-}
+JUDGE=${JUDGE:-0}
 OUT=${BENCH_OUT:-$(mktemp -d)}
 mkdir -p "$OUT"
 [ -n "${BENCH_OUT:-}" ] || trap 'rm -rf "$OUT"' EXIT
@@ -25,8 +29,8 @@ if [ ${#logs[@]} -eq 0 ]; then
   done
 fi
 
-echo "| log | seed | mean m | mean deg | max m | max deg | scans/s | x real time | matched / degenerate / odometry | loops |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "| log | seed | mean m | mean deg | max m | max deg | scans/s | x real time | matched / degenerate / odometry | loops | max m not the reference's |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for log in "${logs[@]}"; do
   file="$DATA/laser/$log-corrected.log.gz"
   [ -f "$file" ] || { echo "bench_laser_logs: no $file" >&2; continue; }
@@ -37,7 +41,13 @@ for log in "${logs[@]}"; do
     [ -f "$OUT/$log-rel.txt" ] ||
       "$H" evaluate --gt "$d/log_poses.txt" --make-relations "$OUT/$log-rel.txt" >/dev/null
     "$H" evaluate --relations "$OUT/$log-rel.txt" --est "$d/laser_trajectory.txt" >"$d/eval.txt"
-    awk -v lg="$log" -v seed="$seed" -v summary="$d/grid_summary.txt" -v poses="$d/log_poses.txt" '
+    judged="-"
+    if [ "$JUDGE" = 1 ]; then
+      /usr/bin/python3 scripts/laser_worst_relations.py "$file" "$OUT/$log-rel.txt" \
+        "$d/log_poses.txt" "$d/laser_trajectory.txt" >"$d/judge.txt"
+      judged=$(awk '/^summary:/ { print $NF == "m" ? $(NF - 1) : $NF }' "$d/judge.txt")
+    fi
+    awk -v lg="$log" -v seed="$seed" -v summary="$d/grid_summary.txt" -v poses="$d/log_poses.txt" -v judged="$judged" '
       $1 == "relations.translational_error" { t = $2 }
       $1 == "relations.rotational_error" { r = $2 }
       $1 == "relations.max_translational_error" { mt = $2 }
@@ -58,8 +68,8 @@ for log in "${logs[@]}"; do
         if (s["stamps_renumbered"] == "yes") real = 0
         span = last - first
         rt = (real && span > 0 && s["seconds_total"] > 0) ? sprintf("%.0f", span / s["seconds_total"]) : "-"
-        printf "| %s | %s | %.3f | %.2f | %.3f | %.2f | %s | %s | %s / %s / %s | %s |\n", lg, seed, t, r, mt, mr,
-          s["scans_per_second"], rt, s["scans_matched"], s["scans_degenerate"], s["scans_odometry"], s["loops"]
+        printf "| %s | %s | %.3f | %.2f | %.3f | %.2f | %s | %s | %s / %s / %s | %s | %s |\n", lg, seed, t, r, mt, mr,
+          s["scans_per_second"], rt, s["scans_matched"], s["scans_degenerate"], s["scans_odometry"], s["loops"], judged
       }' "$d/eval.txt"
   done
 done

@@ -49,6 +49,34 @@ void LoopCloser::Accept(Pending& p, core::PoseGraph2* graph) {
   ++loops_since_optimization_;
 }
 
+bool LoopCloser::Awaiting(const Pending& p) const {
+  const std::size_t span =
+      static_cast<std::size_t>(std::max(1, o_.loop_every) * std::max(0, o_.loop_confirm_nodes));
+  return !p.accepted && stats_->nodes - p.node_count <= span;
+}
+
+bool LoopCloser::Distinct(const Pending& a, std::size_t node_count, double driven) const {
+  const std::size_t nodes = std::max(a.node_count, node_count) - std::min(a.node_count, node_count);
+  return nodes >= static_cast<std::size_t>(std::max(1, o_.loop_every)) ||
+         std::abs(a.driven - driven) >= std::max(1, o_.loop_every) * o_.node_translation;
+}
+
+bool LoopCloser::CanConfirm(const Pending& p, double driven) const {
+  return Awaiting(p) && Distinct(p, stats_->nodes, driven);
+}
+
+void LoopCloser::SearchIfDue(int id, const std::vector<Eigen::Vector2d>& points,
+                             const std::vector<Eigen::Vector2d>& normals,
+                             const LocalTrajectory& front, core::PoseGraph2* graph) {
+  const double driven = front.driven()[static_cast<std::size_t>(id)];
+  if (stats_->nodes % static_cast<std::size_t>(std::max(1, o_.loop_every)) == 0) {
+    Search(id, points, normals, front, graph);
+  } else if (std::any_of(pending_.begin(), pending_.end(),
+                         [&](const Pending& p) { return CanConfirm(p, driven); })) {
+    Search(id, points, normals, front, graph, true);
+  }
+}
+
 bool LoopCloser::OptimizationDue(bool at_end) const {
   return loops_since_optimization_ > 0 &&
          (at_end || nodes_since_optimization_ >= static_cast<std::size_t>(o_.optimize_every));
@@ -147,7 +175,7 @@ bool LoopCloser::Verify(const core::Pose2& predicted, const Eigen::Vector2d& win
 
 void LoopCloser::Search(int id, const std::vector<Eigen::Vector2d>& points,
                         const std::vector<Eigen::Vector2d>& normals, const LocalTrajectory& front,
-                        core::PoseGraph2* graph) {
+                        core::PoseGraph2* graph, bool confirming_only) {
   const auto t_loop = std::chrono::steady_clock::now();
   const std::size_t k = static_cast<std::size_t>(id);
   const std::vector<double>& driven = front.driven();
@@ -159,8 +187,16 @@ void LoopCloser::Search(int id, const std::vector<Eigen::Vector2d>& points,
     double distance;        // from the submap's centre, metres
   };
   std::vector<Near> near;
+  std::set<int> awaited;  // reference nodes of the submaps with a candidate awaiting confirmation
+  if (confirming_only) {
+    ++stats_->loop_confirm_searches;
+    for (const Pending& p : pending_) {
+      if (CanConfirm(p, driven[k])) awaited.insert(p.edge.from);
+    }
+  }
   for (const auto& s : front.submaps()) {
     if (!s->finished || !s->matcher) continue;
+    if (confirming_only && !awaited.count(s->reference)) continue;
     // Not against the submaps the node's own recent trajectory just built.
     if (id - s->nodes.back() < o_.scans_per_submap) continue;
     const core::Pose2 in_submap = SubmapToMap(*s, front, *graph).Inverse() * graph->vertices.at(id);
@@ -242,9 +278,11 @@ void LoopCloser::Search(int id, const std::vector<Eigen::Vector2d>& points,
               front.local()[static_cast<std::size_t>(s.reference)].Inverse() * measured,
               information};
     p.correction = near[i].in_submap.Inverse() * measured;
+    p.node_count = stats_->nodes;
+    p.driven = driven[k];
     bool confirmed = false;
     for (Pending& q : pending_) {
-      if (q.edge.to != id && Consistent(q.correction, p.correction)) {
+      if (Distinct(q, p.node_count, p.driven) && Consistent(q.correction, p.correction)) {
         confirmed = true;
         Accept(q, graph);
       }

@@ -3,7 +3,8 @@
 // against the finished submaps near it, in a window that grows with the path driven since the
 // submap was last anchored; a candidate is refined with Ceres, checked for overlap, (with
 // front_end.fuse) gated on the drift and refused on the window's edge, and kept only when another
-// candidate within loop_confirm_nodes implies the same correction. Optimisation is the SE(2) pose
+// candidate within loop_confirm_nodes implies the same correction (the nodes after a candidate
+// are searched against its submap until then). Optimisation is the SE(2) pose
 // graph of `optimize` with a robust loss on loop edges; loops whose whitened residual then exceeds
 // loop_reject_sigmas are removed.
 //
@@ -30,9 +31,19 @@ class LoopCloser {
   // Searches node `id`, whose matched returns (laser frame) and their normals (with
   // front_end.fuse) are given, against the finished submaps of `front`; adds the loops it
   // accepts to `graph`, which holds the node already.
+  // `confirming_only`: only against the submaps of candidates awaiting confirmation.
   void Search(int id, const std::vector<Eigen::Vector2d>& points,
               const std::vector<Eigen::Vector2d>& normals, const LocalTrajectory& front,
-              core::PoseGraph2* graph);
+              core::PoseGraph2* graph, bool confirming_only = false);
+  // After NodeAdded: every loop_every-th node is searched against every submap near it. A
+  // candidate found within the last loop_every * loop_confirm_nodes nodes awaits a second that
+  // agrees with it from a distinct view (Distinct); a node in between that is such a view is
+  // searched too, against the submaps of those candidates only. Where nodes lie a metre apart,
+  // the next node can then confirm a revisit a few nodes long, or one at the end of a log; where
+  // they lie 0.1 m apart nothing changes.
+  void SearchIfDue(int id, const std::vector<Eigen::Vector2d>& points,
+                   const std::vector<Eigen::Vector2d>& normals, const LocalTrajectory& front,
+                   core::PoseGraph2* graph);
 
   void NodeAdded() { ++nodes_since_optimization_; }
   // New loops exist and optimize_every nodes passed (`at_end`: new loops exist).
@@ -50,7 +61,9 @@ class LoopCloser {
   // A loop candidate awaiting confirmation: the edge and the correction it implies.
   struct Pending {
     core::Edge2 edge;
-    core::Pose2 correction;  // predicted pose in the submap^-1 * found pose
+    core::Pose2 correction;      // predicted pose in the submap^-1 * found pose
+    std::size_t node_count = 0;  // nodes in the graph when it was found
+    double driven = 0.0;         // metres driven to its node
     bool accepted = false;
   };
   // A candidate for node `id` at `found` in a submap, or why not (false).
@@ -58,6 +71,15 @@ class LoopCloser {
               const Eigen::Matrix3d& match_information, core::Pose2* measured,
               Eigen::Matrix3d* information);
   bool Consistent(const core::Pose2& a, const core::Pose2& b) const;
+  bool Awaiting(const Pending& p) const;
+  // A node (the graph's node_count-th, `driven` metres along) is a view distinct from candidate
+  // `a`'s when loop_every nodes apart (as the regular searches are), or loop_every *
+  // node_translation metres apart (0.3 m: where nodes are sparse, as in logs of scans a metre
+  // apart, the next node). Nearer, it sees nearly the same scan, and a place that aliases would
+  // confirm itself.
+  bool Distinct(const Pending& a, std::size_t node_count, double driven) const;
+  // `p` awaits confirmation and the current node, `driven` metres along, may give it.
+  bool CanConfirm(const Pending& p, double driven) const;
   void Accept(Pending& p, core::PoseGraph2* graph);
 
   const SlamOptions o_;

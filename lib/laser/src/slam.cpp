@@ -96,9 +96,7 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
     }
     ++stats.nodes;
     loops.NodeAdded();
-    if (o.loop_closure && stats.nodes % static_cast<std::size_t>(o.loop_every) == 0) {
-      loops.Search(id, added.points, added.normals, front, &graph);
-    }
+    if (o.loop_closure) loops.SearchIfDue(id, added.points, added.normals, front, &graph);
     if (loops.OptimizationDue(false)) loops.Optimize(front, &graph);
   }
   if (loops.OptimizationDue(true)) loops.Optimize(front, &graph);

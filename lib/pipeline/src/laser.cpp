@@ -85,13 +85,14 @@ std::string GridSummary(const std::string& mode, bool renumbered, std::size_t sc
   if (s) {
     buf = fmt::sprintf(
         "scans_matched: %zu\nscans_degenerate: %zu\nscans_odometry: %zu\nscans_unmatched: %zu\n"
-        "nodes: %zu\nsubmaps: %zu\nloop_searches: %zu\nloop_candidates: %zu\nloops: %zu\n"
+        "nodes: %zu\nsubmaps: %zu\nloop_searches: %zu\nloop_confirm_searches: %zu\n"
+        "loop_candidates: %zu\nloops: %zu\n"
         "loops_rejected: %zu\nloops_gated: %zu\nloops_on_edge: %zu\noptimizations: %zu\n"
         "mean_match_score: %.3f\nseconds_matching: %.3f\nseconds_loops: %.3f\n"
         "seconds_optimizing: %.3f\nrefine_pairs: %zu\nseconds_refining: %.3f\n",
         s->scans_matched, s->scans_degenerate, s->scans_odometry, s->scans_unmatched, s->nodes,
-        s->submaps, s->loop_searches, s->loop_candidates, s->loops, s->loops_rejected,
-        s->loops_gated, s->loops_on_edge, s->optimizations, s->mean_match_score,
+        s->submaps, s->loop_searches, s->loop_confirm_searches, s->loop_candidates, s->loops,
+        s->loops_rejected, s->loops_gated, s->loops_on_edge, s->optimizations, s->mean_match_score,
         s->seconds_matching, s->seconds_loops, s->seconds_optimizing, s->refine_pairs,
         s->seconds_refining);
     text += buf;

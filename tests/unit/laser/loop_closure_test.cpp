@@ -1,6 +1,7 @@
 // The laser SLAM's loop closure alone, fed by the front end on synthetic scans: the loops it
-// accepts agree with the truth, optimisation brings the drifted laps together, and in a
-// featureless corridor driven there and back no loop slides the map along the corridor.
+// accepts agree with the truth, optimisation brings the drifted laps together, candidates are
+// confirmed by the nodes after them, and in a featureless corridor driven there and back no loop
+// slides the map along the corridor.
 #include "../../../lib/laser/src/loop_closure.hpp"
 
 #include <gtest/gtest.h>
@@ -44,8 +45,7 @@ Closed Close(const std::vector<synthetic::Segment>& world, const std::vector<cor
     }
     ++c.stats.nodes;
     closer.NodeAdded();
-    if (c.stats.nodes % static_cast<std::size_t>(o.loop_every) == 0)
-      closer.Search(id, added.points, added.normals, front, &c.graph);
+    closer.SearchIfDue(id, added.points, added.normals, front, &c.graph);
     if (closer.OptimizationDue(false)) closer.Optimize(front, &c.graph);
   }
   if (closer.OptimizationDue(true)) closer.Optimize(front, &c.graph);
@@ -143,6 +143,28 @@ TEST(LoopCloser, NoLoopSlidesAlongAFeaturelessCorridor) {
     EXPECT_LT(Whitened(c, path, from, to), o.loop_reject_sigmas) << from << " -> " << to;
   }
   EXPECT_GT(c.stats.loop_candidates, 0u);
+}
+
+// Searched only every 10th node, with nodes 0.1 m apart and a distinct view 10 x 0.05 = 0.5 m
+// away: a candidate awaiting confirmation has the nodes from 0.5 m on searched against its
+// submap, so loops are confirmed off the rhythm, and none of them disagrees with the truth.
+TEST(LoopCloser, CandidatesAreConfirmedByTheNextNodes) {
+  const auto path = synthetic::Path(2);
+  OdometryNoise noise;
+  noise.seed = 4;
+  const auto odom = NoisyOdometry(path, noise);
+  SlamOptions o;
+  o.loop_every = 10;
+  o.node_translation = 0.05;  // every pose is still a node
+  const Closed c = Close(synthetic::World(), path, odom, o);
+  EXPECT_GT(c.stats.loop_confirm_searches, 0u);
+  // Every pose is a node here (0.1 m apart), so node id k is the (k + 1)-th node.
+  std::size_t off_rhythm = 0;
+  for (const auto& [from, to] : c.loops) {
+    if ((to + 1) % o.loop_every != 0) ++off_rhythm;
+    EXPECT_LT(Whitened(c, path, from, to), o.loop_reject_sigmas) << from << " -> " << to;
+  }
+  EXPECT_GT(off_rhythm, 0u);
 }
 
 }  // namespace

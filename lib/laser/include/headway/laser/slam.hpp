@@ -279,6 +279,9 @@ struct SlamStats {
   std::size_t loop_searches = 0, loop_candidates = 0, loops = 0, loops_rejected = 0;
   std::size_t loops_gated = 0;    // candidates the drift since the submap's anchor cannot explain
   std::size_t loops_on_edge = 0;  // candidates whose optimum lay on the search window's edge
+  // Nodes off the loop_every rhythm searched only against the submaps of candidates awaiting
+  // confirmation.
+  std::size_t loop_confirm_searches = 0;
   std::size_t optimizations = 0;
   std::size_t refine_pairs = 0;  // ICP edges of the refinement's last round
   double mean_match_score = 0.0;
