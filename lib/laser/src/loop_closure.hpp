@@ -3,9 +3,9 @@
 // against the finished submaps near it, in a window that grows with the path driven since the
 // submap was last anchored; a candidate is refined with Ceres, checked for overlap, (with
 // front_end.fuse) gated on the drift and refused on the window's edge, and kept only when another
-// candidate within loop_confirm_nodes implies the same correction (the nodes after a candidate
-// are searched against its submap until then). Optimisation is the SE(2) pose
-// graph of `optimize` with a robust loss on loop edges; loops whose whitened residual then exceeds
+// candidate from a distinct view within loop_confirm_nodes implies the same correction (such views
+// are searched against the candidate's submap until then). Optimisation is the SE(2) pose graph of
+// `optimize` with a robust loss on loop edges; loops whose whitened residual then exceeds
 // loop_reject_sigmas are removed.
 //
 // Frames: graph vertices are T_map_laser; a loop edge runs from a submap's reference node to the
