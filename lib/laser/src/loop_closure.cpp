@@ -220,6 +220,12 @@ void LoopCloser::Search(int id, const std::vector<Eigen::Vector2d>& points,
         std::clamp(o_.loop_linear_per_metre * d, o_.loop_linear_min, o_.loop_linear),
         std::clamp(o_.loop_angular_per_metre * d, o_.loop_angular_min, o_.loop_angular));
   }
+  // The score a candidate needs: loop_min_score, or (loop_score_from_front_end) the front end's
+  // mean score so far where that is lower: a loop need not match better than the front end's own
+  // matches do in this place and with this sensor.
+  const double min_score = o_.loop_score_from_front_end && front.mean_match_score() > 0.0
+                               ? std::min(o_.loop_min_score, front.mean_match_score())
+                               : o_.loop_min_score;
   // Branch and bound on at most loop_points points (every n-th), refinement on all.
   std::vector<Eigen::Vector2d> sparse;
   const std::size_t every =
@@ -234,8 +240,8 @@ void LoopCloser::Search(int id, const std::vector<Eigen::Vector2d>& points,
     pool.emplace_back([&]() {
       for (std::size_t i = next++; i < near.size(); i = next++) {
         const Submap& s = *near[i].submap;
-        Match m = s.matcher->Search(sparse, near[i].in_submap, windows[i].x(), windows[i].y(),
-                                    o_.loop_min_score);
+        Match m =
+            s.matcher->Search(sparse, near[i].in_submap, windows[i].x(), windows[i].y(), min_score);
         if (m.score > 0.0) {
           const Refined refined = RefineWithCeres(*s.grid, points, m.pose, weights_);
           m.pose = refined.pose;
@@ -264,7 +270,7 @@ void LoopCloser::Search(int id, const std::vector<Eigen::Vector2d>& points,
                                 }),
                  pending_.end());
   for (std::size_t i = 0; i < near.size(); ++i) {
-    if (found[i].score < o_.loop_min_score) continue;
+    if (found[i].score < min_score) continue;
     ++stats_->loop_candidates;
     const Submap& s = *near[i].submap;
     core::Pose2 measured;

@@ -167,5 +167,24 @@ TEST(LoopCloser, CandidatesAreConfirmedByTheNextNodes) {
   EXPECT_GT(off_rhythm, 0u);
 }
 
+// A loop threshold above what any match in the hall scores finds nothing; with
+// loop_score_from_front_end the front end's own mean score is the threshold, and the loops it
+// then accepts agree with the truth.
+TEST(LoopCloser, ThresholdFromTheFrontEndsScores) {
+  const auto path = synthetic::Path(2);
+  OdometryNoise noise;
+  noise.seed = 4;
+  const auto odom = NoisyOdometry(path, noise);
+  SlamOptions o;
+  o.loop_min_score = 0.99;
+  EXPECT_EQ(Close(synthetic::World(), path, odom, o).loops.size(), 0u);
+  o.loop_score_from_front_end = true;
+  const Closed c = Close(synthetic::World(), path, odom, o);
+  EXPECT_GT(c.loops.size(), 5u);
+  for (const auto& [from, to] : c.loops) {
+    EXPECT_LT(Whitened(c, path, from, to), o.loop_reject_sigmas) << from << " -> " << to;
+  }
+}
+
 }  // namespace
 }  // namespace headway::laser::internal

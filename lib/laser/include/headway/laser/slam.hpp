@@ -134,6 +134,8 @@ struct SlamOptions {
   double loop_angular_min = 0.05;
   double loop_min_score = 0.65;  // mean probability of the scan's cells ...
   double loop_unknown = 0.5;     // ... unseen cells counting as this (no evidence)
+  // The threshold is the lower of loop_min_score and the front end's mean match score so far.
+  bool loop_score_from_front_end = false;
   // A loop's scan must overlap what the submap saw (fraction of its points on observed cells),
   // and its origin must lie in the submap's observed free space.
   double loop_min_overlap = 0.6;
@@ -246,6 +248,7 @@ void Fields(Io& io, SlamOptions& o) {
   io.Field("loop_angular_min", o.loop_angular_min);
   io.Field("loop_min_score", o.loop_min_score);
   io.Field("loop_unknown", o.loop_unknown);
+  io.Field("loop_score_from_front_end", o.loop_score_from_front_end);
   io.Field("loop_min_overlap", o.loop_min_overlap);
   io.Field("loop_levels", o.loop_levels);
   io.Field("loop_points", o.loop_points);
