@@ -77,14 +77,31 @@ double Whitened(const Closed& c, const std::vector<core::Pose2>& path, int from,
   return 0.0;
 }
 
+// No accepted loop claims, in its own sigmas, an offset the truth refutes (loop_reject_sigmas).
+void ExpectLoopsWithinTheirSigmas(const Closed& c, const std::vector<core::Pose2>& path,
+                                  const SlamOptions& o) {
+  for (const auto& [from, to] : c.loops) {
+    EXPECT_LT(Whitened(c, path, from, to), o.loop_reject_sigmas) << from << " -> " << to;
+  }
+}
+
+// Two laps of the hall and their odometry, drifting 1.5 deg/m (seed 4).
+struct Laps {
+  std::vector<core::Pose2> path = synthetic::Path(2), odom;
+  Laps() {
+    OdometryNoise noise;
+    noise.seed = 4;
+    odom = NoisyOdometry(path, noise);
+  }
+};
+
 // Two laps of the hall from odometry drifting 1.5 deg/m: loops within centimetres of the truth,
 // none surer than its error allows, and the optimised graph far nearer the truth than the
 // odometry.
 TEST(LoopCloser, AcceptedLoopsAgreeWithTheTruth) {
-  const auto path = synthetic::Path(2);
-  OdometryNoise noise;
-  noise.seed = 4;
-  const auto odom = NoisyOdometry(path, noise);
+  const Laps laps;
+  const auto& path = laps.path;
+  const auto& odom = laps.odom;
   const Closed c = Close(synthetic::World(), path, odom, SlamOptions{});
   ASSERT_GT(c.loops.size(), 5u);
   EXPECT_GE(c.stats.loop_candidates, c.loops.size());
@@ -102,10 +119,7 @@ TEST(LoopCloser, AcceptedLoopsAgreeWithTheTruth) {
   EXPECT_LT(xy[xy.size() / 2], 0.03);
   EXPECT_LT(th[th.size() / 2], 0.01);
   EXPECT_LT(xy.back(), 0.25);
-  for (const auto& [from, to] : c.loops) {
-    EXPECT_LT(Whitened(c, path, from, to), SlamOptions{}.loop_reject_sigmas)
-        << from << " -> " << to;
-  }
+  ExpectLoopsWithinTheirSigmas(c, path, SlamOptions{});
   double worst = 0.0;
   for (const auto& [id, pose] : c.graph.vertices) {
     const core::Pose2 truth = path[0].Inverse() * path[static_cast<std::size_t>(id)];
@@ -139,9 +153,7 @@ TEST(LoopCloser, NoLoopSlidesAlongAFeaturelessCorridor) {
   const Closed c = Close(synthetic::Corridor(60.0, 4.0), path, odom, o);
   // Measured: 734 loops of 736 candidates, up to 1.18 m off the truth, each along the corridor
   // where it keeps the prior and holds no information; in its own sigmas none is beyond 1.9.
-  for (const auto& [from, to] : c.loops) {
-    EXPECT_LT(Whitened(c, path, from, to), o.loop_reject_sigmas) << from << " -> " << to;
-  }
+  ExpectLoopsWithinTheirSigmas(c, path, o);
   EXPECT_GT(c.stats.loop_candidates, 0u);
 }
 
@@ -149,41 +161,33 @@ TEST(LoopCloser, NoLoopSlidesAlongAFeaturelessCorridor) {
 // away: a candidate awaiting confirmation has the nodes from 0.5 m on searched against its
 // submap, so loops are confirmed off the rhythm, and none of them disagrees with the truth.
 TEST(LoopCloser, CandidatesAreConfirmedByTheNextNodes) {
-  const auto path = synthetic::Path(2);
-  OdometryNoise noise;
-  noise.seed = 4;
-  const auto odom = NoisyOdometry(path, noise);
+  const Laps laps;
   SlamOptions o;
   o.loop_every = 10;
   o.node_translation = 0.05;  // every pose is still a node
-  const Closed c = Close(synthetic::World(), path, odom, o);
+  const Closed c = Close(synthetic::World(), laps.path, laps.odom, o);
   EXPECT_GT(c.stats.loop_confirm_searches, 0u);
   // Every pose is a node here (0.1 m apart), so node id k is the (k + 1)-th node.
   std::size_t off_rhythm = 0;
   for (const auto& [from, to] : c.loops) {
     if ((to + 1) % o.loop_every != 0) ++off_rhythm;
-    EXPECT_LT(Whitened(c, path, from, to), o.loop_reject_sigmas) << from << " -> " << to;
   }
   EXPECT_GT(off_rhythm, 0u);
+  ExpectLoopsWithinTheirSigmas(c, laps.path, o);
 }
 
 // A loop threshold above what any match in the hall scores finds nothing; with
 // loop_score_from_front_end the front end's own mean score is the threshold, and the loops it
 // then accepts agree with the truth.
 TEST(LoopCloser, ThresholdFromTheFrontEndsScores) {
-  const auto path = synthetic::Path(2);
-  OdometryNoise noise;
-  noise.seed = 4;
-  const auto odom = NoisyOdometry(path, noise);
+  const Laps laps;
   SlamOptions o;
   o.loop_min_score = 0.99;
-  EXPECT_EQ(Close(synthetic::World(), path, odom, o).loops.size(), 0u);
+  EXPECT_EQ(Close(synthetic::World(), laps.path, laps.odom, o).loops.size(), 0u);
   o.loop_score_from_front_end = true;
-  const Closed c = Close(synthetic::World(), path, odom, o);
+  const Closed c = Close(synthetic::World(), laps.path, laps.odom, o);
   EXPECT_GT(c.loops.size(), 5u);
-  for (const auto& [from, to] : c.loops) {
-    EXPECT_LT(Whitened(c, path, from, to), o.loop_reject_sigmas) << from << " -> " << to;
-  }
+  ExpectLoopsWithinTheirSigmas(c, laps.path, o);
 }
 
 }  // namespace
