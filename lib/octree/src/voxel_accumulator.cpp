@@ -61,22 +61,21 @@ pointcloud::ColorCloud VoxelAccumulator::Centroids() const {
   // of the simulated roadway); beyond that, as a tuple.
   constexpr std::int64_t kBias = std::int64_t{1} << 20;
   bool packable = true;
-  sums_.ForEach([&](const Key& key, const Sum&) {
-    for (const std::int32_t v : {key.i, key.j, key.k}) packable &= v >= -kBias && v < kBias;
-  });
   std::vector<std::pair<std::uint64_t, const Sum*>> packed;
+  packed.reserve(sums_.size());
+  sums_.ForEach([&](const Key& key, const Sum& sum) {
+    for (const std::int32_t v : {key.i, key.j, key.k}) packable &= v >= -kBias && v < kBias;
+    packed.emplace_back(static_cast<std::uint64_t>(key.k + kBias) << 42 |
+                            static_cast<std::uint64_t>(key.j + kBias) << 21 |
+                            static_cast<std::uint64_t>(key.i + kBias),
+                        &sum);
+  });
   std::vector<std::pair<Key, const Sum*>> voxels;
   if (packable) {
-    packed.reserve(sums_.size());
-    sums_.ForEach([&](const Key& key, const Sum& sum) {
-      packed.emplace_back(static_cast<std::uint64_t>(key.k + kBias) << 42 |
-                              static_cast<std::uint64_t>(key.j + kBias) << 21 |
-                              static_cast<std::uint64_t>(key.i + kBias),
-                          &sum);
-    });
     std::sort(packed.begin(), packed.end(),
               [](const auto& u, const auto& v) { return u.first < v.first; });
   } else {
+    packed.clear();
     voxels.reserve(sums_.size());
     sums_.ForEach([&](const Key& key, const Sum& sum) { voxels.emplace_back(key, &sum); });
     std::sort(voxels.begin(), voxels.end(), [](const auto& u, const auto& v) {
