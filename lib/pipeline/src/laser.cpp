@@ -57,7 +57,7 @@ GridInput ResolveInput(const GridRequest& a) {
     }
   }
   if (!fs::exists(in.laser)) {
-    throw io::DataError(in.laser, "", "no such file: the input has no laser scans");
+    throw io::DataError(in.laser, "", "missing: the input has no laser scans");
   }
   return in;
 }
