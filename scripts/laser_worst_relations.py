@@ -59,7 +59,10 @@ def relation_error(g, r):
 
 
 def normals_of(p, tree):
-    _, nn = tree.query(p, k=5)
+    k = min(5, len(p))  # a scan of fewer returns than that (freiburg-campus has some) fits them all
+    if k < 2:
+        return np.tile([1.0, 0.0], (len(p), 1))
+    _, nn = tree.query(p, k=k)
     return np.array([np.linalg.eigh((q - q.mean(0)).T @ (q - q.mean(0)))[1][:, 0] for q in (p[k] for k in nn)])
 
 

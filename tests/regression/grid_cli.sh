@@ -38,8 +38,11 @@ slam "$WORK/aces_sim.log" aces_sim 0.03 0.5
 # A simulated 80 m corridor with smooth walls and sparse niches, driven there and back twice, from
 # seeded noisy odometry, scored against exact truth. Along the corridor only the niches and the
 # dead ends fix the position; the plain front end slides back at every scan (ATE 16.5 m, worst
-# relation 26 m). With front_end.fuse: measured 0.39 m ATE and 1.00 m worst relation (the
-# issue's aim, 0.3 m, is not met yet); a gross failure is above 2 m.
+# relation 26 m). With front_end.fuse: measured 0.27 m ATE and 1.18 m worst relation (0.39 m and
+# 0.96 m before the refinement's pairs kept only what they pin; seeds 2 and 3 0.22 / 0.19 m and
+# 1.03 / 1.05 m, against 1.05 / 0.46 m and 3.55 / 1.05 m before). The aim, 0.3 m, is not
+# met: the worst relations join the first scans to the later passes. A gross failure is above
+# 2 m.
 printf 'floor_plan:\n  length: 80\n  passes: 2\n' >"$WORK/corridor.yaml"
 printf 'grid:\n  slam:\n    front_end:\n      fuse: true\n' >"$WORK/fuse.yaml"
 "$HEADWAY" simulate --floor-plan corridor --config "$WORK/corridor.yaml" --out "$WORK/corridor" -q

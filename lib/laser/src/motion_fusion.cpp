@@ -28,10 +28,6 @@ Eigen::Matrix3d PropagateCovariance(const core::Pose2& prev, const Eigen::Matrix
   return F * P * F.transpose() + G * Q * G.transpose();
 }
 
-namespace {
-
-// L restricted to the directions where it exceeds `prior` (generalised eigenvalues of (L, prior)
-// of at least one); `dropped` is set when some direction is dropped.
 Eigen::Matrix3d Truncate(const Eigen::Matrix3d& L, const Eigen::Matrix3d& prior, bool& dropped) {
   // Generalised eigenvectors, V^T prior V = I, V^T L V = diag(lambda): lambda is how much more
   // L knows than the prior along each. L = prior V diag(lambda) V^T prior.
@@ -52,8 +48,6 @@ Eigen::Matrix3d Truncate(const Eigen::Matrix3d& L, const Eigen::Matrix3d& prior,
   const Eigen::Matrix3d kept = PV * lambda.asDiagonal() * PV.transpose();
   return 0.5 * (kept + kept.transpose());
 }
-
-}  // namespace
 
 Fusion FuseMatch(const core::Pose2& predicted, const Eigen::Matrix3d& predicted_covariance,
                  const core::Pose2& matched, const Eigen::Matrix3d& match_information, double gate,

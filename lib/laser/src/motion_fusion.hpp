@@ -36,6 +36,10 @@ struct Fusion {
   Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
 };
 
+// L restricted to the directions where it exceeds `prior` (generalised eigenvalues of (L, prior)
+// of at least one); `dropped` is set when some direction is dropped.
+Eigen::Matrix3d Truncate(const Eigen::Matrix3d& L, const Eigen::Matrix3d& prior, bool& dropped);
+
 // Fuses the prediction (pose, covariance) with a match (pose, information), the match only
 // along the directions where it knows more than the prediction (and, when given, than
 // `trusted_covariance`, the uncertainty the result will be trusted with): accepted when the

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "graph_options.hpp"
+#include "motion_fusion.hpp"
 
 namespace headway::laser::internal {
 namespace {
@@ -207,6 +208,8 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
   targets.reserve(n);
   for (int id : ids) targets.emplace_back(points.at(static_cast<std::size_t>(id)), o.normal_radius);
 
+  const Eigen::Matrix3d evidence_floor =
+      Eigen::Matrix3d::Identity() * (o.min_evidence_returns / (o.sigma * o.sigma));
   core::PoseGraph2 current = graph;
   const backend::OptimizeOptions opt = GraphOptions(o.loss_scale);
   for (int round = 0; round < o.rounds; ++round) {
@@ -251,6 +254,14 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
               icp.hessian / (o.sigma * o.sigma) *
               std::min(1.0, o.effective_points / static_cast<double>(targets[b].points.size()));
           info = 0.5 * (info + info.transpose()).eval();
+          if (o.min_evidence_returns > 0.0) {
+            // Along a direction the pair pins less well than one independent return would
+            // (sigma across a wall; for the heading, a return 1 m away), ICP slid to wherever
+            // the two scans' sparse returns line up, which along a corridor is where the scans
+            // were taken from the same place: no evidence, and biased toward standing still.
+            bool dropped = false;
+            info = Truncate(info, evidence_floor, dropped);
+          }
           found[a].push_back({ids[a], ids[b], icp.pose, info});
         }
       }

@@ -159,6 +159,53 @@ TEST(PairRefinement, RecoversPerturbedPoses) {
   }
 }
 
+// A featureless corridor driven 20 m from odometry 5 % long: a scan pair pins nothing along it,
+// so the refined graph keeps the odometry's length there. Kept in full, the pairs' slide to where
+// the two scans' returns line up (where they were taken from the same place) shrank it.
+TEST(PairRefinement, PairsDoNotShrinkAFeaturelessCorridor) {
+  std::mt19937 rng(7);
+  const auto world = synthetic::Corridor(200.0, 3.0);
+  std::vector<core::Pose2> path;
+  for (int k = 0; k <= 80; ++k) path.emplace_back(60.0 + 0.25 * k, 0.2, 0.0);
+  OdometryNoise noise;
+  noise.heading_drift = 0.0;
+  noise.seed = 4;
+  const auto odom = NoisyOdometry(path, noise);
+  core::PoseGraph2 graph;
+  std::vector<std::vector<Eigen::Vector2d>> points(path.size());
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const int id = static_cast<int>(k);
+    for (const auto& p : CastScan(world, path[k], 0.01, rng, 0.25 * k).Points()) {
+      points[k].push_back(p);
+    }
+    graph.vertices[id] = odom[k];
+    if (k > 0) {
+      // The motion model's along-step uncertainty, 10 % of 0.25 m + 1 cm.
+      graph.edges.push_back({id - 1, id, odom[k - 1].Inverse() * odom[k],
+                             Eigen::Vector3d(816, 2500, 40000).asDiagonal()});
+    }
+  }
+  graph.fixed = {0};
+  auto length = [&](const core::PoseGraph2& g) {
+    return g.vertices.at(static_cast<int>(path.size()) - 1).x() - g.vertices.at(0).x();
+  };
+  const double odometry_length = length(graph);  // 21 m for 20 m
+  PairRefineOptions options;
+  const internal::PairRefineResult kept = internal::RefineByScanPairs(graph, points, options, 2);
+  EXPECT_GT(kept.pairs, path.size() * 5);
+  // Measured: 21.035 m refined for 21.067 m of odometry; 20.664 m with every pair kept in full.
+  EXPECT_NEAR(length(kept.graph), odometry_length, 0.05);
+  // Across and heading: as the truth.
+  for (const auto& [id, pose] : kept.graph.vertices) {
+    EXPECT_NEAR(pose.y(), 0.2, 0.05);
+    EXPECT_NEAR(pose.theta(), 0.0, 0.005);
+  }
+  options.min_evidence_returns = 0.0;
+  const internal::PairRefineResult all = internal::RefineByScanPairs(graph, points, options, 2);
+  EXPECT_LT(length(all.graph), odometry_length - 0.3)
+      << "odometry " << odometry_length << ", refined " << length(kept.graph);
+}
+
 // Two laps with drifting odometry: the front end and the loops keep the relative error small,
 // and the pairwise refinement lowers it further.
 TEST(LaserSlam, ClosesLoopsOnASyntheticHall) {

@@ -43,6 +43,11 @@ struct PairRefineOptions {
   double sigma = 0.02;  // metres, per point-to-line residual (ICP's Huber weight at 1.5 sigma)
   double effective_points = 30.0;  // a full scan pair counts as this many independent points
   double loss_scale = 3.0;         // Huber on non-consecutive pairs, in sigmas
+  // A pair keeps only the directions it pins better than this many independent returns would
+  // (each at sigma; for the heading, at 1 m); 0: all. Along a featureless corridor ICP slides to
+  // where the two scans' sparse returns line up, which is where they were taken from the same
+  // place: kept, that shrank a simulated 160 m corridor by 3-5 %.
+  double min_evidence_returns = 1.0;
 };
 
 // Standard deviations of one motion step of the prediction, growing with the step's length
@@ -63,7 +68,7 @@ struct MotionModelOptions {
 // scan is carried by the prediction, whose uncertainty then grows until a match is accepted.
 struct FrontEndOptions {
   // Off by default: the match replaces the prediction whatever it constrains. On, a simulated
-  // 160 m corridor maps with 1.9 m ATE instead of 34 m and freiburg-campus with 4.7 m mean
+  // 160 m corridor maps with 0.18 m ATE instead of 34 m and freiburg-campus with 5 m mean
   // relation error instead of 11.8 m, but mit-csail-raw's raw odometry breaks the gate (its
   // jumps exceed the motion model: 347 scans refused, a skewed map) and the other corrected
   // logs are no better (docs/maps.md). Turn it on for long featureless roadways with odometry
@@ -215,6 +220,7 @@ void Fields(Io& io, PairRefineOptions& o) {
   io.Field("sigma", o.sigma);
   io.Field("effective_points", o.effective_points);
   io.Field("loss_scale", o.loss_scale);
+  io.Field("min_evidence_returns", o.min_evidence_returns);
 }
 
 template <typename Io>
