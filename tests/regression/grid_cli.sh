@@ -91,5 +91,10 @@ printf 'grid:\n  slam:\n    max_memory_gb: 0.001\n' >"$WORK/tiny.yaml"
 expect_exit 1 "submaps need more than" "$HEADWAY" grid "$L/aces-corrected.log.gz" --out "$WORK/lost" \
   --no-odometry --config "$WORK/tiny.yaml"
 [ ! -e "$WORK/lost" ] || fail "grid left an output folder after running out of its memory budget"
+# An option out of its range: named, before any work, no output folder.
+printf 'grid:\n  slam:\n    refine:\n      min_evidence_returns: -1\n' >"$WORK/bad_option.yaml"
+expect_exit 1 "refine.min_evidence_returns" "$HEADWAY" grid "$L/aces-corrected.log.gz" \
+  --out "$WORK/bad_option" --config "$WORK/bad_option.yaml"
+[ ! -e "$WORK/bad_option" ] || fail "grid left an output folder after a bad option"
 compare_baseline
 finish

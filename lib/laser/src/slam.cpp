@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -54,6 +55,8 @@ bool SlamOptions::IsValid(std::string* why) const {
        "refine.max_rms and refine.max_correction_* must be > 0");
   need(r.sigma > 0.0 && r.effective_points > 0.0 && r.loss_scale > 0.0,
        "refine.sigma, refine.effective_points and refine.loss_scale must be > 0");
+  need(std::isfinite(r.min_evidence_returns) && r.min_evidence_returns >= 0.0,
+       "refine.min_evidence_returns must be >= 0 (0: every pair kept in full)");
   return need.Passed(why);
 }
 
