@@ -5,8 +5,10 @@
 #include <ceres/rotation.h>
 
 #include <Eigen/Cholesky>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "headway/core/options.hpp"
 #include "se3_error.hpp"
@@ -57,36 +59,73 @@ T Wrap(const T& a) {
   return a - T(2.0 * M_PI * std::floor((v + M_PI) / (2.0 * M_PI)));
 }
 
-// SE(2): e = log(T_ij^-1 T_i^-1 T_j)^v = (V(theta)^-1 d, theta).
+// SE(2): e = log(T_ij^-1 T_i^-1 T_j)^v = (V(theta)^-1 d, theta), for T_ij = (zx, zy, zth).
+template <typename T>
+Eigen::Matrix<T, 3, 1> Se2Error(const T* pi, const T* pj, const T& zx, const T& zy, const T& zth) {
+  const T ci = ceres::cos(pi[2]), si = ceres::sin(pi[2]);
+  const T dx = pj[0] - pi[0], dy = pj[1] - pi[1];
+  const T rx = ci * dx + si * dy - zx, ry = -si * dx + ci * dy - zy;  // R_i^T d - t_ij
+  const T ca = ceres::cos(zth), sa = ceres::sin(zth);
+  const T ex = ca * rx + sa * ry, ey = -sa * rx + ca * ry;  // R_ij^T (...)
+  const T theta = Wrap(pj[2] - pi[2] - zth);
+  T a, b;
+  if (ceres::abs(theta) < T(1e-6)) {
+    a = T(1) - theta * theta / T(6);
+    b = theta / T(2);
+  } else {
+    a = ceres::sin(theta) / theta;
+    b = (T(1) - ceres::cos(theta)) / theta;
+  }
+  const T det = a * a + b * b;
+  return {(a * ex + b * ey) / det, (-b * ex + a * ey) / det, theta};
+}
+
 struct FullError2 {
   FullError2(const core::Pose2& T_ij, const Eigen::Matrix3d& sqrt_info)
       : x(T_ij.x()), y(T_ij.y()), th(T_ij.theta()), sqrt_info(sqrt_info) {}
 
   template <typename T>
   bool operator()(const T* pi, const T* pj, T* residual) const {
-    const T ci = ceres::cos(pi[2]), si = ceres::sin(pi[2]);
-    const T dx = pj[0] - pi[0], dy = pj[1] - pi[1];
-    const T rx = ci * dx + si * dy - T(x), ry = -si * dx + ci * dy - T(y);  // R_i^T d - t_ij
-    const T ca = T(std::cos(th)), sa = T(std::sin(th));
-    const T ex = ca * rx + sa * ry, ey = -sa * rx + ca * ry;  // R_ij^T (...)
-    const T theta = Wrap(pj[2] - pi[2] - T(th));
-    T a, b;
-    if (ceres::abs(theta) < T(1e-6)) {
-      a = T(1) - theta * theta / T(6);
-      b = theta / T(2);
-    } else {
-      a = ceres::sin(theta) / theta;
-      b = (T(1) - ceres::cos(theta)) / theta;
-    }
-    const T det = a * a + b * b;
-    const Eigen::Matrix<T, 3, 1> e((a * ex + b * ey) / det, (-b * ex + a * ey) / det, theta);
     Eigen::Map<Eigen::Matrix<T, 3, 1>> r(residual);
-    r = sqrt_info.template cast<T>() * e;
+    r = sqrt_info.template cast<T>() * Se2Error(pi, pj, T(x), T(y), T(th));
     return true;
   }
 
   double x, y, th;
   Eigen::Matrix3d sqrt_info;
+};
+
+// An odometry edge through the calibration c = (scale, heading per metre): the measurement
+// (scale t, theta + c1 |t|), then FullError2's residual.
+struct CalibratedError2 {
+  CalibratedError2(const core::Pose2& T_odo, const Eigen::Matrix3d& sqrt_info)
+      : x(T_odo.x()),
+        y(T_odo.y()),
+        th(T_odo.theta()),
+        distance(std::hypot(x, y)),
+        sqrt_info(sqrt_info) {}
+
+  template <typename T>
+  bool operator()(const T* pi, const T* pj, const T* c, T* residual) const {
+    Eigen::Map<Eigen::Matrix<T, 3, 1>> r(residual);
+    r = sqrt_info.template cast<T>() *
+        Se2Error(pi, pj, c[0] * T(x), c[0] * T(y), T(th) + c[1] * T(distance));
+    return true;
+  }
+
+  double x, y, th, distance;
+  Eigen::Matrix3d sqrt_info;
+};
+
+struct CalibrationPriorError {
+  explicit CalibrationPriorError(const CalibrationPrior& p) : p(p) {}
+  template <typename T>
+  bool operator()(const T* c, T* residual) const {
+    residual[0] = (c[0] - T(p.mean.scale)) / T(p.scale_sigma);
+    residual[1] = (c[1] - T(p.mean.heading_per_metre)) / T(p.heading_per_metre_sigma);
+    return true;
+  }
+  CalibrationPrior p;
 };
 
 struct IsotropicError2 {
@@ -156,6 +195,24 @@ void Fill(OptimizeSummary& out, const ceres::Solver::Summary& s) {
   out.termination = s.message;
   out.solve_seconds = s.total_time_in_seconds;
   out.full_report = s.FullReport();
+}
+
+// Holds the fixed vertices (the first without any), solves, and writes the poses into `out`.
+void SolveSe2(const core::PoseGraph2& input, const OptimizeOptions& o,
+              std::map<int, std::array<double, 3>>& params, ceres::Problem& problem,
+              OptimizeSummary& summary_out, core::PoseGraph2& out) {
+  const std::set<int> fixed =
+      input.fixed.empty() ? std::set<int>{input.vertices.begin()->first} : input.fixed;
+  for (int id : fixed) {
+    auto it = params.find(id);
+    if (it != params.end() && problem.HasParameterBlock(it->second.data())) {
+      problem.SetParameterBlockConstant(it->second.data());
+    }
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(SolverOptions(o), &problem, &summary);
+  Fill(summary_out, summary);
+  for (const auto& [id, p] : params) out.vertices[id] = core::Pose2(p[0], p[1], p[2]);
 }
 
 }  // namespace
@@ -283,18 +340,42 @@ OptimizeResult<core::PoseGraph2> OptimizePoseGraph(const core::PoseGraph2& input
     ceres::LossFunction* loss = IsLoop(input, e.from, e.to) ? MakeLoss(o) : nullptr;
     problem.AddResidualBlock(cost, loss, params.at(e.from).data(), params.at(e.to).data());
   }
-  const std::set<int> fixed =
-      input.fixed.empty() ? std::set<int>{input.vertices.begin()->first} : input.fixed;
-  for (int id : fixed) {
-    auto it = params.find(id);
-    if (it != params.end() && problem.HasParameterBlock(it->second.data())) {
-      problem.SetParameterBlockConstant(it->second.data());
-    }
+  SolveSe2(input, o, params, problem, result.summary, result.graph);
+  result.summary.final_objective = SeSyncObjective(result.graph);
+  return result;
+}
+
+CalibratedResult<core::PoseGraph2> OptimizeWithOdometryCalibration(
+    const core::PoseGraph2& input, const std::vector<core::Edge2>& odometry,
+    const CalibrationPrior& prior, const OptimizeOptions& o) {
+  core::RequireValid(o);
+  if (!(prior.scale_sigma > 0.0 && prior.heading_per_metre_sigma > 0.0)) {
+    throw std::invalid_argument("odometry calibration: prior sigmas must be > 0");
   }
-  ceres::Solver::Summary summary;
-  ceres::Solve(SolverOptions(o), &problem, &summary);
-  Fill(result.summary, summary);
-  for (const auto& [id, p] : params) result.graph.vertices[id] = core::Pose2(p[0], p[1], p[2]);
+  CalibratedResult<core::PoseGraph2> result;
+  result.graph = input;
+  result.summary.initial_objective = SeSyncObjective(input);
+  std::map<int, std::array<double, 3>> params;
+  for (const auto& [id, T] : input.vertices) params[id] = {T.x(), T.y(), T.theta()};
+  std::array<double, 2> c = {prior.mean.scale, prior.mean.heading_per_metre};
+  ceres::Problem problem;
+  for (const auto& e : input.edges) {
+    ceres::LossFunction* loss = IsLoop(input, e.from, e.to) ? MakeLoss(o) : nullptr;
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FullError2, 3, 3, 3>(
+                                 new FullError2(e.T_from_to, SqrtInformation<3>(e.information))),
+                             loss, params.at(e.from).data(), params.at(e.to).data());
+  }
+  for (const auto& e : odometry) {
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<CalibratedError2, 3, 3, 3, 2>(
+            new CalibratedError2(e.T_from_to, SqrtInformation<3>(e.information))),
+        nullptr, params.at(e.from).data(), params.at(e.to).data(), c.data());
+  }
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<CalibrationPriorError, 2, 2>(
+                               new CalibrationPriorError(prior)),
+                           nullptr, c.data());
+  SolveSe2(input, o, params, problem, result.summary, result.graph);
+  result.calibration = {c[0], c[1]};
   result.summary.final_objective = SeSyncObjective(result.graph);
   return result;
 }

@@ -148,6 +148,7 @@ LocalTrajectory::Added LocalTrajectory::Add(std::size_t k, const core::LaserScan
     added.previous_node = last_node_;
     added.relative = local_[static_cast<std::size_t>(last_node_)].Inverse() * local_[k];
     added.information = Information(o_.odometry_sigma_xy, o_.odometry_sigma_theta);
+    added.match_information = added.information;
     if (fe.fuse) {
       // The prediction's chain since the last node (its covariance in the edge residual's
       // frame, the new node's), and half this node's match: its error relative to the submap
@@ -159,9 +160,11 @@ LocalTrajectory::Added LocalTrajectory::Add(std::size_t k, const core::LaserScan
       const Eigen::Vector3d floor(o_.odometry_sigma_xy * o_.odometry_sigma_xy,
                                   o_.odometry_sigma_xy * o_.odometry_sigma_xy,
                                   o_.odometry_sigma_theta * o_.odometry_sigma_theta);
-      Eigen::Matrix3d information =
-          odometry_part + WithFloor(0.5 * InFrameOf(local_[k], match_information), floor);
+      const Eigen::Matrix3d matched =
+          WithFloor(0.5 * InFrameOf(local_[k], match_information), floor);
+      const Eigen::Matrix3d information = odometry_part + matched;
       added.information = 0.5 * (information + information.transpose()).eval();
+      added.match_information = 0.5 * (matched + matched.transpose()).eval();
     }
   }
   chain_ = core::Pose2();

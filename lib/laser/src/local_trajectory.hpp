@@ -51,6 +51,9 @@ class LocalTrajectory {
     int previous_node = -1;
     core::Pose2 relative;
     Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+    // The part of `information` the scan matches give, without the odometry's (with
+    // front_end.fuse; otherwise `information` itself: the edge holds no odometry).
+    Eigen::Matrix3d match_information = Eigen::Matrix3d::Zero();
     // The returns matched (laser frame) and, with front_end.fuse, their normals.
     std::vector<Eigen::Vector2d> points, normals;
   };

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "graph_options.hpp"
+#include "headway/backend/optimize.hpp"
 #include "motion_fusion.hpp"
 
 namespace headway::laser::internal {
@@ -99,10 +100,12 @@ class PointIndex {
 };
 
 // A node's points (referenced, not copied) and their unit normals: across the line fitted to the
-// point and its nearest neighbours within `normal_radius` (zero where there are fewer than three).
+// point and its `neighbours` nearest (with itself) within `normal_radius`; zero where there are
+// fewer than three, or where they lie farther than `max_rms` from their line (0: no limit).
 struct Target {
-  static constexpr std::size_t kNeighbours = 5;  // with the point itself
-  Target(const std::vector<Eigen::Vector2d>& p, double normal_radius) : points(p) {
+  Target(const std::vector<Eigen::Vector2d>& p, double normal_radius, std::size_t neighbours,
+         double max_rms)
+      : points(p) {
     normals.assign(p.size(), Eigen::Vector2d::Zero());
     const double r2 = normal_radius * normal_radius;
     const PointIndex wide(p, normal_radius);
@@ -114,7 +117,7 @@ struct Target {
         if (d2 <= r2) near.push_back({d2, j});
       });
       if (near.size() < 3) continue;
-      const std::size_t k = std::min(kNeighbours, near.size());
+      const std::size_t k = std::min(neighbours, near.size());
       std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
       Eigen::Vector2d mean = Eigen::Vector2d::Zero();
       for (std::size_t m = 0; m < k; ++m) mean += p[static_cast<std::size_t>(near[m].second)];
@@ -125,6 +128,10 @@ struct Target {
         cov += d * d.transpose();
       }
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+      // Points farther from their line than max_rms (RMS) lie on a corner or clutter.
+      if (max_rms > 0.0 && eig.eigenvalues()(0) > max_rms * max_rms * static_cast<double>(k)) {
+        continue;
+      }
       normals[i] = eig.eigenvectors().col(0);  // smallest eigenvalue: across the line
     }
   }
@@ -190,7 +197,10 @@ Icp PointToLine(const Target& target, const PointIndex& index,
 
 PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
                                    const std::vector<std::vector<Eigen::Vector2d>>& points,
-                                   const PairRefineOptions& o, int threads) {
+                                   const std::vector<core::Pose2>* odometry,
+                                   const std::vector<Eigen::Matrix3d>* match_information,
+                                   const MotionModelOptions& motion, const PairRefineOptions& o,
+                                   int threads) {
   PairRefineResult result;
   std::vector<int> ids;
   for (const auto& [id, pose] : graph.vertices) ids.push_back(id);
@@ -206,7 +216,11 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
   }
   std::vector<Target> targets;
   targets.reserve(n);
-  for (int id : ids) targets.emplace_back(points.at(static_cast<std::size_t>(id)), o.normal_radius);
+  for (int id : ids) {
+    targets.emplace_back(points.at(static_cast<std::size_t>(id)), o.normal_radius,
+                         static_cast<std::size_t>(o.normal_neighbours), o.max_normal_rms);
+  }
+  const bool calibrate = o.calibrate_odometry && odometry != nullptr;
 
   const Eigen::Matrix3d evidence_floor =
       Eigen::Matrix3d::Identity() * (o.min_evidence_returns / (o.sigma * o.sigma));
@@ -271,6 +285,7 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
     work();
     for (auto& t : pool) t.join();
 
+    std::vector<core::Edge2> odometry_edges;
     core::PoseGraph2 next_graph;
     next_graph.vertices = current.vertices;
     next_graph.fixed = graph.fixed;
@@ -278,13 +293,48 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
     for (std::size_t a = 0; a < n; ++a) {
       const bool successor = !found[a].empty() && a + 1 < n && found[a].front().to == ids[a + 1];
       const auto it = chain.find(ids[a]);
-      if (it != chain.end() && (!successor || o.keep_odometry)) {
+      if (calibrate && a + 1 < n) {
+        // The odometry's motion through the calibration, beside the front end's edge with only
+        // what its scan matches know (their information in the chain edge is the rest).
+        const core::Pose2 step = (*odometry)[static_cast<std::size_t>(ids[a])].Inverse() *
+                                 (*odometry)[static_cast<std::size_t>(ids[a + 1])];
+        odometry_edges.push_back(
+            {ids[a], ids[a + 1], step, StepCovariance(step, motion).inverse()});
+        if (it != chain.end()) {
+          core::Edge2 e = it->second;
+          if (match_information) {
+            e.information = (*match_information)[static_cast<std::size_t>(ids[a + 1])];
+          }
+          next_graph.edges.push_back(e);
+        }
+      } else if (it != chain.end() && (!successor || o.keep_odometry)) {
         next_graph.edges.push_back(it->second);
       }
       result.pairs += found[a].size();
       next_graph.edges.insert(next_graph.edges.end(), found[a].begin(), found[a].end());
     }
-    current = backend::OptimizePoseGraph(next_graph, opt).graph;
+    if (!calibrate) {
+      current = backend::OptimizePoseGraph(next_graph, opt).graph;
+      continue;
+    }
+    backend::CalibrationPrior prior;  // the motion model's own uncertainty per metre
+    prior.mean = {result.odometry_scale, result.odometry_heading_per_metre};
+    prior.scale_sigma = motion.translation_per_metre;
+    prior.heading_per_metre_sigma = motion.rotation_per_metre;
+    auto solved = backend::OptimizeWithOdometryCalibration(next_graph, odometry_edges, prior, opt);
+    const backend::OdometryCalibration& c = solved.calibration;
+    result.odometry_scale = c.scale;
+    result.odometry_heading_per_metre = c.heading_per_metre;
+    result.calibrated = true;
+    // The graph handed on (laser_graph.g2o) holds the odometry edges as calibrated
+    // measurements: one connected graph, without the calibration as a parameter.
+    current = std::move(solved.graph);
+    for (core::Edge2 e : odometry_edges) {
+      const double d = e.T_from_to.translation().norm();
+      e.T_from_to = core::Pose2(c.scale * e.T_from_to.x(), c.scale * e.T_from_to.y(),
+                                e.T_from_to.theta() + c.heading_per_metre * d);
+      current.edges.push_back(e);
+    }
   }
   result.graph = std::move(current);
   return result;

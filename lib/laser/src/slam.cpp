@@ -51,6 +51,10 @@ bool SlamOptions::IsValid(std::string* why) const {
        "refine.max_range, refine.radius and refine.match_distance must be > 0");
   need(r.min_overlap >= 0.0 && r.min_overlap <= 1.0, "refine.min_overlap must be in [0, 1]");
   need(r.normal_radius > 0.0, "refine.normal_radius must be > 0");
+  need(r.normal_neighbours >= 3 && r.normal_neighbours <= 1000,
+       "refine.normal_neighbours must be in [3, 1000]");
+  need(std::isfinite(r.max_normal_rms) && r.max_normal_rms >= 0.0,
+       "refine.max_normal_rms must be >= 0 (0: no limit)");
   need(r.max_rms > 0.0 && r.max_correction_xy > 0.0 && r.max_correction_theta > 0.0,
        "refine.max_rms and refine.max_correction_* must be > 0");
   need(r.sigma > 0.0 && r.effective_points > 0.0 && r.loss_scale > 0.0,
@@ -82,6 +86,8 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
   internal::LocalTrajectory front(o, n, odometry != nullptr, &stats);
   internal::LoopCloser loops(o, threads, &stats);
   core::PoseGraph2& graph = result.graph;
+  // Per node: the scan-match part of the information of its edge from the previous node.
+  std::vector<Eigen::Matrix3d> match_information(n, Eigen::Matrix3d::Zero());
   for (std::size_t k = 0; k < n; ++k) {
     if (progress) progress(k + 1, n);
     core::Pose2 step;
@@ -96,6 +102,7 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
     } else {
       graph.vertices[id] = graph.vertices.at(added.previous_node) * added.relative;
       graph.edges.push_back({added.previous_node, id, added.relative, added.information});
+      match_information[static_cast<std::size_t>(id)] = added.match_information;
     }
     ++stats.nodes;
     loops.NodeAdded();
@@ -113,10 +120,13 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
       node_points[static_cast<std::size_t>(id)] =
           internal::MatchPoints(scans[static_cast<std::size_t>(id)], near);
     }
-    internal::PairRefineResult refined =
-        internal::RefineByScanPairs(graph, node_points, o.refine, threads);
+    internal::PairRefineResult refined = internal::RefineByScanPairs(
+        graph, node_points, odometry, &match_information, o.front_end.odometry, o.refine, threads);
     graph = std::move(refined.graph);
     stats.refine_pairs = refined.pairs;
+    stats.odometry_calibrated = refined.calibrated;
+    stats.odometry_scale = refined.odometry_scale;
+    stats.odometry_heading_per_metre = refined.odometry_heading_per_metre;
     stats.seconds_refining = seconds_since(t);
   }
 

@@ -96,6 +96,10 @@ std::string GridSummary(const std::string& mode, bool renumbered, std::size_t sc
         s->seconds_matching, s->seconds_loops, s->seconds_optimizing, s->refine_pairs,
         s->seconds_refining);
     text += buf;
+    if (s->odometry_calibrated) {
+      text += fmt::sprintf("odometry_scale: %.5f\nodometry_heading_per_metre: %.6f\n",
+                           s->odometry_scale, s->odometry_heading_per_metre);
+    }
   }
   return text;
 }

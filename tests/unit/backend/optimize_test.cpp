@@ -138,6 +138,54 @@ TEST(Optimize, TwoDimensionalGraphs) {
   }
 }
 
+// Wheel odometry 5 % long that turns 0.026 rad left per metre driven (the seeded noisy odometry
+// of the laser benchmarks, without its white noise), and exact relative poses every 5 m (a
+// corner seen by the laser): the calibration and the poses between come out as the truth.
+TEST(Optimize, OdometryCalibrationRecoversScaleAndHeadingBias) {
+  std::vector<core::Pose2> truth{core::Pose2()};
+  for (int i = 1; i <= 200; ++i) {
+    truth.push_back(truth.back() * core::Pose2(0.25, 0.0, i < 100 ? 0.01 : -0.02));
+  }
+  core::PoseGraph2 g;
+  std::vector<core::Edge2> odometry;
+  core::Pose2 dead_reckoning;
+  for (int i = 0; i <= 200; ++i) {
+    if (i > 0) {
+      const core::Pose2 step = truth[i - 1].Inverse() * truth[i];
+      const double d = step.translation().norm();
+      const core::Pose2 odo(1.05 * step.x(), 1.05 * step.y(), step.theta() + 0.026 * d);
+      odometry.push_back({i - 1, i, odo, Eigen::Vector3d(800, 800, 2500).asDiagonal()});
+      dead_reckoning = dead_reckoning * odo;
+    }
+    g.vertices[i] = dead_reckoning;
+  }
+  g.fixed.insert(0);
+  for (int i = 0; i + 20 <= 200; i += 20) {
+    g.edges.push_back({i, i + 20, truth[i].Inverse() * truth[i + 20],
+                       Eigen::Vector3d(1e4, 1e4, 1e5).asDiagonal()});
+  }
+  OptimizeOptions o;
+  o.init = Init::kFile;
+  // The default prior (0.1 in scale, 0.05 rad/m) pulls the scale 0.05 % and the heading bias 1 %
+  // toward none here (between pins the bias is seen only through the path's curvature). Ten
+  // times wider, the truth comes out.
+  const auto loose = OptimizeWithOdometryCalibration(g, odometry, {{}, 1.0, 0.5}, o);
+  EXPECT_NEAR(loose.calibration.scale, 1.0 / 1.05, 1e-5);
+  EXPECT_NEAR(loose.calibration.heading_per_metre, -0.026 / 1.05, 1e-5);
+  const auto r = OptimizeWithOdometryCalibration(g, odometry, CalibrationPrior{}, o);
+  EXPECT_NEAR(r.calibration.scale, 1.0 / 1.05, 1e-3);
+  EXPECT_NEAR(r.calibration.heading_per_metre, -0.026 / 1.05, 0.02 * 0.026 / 1.05);
+  for (int i : {37, 110, 193}) {
+    EXPECT_NEAR((r.graph.vertices.at(i).translation() - truth[i].translation()).norm(), 0.0, 2e-3)
+        << i;
+  }
+  // Without the calibration the same odometry pulls the poses between the pins off the truth.
+  core::PoseGraph2 plain = g;
+  plain.edges.insert(plain.edges.end(), odometry.begin(), odometry.end());
+  const auto p = OptimizePoseGraph(plain, o);
+  EXPECT_GT((p.graph.vertices.at(110).translation() - truth[110].translation()).norm(), 0.01);
+}
+
 TEST(Optimize, RobustLossOnLoopsResistsAFalseLoop) {
   std::mt19937 rng(3);
   auto g = SquareLoop3(rng);

@@ -138,7 +138,8 @@ TEST(PairRefinement, RecoversPerturbedPoses) {
   graph.fixed = {0};
   PairRefineOptions options;
   options.rounds = 2;
-  const internal::PairRefineResult r = internal::RefineByScanPairs(graph, points, options, 2);
+  const internal::PairRefineResult r =
+      internal::RefineByScanPairs(graph, points, nullptr, nullptr, {}, options, 2);
   EXPECT_GT(r.pairs, graph.vertices.size() * 5);
   double before = 0, after = 0;
   for (const auto& [id, pose] : graph.vertices) {
@@ -152,7 +153,7 @@ TEST(PairRefinement, RecoversPerturbedPoses) {
   EXPECT_GT(before, 0.03);
   EXPECT_LT(after, 0.01) << "before: " << before;
   // The same result whatever the thread count.
-  const auto one = internal::RefineByScanPairs(graph, points, options, 1);
+  const auto one = internal::RefineByScanPairs(graph, points, nullptr, nullptr, {}, options, 1);
   for (const auto& [id, pose] : one.graph.vertices) {
     EXPECT_EQ(pose.x(), r.graph.vertices.at(id).x());
     EXPECT_EQ(pose.theta(), r.graph.vertices.at(id).theta());
@@ -191,7 +192,8 @@ TEST(PairRefinement, PairsDoNotShrinkAFeaturelessCorridor) {
   };
   const double odometry_length = length(graph);  // 21 m for 20 m
   PairRefineOptions options;
-  const internal::PairRefineResult kept = internal::RefineByScanPairs(graph, points, options, 2);
+  const internal::PairRefineResult kept =
+      internal::RefineByScanPairs(graph, points, nullptr, nullptr, {}, options, 2);
   EXPECT_GT(kept.pairs, path.size() * 5);
   // Measured: 21.035 m refined for 21.067 m of odometry; 20.664 m with every pair kept in full.
   EXPECT_NEAR(length(kept.graph), odometry_length, 0.05);
@@ -201,7 +203,8 @@ TEST(PairRefinement, PairsDoNotShrinkAFeaturelessCorridor) {
     EXPECT_NEAR(pose.theta(), 0.0, 0.005);
   }
   options.min_evidence_returns = 0.0;
-  const internal::PairRefineResult all = internal::RefineByScanPairs(graph, points, options, 2);
+  const internal::PairRefineResult all =
+      internal::RefineByScanPairs(graph, points, nullptr, nullptr, {}, options, 2);
   EXPECT_LT(length(all.graph), odometry_length - 0.3)
       << "odometry " << odometry_length << ", refined " << length(kept.graph);
 }

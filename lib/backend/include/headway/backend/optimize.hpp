@@ -7,6 +7,7 @@
 // SE-Sync objective's terms sqrt(kappa) (R_j - R_i R_ij) and sqrt(tau) (t_j - t_i - R_i t_ij).
 
 #include <string>
+#include <vector>
 
 #include "headway/core/pose_graph.hpp"
 
@@ -57,6 +58,39 @@ OptimizeResult<core::PoseGraph3> OptimizePoseGraph(const core::PoseGraph3& graph
                                                    const OptimizeOptions& options = {});
 OptimizeResult<core::PoseGraph2> OptimizePoseGraph(const core::PoseGraph2& graph,
                                                    const OptimizeOptions& options = {});
+
+// Wheel odometry calibrated in the graph (Kümmerle et al., IROS 2011, reduced to the two
+// systematic errors of a drive's dead reckoning): the true motion of an odometry step has
+// `scale` times its translation and `heading_per_metre` x its distance (radians per metre of the
+// odometry's distance, counter-clockwise) added to its rotation: a mean wheel radius read wrong,
+// and two wheels of different radius (or a gyro's bias per metre).
+struct OdometryCalibration {
+  double scale = 1.0;
+  double heading_per_metre = 0.0;
+};
+// The prior on the calibration, standard deviations: without it a run that never pins its
+// motion (a featureless corridor from end to end) could not fix the calibration.
+struct CalibrationPrior {
+  OdometryCalibration mean;
+  double scale_sigma = 0.1;
+  double heading_per_metre_sigma = 0.05;
+};
+
+template <typename Graph>
+struct CalibratedResult {
+  Graph graph;
+  OdometryCalibration calibration;
+  OptimizeSummary summary;
+};
+
+// `graph` optimised together with `odometry` (measurements of wheel odometry between its
+// vertices, each with its information) and one calibration shared by them, starting from the
+// graph's poses and prior.mean (options.init is ignored). The graph's own edges are as in
+// OptimizePoseGraph (loop losses on edges between non-consecutive vertices); odometry edges
+// carry no loss.
+CalibratedResult<core::PoseGraph2> OptimizeWithOdometryCalibration(
+    const core::PoseGraph2& graph, const std::vector<core::Edge2>& odometry,
+    const CalibrationPrior& prior, const OptimizeOptions& options = {});
 
 // Chordal relaxation of the rotations (a linear least-squares problem, then projection onto
 // SO(n)), then the translations by linear least squares with the rotations fixed. The first

@@ -31,14 +31,22 @@ struct PairRefineOptions {
   // The front end's edges between consecutive nodes stay beside the successor's ICP edge: they
   // hold the directions a scan pair cannot see (along a featureless corridor).
   bool keep_odometry = true;
-  double max_range = 20.0;         // metres; farther returns are not matched
-  double radius = 4.0;             // metres between two nodes' origins for a pair
-  int max_pairs = 30;              // per node besides its successor, the nearest first
-  double match_distance = 0.3;     // metres, ICP correspondence gate
-  double normal_radius = 1.0;      // metres: a normal is fitted to the 5 nearest points this near
-  double min_overlap = 0.5;        // fraction of a scan's points with a correspondence
-  double max_rms = 0.05;           // metres, point-to-line residual of an accepted pair
-  double max_correction_xy = 0.5;  // metres an accepted pair may move from the estimate
+  double max_range = 20.0;      // metres; farther returns are not matched
+  double radius = 4.0;          // metres between two nodes' origins for a pair
+  int max_pairs = 30;           // per node besides its successor, the nearest first
+  double match_distance = 0.3;  // metres, ICP correspondence gate
+  double normal_radius = 1.0;   // metres: a normal is fitted to the nearest points this near ...
+  // ... this many of them (with the point itself). A 2D laser's range noise (1 cm) tilts a normal
+  // fitted to 5 points 10-20 cm apart by several degrees: along a featureless corridor the tilt
+  // reads as evidence along the walls, and 30 such pairs a node pulled the simulated ring 1.9 %
+  // short with unbiased odometry (40 points within 1 m: 0.6 %; docs/maps.md).
+  int normal_neighbours = 5;
+  // Metres, RMS of those points about their line: farther, they lie on a corner or clutter and
+  // give no normal (0: no limit). Twice the range noise of a 2D laser.
+  double max_normal_rms = 0.0;
+  double min_overlap = 0.5;           // fraction of a scan's points with a correspondence
+  double max_rms = 0.05;              // metres, point-to-line residual of an accepted pair
+  double max_correction_xy = 0.5;     // metres an accepted pair may move from the estimate
   double max_correction_theta = 0.1;  // radians
   double sigma = 0.02;  // metres, per point-to-line residual (ICP's Huber weight at 1.5 sigma)
   double effective_points = 30.0;  // a full scan pair counts as this many independent points
@@ -48,6 +56,15 @@ struct PairRefineOptions {
   // where the two scans' sparse returns line up, which is where they were taken from the same
   // place: kept, that shrank a simulated 160 m corridor by 3-5 %.
   double min_evidence_returns = 1.0;
+  // With odometry: estimate its calibration with the poses (Kümmerle et al., IROS 2011): its
+  // scale and its heading bias per metre, shared by every step (backend::OdometryCalibration,
+  // prior from the front end's odometry motion model). Consecutive nodes then keep the front
+  // end's edge with only its scan matches' information, and the odometry's step through the
+  // calibration beside it. Where corners pin the motion (the simulated ring, the branches) the
+  // scale came out within 0.3 % of the truth and the ATE fell 1.4-3.5x (with normal_neighbours 40
+  // and max_normal_rms 0.02); along a 160 m corridor pinned only by niches it came out 0.7-0.9 %
+  // high and the ATE doubled (docs/maps.md). Off: the odometry counts only in the front end.
+  bool calibrate_odometry = false;
 };
 
 // Standard deviations of one motion step of the prediction, growing with the step's length
@@ -213,6 +230,8 @@ void Fields(Io& io, PairRefineOptions& o) {
   io.Field("max_pairs", o.max_pairs);
   io.Field("match_distance", o.match_distance);
   io.Field("normal_radius", o.normal_radius);
+  io.Field("normal_neighbours", o.normal_neighbours);
+  io.Field("max_normal_rms", o.max_normal_rms);
   io.Field("min_overlap", o.min_overlap);
   io.Field("max_rms", o.max_rms);
   io.Field("max_correction_xy", o.max_correction_xy);
@@ -221,6 +240,7 @@ void Fields(Io& io, PairRefineOptions& o) {
   io.Field("effective_points", o.effective_points);
   io.Field("loss_scale", o.loss_scale);
   io.Field("min_evidence_returns", o.min_evidence_returns);
+  io.Field("calibrate_odometry", o.calibrate_odometry);
 }
 
 template <typename Io>
@@ -293,6 +313,10 @@ struct SlamStats {
   std::size_t loop_confirm_searches = 0;
   std::size_t optimizations = 0;
   std::size_t refine_pairs = 0;  // ICP edges of the refinement's last round
+  // With refine.calibrate_odometry and odometry: the odometry's calibration found (true step =
+  // scale x its translation, its rotation + heading_per_metre x its distance).
+  bool odometry_calibrated = false;
+  double odometry_scale = 1.0, odometry_heading_per_metre = 0.0;
   double mean_match_score = 0.0;
   double seconds_matching = 0.0, seconds_loops = 0.0, seconds_optimizing = 0.0,
          seconds_refining = 0.0;
