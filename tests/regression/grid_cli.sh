@@ -96,5 +96,11 @@ printf 'grid:\n  slam:\n    refine:\n      min_evidence_returns: -1\n' >"$WORK/b
 expect_exit 1 "refine.min_evidence_returns" "$HEADWAY" grid "$L/aces-corrected.log.gz" \
   --out "$WORK/bad_option" --config "$WORK/bad_option.yaml"
 [ ! -e "$WORK/bad_option" ] || fail "grid left an output folder after a bad option"
+for bad in "normal_neighbours: 2" "max_normal_rms: -0.01"; do
+  printf 'grid:\n  slam:\n    refine:\n      %s\n' "$bad" >"$WORK/bad_option.yaml"
+  expect_exit 1 "refine.${bad%%:*}" "$HEADWAY" grid "$L/aces-corrected.log.gz" \
+    --out "$WORK/bad_option" --config "$WORK/bad_option.yaml"
+  [ ! -e "$WORK/bad_option" ] || fail "grid left an output folder after a bad ${bad%%:*}"
+done
 compare_baseline
 finish

@@ -330,9 +330,7 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
     // measurements: one connected graph, without the calibration as a parameter.
     current = std::move(solved.graph);
     for (core::Edge2 e : odometry_edges) {
-      const double d = e.T_from_to.translation().norm();
-      e.T_from_to = core::Pose2(c.scale * e.T_from_to.x(), c.scale * e.T_from_to.y(),
-                                e.T_from_to.theta() + c.heading_per_metre * d);
+      e.T_from_to = c.Corrected(e.T_from_to);
       current.edges.push_back(e);
     }
   }

@@ -172,6 +172,10 @@ TEST(Optimize, OdometryCalibrationRecoversScaleAndHeadingBias) {
   const auto loose = OptimizeWithOdometryCalibration(g, odometry, {{}, 1.0, 0.5}, o);
   EXPECT_NEAR(loose.calibration.scale, 1.0 / 1.05, 1e-5);
   EXPECT_NEAR(loose.calibration.heading_per_metre, -0.026 / 1.05, 1e-5);
+  const core::Pose2 step = loose.calibration.Corrected(odometry[150].T_from_to);
+  const core::Pose2 true_step = truth[150].Inverse() * truth[151];
+  EXPECT_NEAR((step.translation() - true_step.translation()).norm(), 0.0, 1e-5);
+  EXPECT_NEAR(step.theta(), true_step.theta(), 1e-5);
   const auto r = OptimizeWithOdometryCalibration(g, odometry, CalibrationPrior{}, o);
   EXPECT_NEAR(r.calibration.scale, 1.0 / 1.05, 1e-3);
   EXPECT_NEAR(r.calibration.heading_per_metre, -0.026 / 1.05, 0.02 * 0.026 / 1.05);

@@ -67,6 +67,11 @@ OptimizeResult<core::PoseGraph2> OptimizePoseGraph(const core::PoseGraph2& graph
 struct OdometryCalibration {
   double scale = 1.0;
   double heading_per_metre = 0.0;
+  // An odometry step T_prev_curr as the true motion this calibration says it was.
+  core::Pose2 Corrected(const core::Pose2& step) const {
+    return core::Pose2(scale * step.x(), scale * step.y(),
+                       step.theta() + heading_per_metre * step.translation().norm());
+  }
 };
 // The prior on the calibration, standard deviations: without it a run that never pins its
 // motion (a featureless corridor from end to end) could not fix the calibration.

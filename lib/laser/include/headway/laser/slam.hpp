@@ -29,7 +29,8 @@ struct PairRefineOptions {
   bool enabled = true;
   int rounds = 1;  // pair search, ICP and optimisation, each from the latest poses
   // The front end's edges between consecutive nodes stay beside the successor's ICP edge: they
-  // hold the directions a scan pair cannot see (along a featureless corridor).
+  // hold the directions a scan pair cannot see (along a featureless corridor). With
+  // calibrate_odometry they stay whatever this says (with their scan-match share only).
   bool keep_odometry = true;
   double max_range = 20.0;      // metres; farther returns are not matched
   double radius = 4.0;          // metres between two nodes' origins for a pair
@@ -61,9 +62,9 @@ struct PairRefineOptions {
   // prior from the front end's odometry motion model). Consecutive nodes then keep the front
   // end's edge with only its scan matches' information, and the odometry's step through the
   // calibration beside it. Where corners pin the motion (the simulated ring, the branches) the
-  // scale came out within 0.3 % of the truth and the ATE fell 1.4-3.5x (with normal_neighbours 40
-  // and max_normal_rms 0.02); along a 160 m corridor pinned only by niches it came out 0.7-0.9 %
-  // high and the ATE doubled (docs/maps.md). Off: the odometry counts only in the front end.
+  // scale came out within 0.3 % of the truth and the ATE fell 1-3.5x (with normal_neighbours 40
+  // and max_normal_rms 0.02; seeds 1-3); along a 160 m corridor pinned only by niches it came out
+  // 0.5-0.9 % high and the ATE grew (docs/maps.md). Off: the odometry counts only in the front end.
   bool calibrate_odometry = false;
 };
 
