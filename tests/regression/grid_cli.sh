@@ -38,11 +38,12 @@ slam "$WORK/aces_sim.log" aces_sim 0.03 0.5
 # A simulated 80 m corridor with smooth walls and sparse niches, driven there and back twice, from
 # seeded noisy odometry, scored against exact truth. Along the corridor only the niches and the
 # dead ends fix the position; the plain front end slides back at every scan (ATE 16.5 m, worst
-# relation 26 m). With front_end.fuse: measured 0.27 m ATE and 1.18 m worst relation (0.39 m and
-# 0.96 m before the refinement's pairs kept only what they pin; seeds 2 and 3 0.22 / 0.19 m and
-# 1.03 / 1.05 m, against 1.05 / 0.46 m and 3.55 / 1.05 m before). The aim, 0.3 m, is not
-# met: the worst relations join the first scans to the later passes. A gross failure is above
-# 2 m.
+# relation 26 m). With front_end.fuse: measured 0.21 m ATE and 0.48 m worst relation (seeds 2 and
+# 3: 0.21 / 0.18 m and 0.75 / 0.43 m); before normals fitted across a niche's edge were left out
+# of the information (front_end.normal_fit_ratio 0) 0.27 / 0.22 / 0.19 m and 1.18 / 1.03 /
+# 1.05 m, and before the refinement's pairs kept only what they pin 0.39 / 1.05 / 0.46 m and
+# 0.96 / 3.55 / 1.05 m. The aim, 0.3 m, is not met on seeds 1 and 2. A gross failure
+# is above 2 m.
 printf 'floor_plan:\n  length: 80\n  passes: 2\n' >"$WORK/corridor.yaml"
 printf 'grid:\n  slam:\n    front_end:\n      fuse: true\n' >"$WORK/fuse.yaml"
 "$HEADWAY" simulate --floor-plan corridor --config "$WORK/corridor.yaml" --out "$WORK/corridor" -q
@@ -102,5 +103,9 @@ for bad in "normal_neighbours: 2" "max_normal_rms: -0.01"; do
     --out "$WORK/bad_option" --config "$WORK/bad_option.yaml"
   [ ! -e "$WORK/bad_option" ] || fail "grid left an output folder after a bad ${bad%%:*}"
 done
+printf 'grid:\n  slam:\n    front_end:\n      normal_fit_ratio: -1\n' >"$WORK/bad_option.yaml"
+expect_exit 1 "front_end.normal_fit_ratio" "$HEADWAY" grid "$L/aces-corrected.log.gz" \
+  --out "$WORK/bad_option" --config "$WORK/bad_option.yaml"
+[ ! -e "$WORK/bad_option" ] || fail "grid left an output folder after a bad normal_fit_ratio"
 compare_baseline
 finish

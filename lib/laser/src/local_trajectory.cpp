@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -117,13 +118,28 @@ LocalTrajectory::Added LocalTrajectory::Add(std::size_t k, const core::LaserScan
   if (fe.fuse) {
     // Only the returns with a normal are matched: no grazing ones.
     std::vector<Eigen::Vector2d>& points = added.points;
+    std::vector<double> rms;
     const std::vector<Eigen::Vector2d> all_normals =
-        ScanNormals(points, scan.angle_increment, fe.max_incidence * M_PI / 180.0);
+        ScanNormals(points, scan.angle_increment, fe.max_incidence * M_PI / 180.0, &rms);
+    // A normal fitted across an edge (a niche's, a corner's) lies farther from its line than the
+    // scan's surfaces typically do: it is no evidence (front_end.normal_fit_ratio).
+    double limit = std::numeric_limits<double>::infinity();
+    if (fe.normal_fit_ratio > 0.0) {
+      std::vector<double> fits;
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        if (all_normals[i].x() != 0.0 || all_normals[i].y() != 0.0) fits.push_back(rms[i]);
+      }
+      if (!fits.empty()) {
+        const auto middle = fits.begin() + static_cast<std::ptrdiff_t>(fits.size() / 2);
+        std::nth_element(fits.begin(), middle, fits.end());
+        limit = fe.normal_fit_ratio * *middle;
+      }
+    }
     std::size_t kept = 0;
     for (std::size_t i = 0; i < points.size(); ++i) {
       if (all_normals[i].x() == 0.0 && all_normals[i].y() == 0.0) continue;
       points[kept] = points[i];
-      added.normals.push_back(all_normals[i]);
+      added.normals.push_back(rms[i] <= limit ? all_normals[i] : Eigen::Vector2d::Zero());
       ++kept;
     }
     points.resize(kept);

@@ -251,7 +251,8 @@ Refined RefineWithCeres(const ProbabilityGrid& grid, const std::vector<Eigen::Ve
 }
 
 std::vector<Eigen::Vector2d> ScanNormals(const std::vector<Eigen::Vector2d>& points,
-                                         double beam_increment, double max_incidence) {
+                                         double beam_increment, double max_incidence,
+                                         std::vector<double>* line_rms) {
   // Neighbours in beam order each side, and how many returns a fit needs: a line through 1 cm
   // range noise over a few centimetres of wall would point anywhere, and its random component
   // along a corridor would read as information there.
@@ -261,6 +262,7 @@ std::vector<Eigen::Vector2d> ScanNormals(const std::vector<Eigen::Vector2d>& poi
   const double spread = 2.0 * std::abs(beam_increment) / std::cos(max_incidence);
   const std::size_t n = points.size();
   std::vector<Eigen::Vector2d> normals(n, Eigen::Vector2d::Zero());
+  if (line_rms) line_rms->assign(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
     // Two returns either side on one surface seen at most max_incidence from its normal lie
     // within this of the return.
@@ -289,6 +291,11 @@ std::vector<Eigen::Vector2d> ScanNormals(const std::vector<Eigen::Vector2d>& poi
     // Seen more obliquely than max_incidence: a grazing return, no normal.
     if (std::abs(normal.dot(points[i].normalized())) < std::cos(max_incidence)) continue;
     normals[i] = normal;
+    if (line_rms) {
+      // The scatter across the line: its smallest eigenvalue, per point.
+      const double across = 0.5 * (a + c) - std::sqrt(0.25 * (a - c) * (a - c) + b * b);
+      (*line_rms)[i] = std::sqrt(std::max(0.0, across) / count);
+    }
   }
   return normals;
 }

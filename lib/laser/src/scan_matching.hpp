@@ -44,8 +44,11 @@ struct Refined {
 // as near as two returns either side on a surface seen at `max_incidence` radians from its
 // normal; zero where fewer than five returns are that near, or the surface is seen more
 // obliquely (a wall at a grazing angle, a lone post).
+// With `line_rms`, also each normal's fit: the RMS distance (metres) of those returns from their
+// line (0 where there is no normal).
 std::vector<Eigen::Vector2d> ScanNormals(const std::vector<Eigen::Vector2d>& points,
-                                         double beam_increment, double max_incidence);
+                                         double beam_increment, double max_incidence,
+                                         std::vector<double>* line_rms = nullptr);
 
 struct Geometry {
   // Sum over the inliers of J J^T, J the gradient of the point-to-line distance over (x, y,

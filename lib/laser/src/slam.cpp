@@ -39,6 +39,8 @@ bool SlamOptions::IsValid(std::string* why) const {
        "front_end.point_sigma, effective_points and gate must be > 0");
   need(f.max_incidence > 0.0 && f.max_incidence < 90.0,
        "front_end.max_incidence must be in (0, 90) degrees");
+  need(std::isfinite(f.normal_fit_ratio) && f.normal_fit_ratio >= 0.0,
+       "front_end.normal_fit_ratio must be >= 0 (0: every normal counts)");
   for (const MotionModelOptions* m : {&f.odometry, &f.constant_velocity}) {
     need(m->translation_per_metre >= 0.0 && m->rotation_per_metre >= 0.0 &&
              m->rotation_per_radian >= 0.0 && m->translation_floor > 0.0 && m->rotation_floor > 0.0,

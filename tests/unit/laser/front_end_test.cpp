@@ -121,5 +121,48 @@ TEST(ScanGeometry, AWallAcrossTheCorridorConstrainsAlongIt) {
   EXPECT_NEAR(g.hessian(1, 1), 0.0, 1e-6 * g.inliers);
 }
 
+// A corridor 3 m wide closed by an end wall 5 m ahead, 1 degree beams, 1 cm range noise: the
+// normals fitted across the two corners lie far off their line against the scan's median fit,
+// the walls' own do not (front_end.normal_fit_ratio keeps the corners' out of the information).
+TEST(ScanGeometry, NormalsFittedAcrossACornerFitWorseThanTheScansMedian) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  std::vector<Eigen::Vector2d> points;
+  for (int i = 1; i < 180; ++i) {
+    const Eigen::Vector2d u(std::sin(i * M_PI / 180.0), -std::cos(i * M_PI / 180.0));
+    // The first wall the beam meets: a side wall (|y| = 1.5) or the end wall (x = 5).
+    const double to_side = 1.5 / std::max(1e-9, std::abs(u.y()));
+    const double to_end = u.x() > 1e-9 ? 5.0 / u.x() : 1e9;
+    points.push_back((std::min(to_side, to_end) + noise(rng)) * u);
+  }
+  std::vector<double> rms;
+  const std::vector<Eigen::Vector2d> normals =
+      ScanNormals(points, M_PI / 180.0, 80.0 * M_PI / 180.0, &rms);
+  std::vector<double> fits;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!normals[i].isZero()) fits.push_back(rms[i]);
+  }
+  ASSERT_GT(fits.size(), 60u);
+  std::nth_element(fits.begin(), fits.begin() + fits.size() / 2, fits.end());
+  const double median = fits[fits.size() / 2];
+  EXPECT_LT(median, 0.012);  // the range noise
+  int corner = 0, wall = 0, wall_within = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (normals[i].isZero()) continue;
+    const double to_corner = std::min((points[i] - Eigen::Vector2d(5.0, 1.5)).norm(),
+                                      (points[i] - Eigen::Vector2d(5.0, -1.5)).norm());
+    if (to_corner < 0.15) {
+      ++corner;
+      EXPECT_GT(rms[i], 2.0 * median) << "return " << i << " at " << points[i].transpose();
+    } else if (to_corner > 1.2) {
+      ++wall;
+      wall_within += rms[i] <= 2.0 * median;
+    }
+  }
+  EXPECT_GE(corner, 1);
+  EXPECT_GT(wall, 40);
+  EXPECT_GE(wall_within, 0.9 * wall);
+}
+
 }  // namespace
 }  // namespace headway::laser::internal

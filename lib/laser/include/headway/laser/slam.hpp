@@ -86,11 +86,11 @@ struct MotionModelOptions {
 // scan is carried by the prediction, whose uncertainty then grows until a match is accepted.
 struct FrontEndOptions {
   // Off by default: the match replaces the prediction whatever it constrains. On, a simulated
-  // 160 m corridor maps with 0.18 m ATE instead of 34 m and freiburg-campus with 5 m mean
-  // relation error instead of 11.8 m, but mit-csail-raw's raw odometry breaks the gate (its
-  // jumps exceed the motion model: 347 scans refused, a skewed map) and the other corrected
-  // logs are no better (docs/maps.md). Turn it on for long featureless roadways with odometry
-  // that fits the motion model.
+  // 160 m corridor maps with 0.35-0.55 m ATE (odometry seeds 1-3) instead of 34 m and
+  // freiburg-campus with 7.7 m mean relation error instead of 11.8 m, but mit-csail-raw's raw
+  // odometry breaks the gate (its jumps exceed the motion model: 347 scans refused, a skewed
+  // map) and the other corrected logs are no better (docs/maps.md). Turn it on for long
+  // featureless roadways with odometry that fits the motion model.
   bool fuse = false;
   // A return's distance to the submap's wall, standard deviation: range noise of a 2D laser
   // (1-3 cm) and the submap's 5 cm cells.
@@ -105,6 +105,14 @@ struct FrontEndOptions {
   // it did not move; that helped the front end alone in a simulated corridor (ATE 4.2 -> 1.1 m)
   // but cost accuracy on the real logs (docs/maps.md).
   double max_incidence = 89.0;
+  // A return's normal counts as evidence (in the match's information, in the front end and in
+  // the loops) only where the returns it was fitted to lie within this many times the scan's
+  // median line-fit RMS of their line. The median is the laser's own range noise as this scan's
+  // walls show it; a fit across a niche's or a corner's edge lies farther, and its tilted normal
+  // read as evidence along the wall: on the simulated ring (odometry seed 3) loops 2.3-3 m off
+  // along a side were kept and the worst relation was 2.8 m. The return is still matched.
+  // 0: every normal counts.
+  double normal_fit_ratio = 2.0;
   // Mahalanobis gate on the match's offset from the prediction, chi-square with 3 degrees of
   // freedom: 16.27 refuses one consistent match in a thousand.
   double gate = 16.27;
@@ -212,6 +220,7 @@ void Fields(Io& io, FrontEndOptions& o) {
   io.Field("point_sigma", o.point_sigma);
   io.Field("effective_points", o.effective_points);
   io.Field("max_incidence", o.max_incidence);
+  io.Field("normal_fit_ratio", o.normal_fit_ratio);
   io.Field("gate", o.gate);
   io.Section("odometry");
   Fields(io, o.odometry);
