@@ -81,6 +81,7 @@ headway_add_test(octree_test
 headway_add_test(laser_test
   SOURCES unit/laser/laser_test.cpp unit/laser/front_end_test.cpp
           unit/laser/local_trajectory_test.cpp unit/laser/loop_closure_test.cpp
+          unit/laser/scan_evidence_test.cpp
   DEPENDS headway::laser)
 
 headway_add_test(navigation_test

@@ -28,6 +28,12 @@ slam() {
 # Measured 0.054 m / 0.57 deg and 0.052 m / 0.36 deg; odometry alone is metres off.
 slam intel-corrected.log.gz intel 0.075 0.8
 slam aces-corrected.log.gz aces 0.075 0.5
+# Rooms and corridors with clutter, not a featureless corridor: front_end.fuse: auto keeps the
+# plain front end (24 % and 31 % of their scans degenerate by their own geometry).
+for log in intel aces; do
+  grep -q '^front_end_fused: no' "$WORK/$log/grid_summary.txt" ||
+    fail "$log: front_end.fuse: auto fused the matches of a building log"
+done
 
 # Scans ray-cast in aces's own map along its reference poses, where the truth is exact: the
 # issue's aim of 0.03 m / 0.5 deg holds (measured 0.017 m / 0.11 deg).
@@ -38,20 +44,21 @@ slam "$WORK/aces_sim.log" aces_sim 0.03 0.5
 # A simulated 80 m corridor with smooth walls and sparse niches, driven there and back twice, from
 # seeded noisy odometry, scored against exact truth. Along the corridor only the niches and the
 # dead ends fix the position; the plain front end slides back at every scan (ATE 16.5 m, worst
-# relation 26 m). With front_end.fuse: measured 0.21 m ATE and 0.48 m worst relation (seeds 2 and
-# 3: 0.21 / 0.18 m and 0.75 / 0.43 m); before normals fitted across a niche's edge were left out
-# of the information (front_end.normal_fit_ratio 0) 0.27 / 0.22 / 0.19 m and 1.18 / 1.03 /
-# 1.05 m, and before the refinement's pairs kept only what they pin 0.39 / 1.05 / 0.46 m and
-# 0.96 / 3.55 / 1.05 m. The aim, 0.3 m, is not met on seeds 1 and 2. A gross failure
-# is above 2 m.
+# relation 26 m). Its scans pin the corridor's length by less than one return's worth (89 % of
+# them), so front_end.fuse: auto (the default) fuses the matches with the odometry: measured
+# 0.21 m ATE and 0.48 m worst relation (seeds 2 and 3: 0.21 / 0.18 m and 0.75 / 0.43 m);
+# before normals fitted across a niche's edge were left out of the information
+# (front_end.normal_fit_ratio 0) 0.27 / 0.22 / 0.19 m and 1.18 / 1.03 / 1.05 m, and before the
+# refinement's pairs kept only what they pin 0.39 / 1.05 / 0.46 m and 0.96 / 3.55 / 1.05 m. The
+# issue's aim, 0.3 m, is not met on seeds 1 and 2. A gross failure is above 2 m.
 printf 'floor_plan:\n  length: 80\n  passes: 2\n' >"$WORK/corridor.yaml"
-printf 'grid:\n  slam:\n    front_end:\n      fuse: true\n' >"$WORK/fuse.yaml"
 "$HEADWAY" simulate --floor-plan corridor --config "$WORK/corridor.yaml" --out "$WORK/corridor" -q
 for f in map.yaml map.pgm truth.txt laser.log; do
   [ -s "$WORK/corridor/$f" ] || fail "simulate --floor-plan left no $f"
 done
-"$HEADWAY" grid "$WORK/corridor/laser.log" --out "$WORK/corridor_slam" --noisy-odometry 1 -q \
-  --config "$WORK/fuse.yaml"
+"$HEADWAY" grid "$WORK/corridor/laser.log" --out "$WORK/corridor_slam" --noisy-odometry 1 -q
+grep -q '^front_end_fused: yes' "$WORK/corridor_slam/grid_summary.txt" ||
+  fail "corridor: front_end.fuse: auto did not fuse in a featureless corridor"
 "$HEADWAY" evaluate --gt "$WORK/corridor/truth.txt" --make-relations "$WORK/corridor/rel.txt" >/dev/null
 "$HEADWAY" evaluate --gt "$WORK/corridor/truth.txt" --est "$WORK/corridor_slam/laser_trajectory.txt" \
   --relations "$WORK/corridor/rel.txt" >"$WORK/corridor_eval.txt"
@@ -103,9 +110,11 @@ for bad in "normal_neighbours: 2" "max_normal_rms: -0.01"; do
     --out "$WORK/bad_option" --config "$WORK/bad_option.yaml"
   [ ! -e "$WORK/bad_option" ] || fail "grid left an output folder after a bad ${bad%%:*}"
 done
-printf 'grid:\n  slam:\n    front_end:\n      normal_fit_ratio: -1\n' >"$WORK/bad_option.yaml"
-expect_exit 1 "front_end.normal_fit_ratio" "$HEADWAY" grid "$L/aces-corrected.log.gz" \
-  --out "$WORK/bad_option" --config "$WORK/bad_option.yaml"
-[ ! -e "$WORK/bad_option" ] || fail "grid left an output folder after a bad normal_fit_ratio"
+for bad in "normal_fit_ratio: -1" "fuse: maybe" "fuse_auto_share: 0"; do
+  printf 'grid:\n  slam:\n    front_end:\n      %s\n' "$bad" >"$WORK/bad_option.yaml"
+  expect_exit 1 "front_end.${bad%%:*}" "$HEADWAY" grid "$L/aces-corrected.log.gz" \
+    --out "$WORK/bad_option" --config "$WORK/bad_option.yaml"
+  [ ! -e "$WORK/bad_option" ] || fail "grid left an output folder after a bad ${bad%%:*}"
+done
 compare_baseline
 finish

@@ -3,15 +3,14 @@
 #include <fmt/printf.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "headway/laser/occupancy.hpp"
 #include "motion_fusion.hpp"
+#include "scan_evidence.hpp"
 
 namespace headway::laser::internal {
 namespace {
@@ -38,6 +37,7 @@ std::vector<Eigen::Vector2d> MatchPoints(const core::LaserScan& scan, const Slam
 LocalTrajectory::LocalTrajectory(const SlamOptions& options, std::size_t scans, bool with_odometry,
                                  SlamStats* stats)
     : o_(options),
+      fuse_(options.front_end.fuse == "true"),
       with_odometry_(with_odometry),
       stats_(stats),
       motion_(with_odometry ? o_.front_end.odometry : o_.front_end.constant_velocity),
@@ -86,7 +86,7 @@ Eigen::Matrix3d LocalTrajectory::Place(std::size_t k, const core::LaserScan& sca
       CorrelativeSearch(grid, points, predicted, o_.search_linear, o_.search_angular);
   const Refined refined = RefineWithCeres(grid, points, coarse.pose, weights_);
   Eigen::Matrix3d match_information = Eigen::Matrix3d::Zero();
-  if (fe.fuse) {
+  if (fuse_) {
     match_information = MatchInformation(points, normals, refined, cap_, fe);
     const Fusion fused =
         FuseMatch(predicted, predicted_covariance, refined.pose, match_information, fe.gate);
@@ -115,35 +115,8 @@ LocalTrajectory::Added LocalTrajectory::Add(std::size_t k, const core::LaserScan
   const FrontEndOptions& fe = o_.front_end;
   Added added;
   added.points = MatchPoints(scan, o_);
-  if (fe.fuse) {
-    // Only the returns with a normal are matched: no grazing ones.
-    std::vector<Eigen::Vector2d>& points = added.points;
-    std::vector<double> rms;
-    const std::vector<Eigen::Vector2d> all_normals =
-        ScanNormals(points, scan.angle_increment, fe.max_incidence * M_PI / 180.0, &rms);
-    // A normal fitted across an edge (a niche's, a corner's) lies farther from its line than the
-    // scan's surfaces typically do: it is no evidence (front_end.normal_fit_ratio).
-    double limit = std::numeric_limits<double>::infinity();
-    if (fe.normal_fit_ratio > 0.0) {
-      std::vector<double> fits;
-      for (std::size_t i = 0; i < points.size(); ++i) {
-        if (all_normals[i].x() != 0.0 || all_normals[i].y() != 0.0) fits.push_back(rms[i]);
-      }
-      if (!fits.empty()) {
-        const auto middle = fits.begin() + static_cast<std::ptrdiff_t>(fits.size() / 2);
-        std::nth_element(fits.begin(), middle, fits.end());
-        limit = fe.normal_fit_ratio * *middle;
-      }
-    }
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      if (all_normals[i].x() == 0.0 && all_normals[i].y() == 0.0) continue;
-      points[kept] = points[i];
-      added.normals.push_back(rms[i] <= limit ? all_normals[i] : Eigen::Vector2d::Zero());
-      ++kept;
-    }
-    points.resize(kept);
-  }
+  // Only the returns with a normal are matched: no grazing ones.
+  if (fuse_) added.normals = KeepReturnsWithNormals(&added.points, scan.angle_increment, fe);
   const auto t_match = std::chrono::steady_clock::now();
   Eigen::Matrix3d match_information = Eigen::Matrix3d::Zero();  // of local_[k], this scan's
   if (k > 0) match_information = Place(k, scan, odometry_step, added.points, added.normals);
@@ -165,7 +138,7 @@ LocalTrajectory::Added LocalTrajectory::Add(std::size_t k, const core::LaserScan
     added.relative = local_[static_cast<std::size_t>(last_node_)].Inverse() * local_[k];
     added.information = Information(o_.odometry_sigma_xy, o_.odometry_sigma_theta);
     added.match_information = added.information;
-    if (fe.fuse) {
+    if (fuse_) {
       // The prediction's chain since the last node (its covariance in the edge residual's
       // frame, the new node's), and half this node's match: its error relative to the submap
       // is shared by the edges on either side.

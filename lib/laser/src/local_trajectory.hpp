@@ -83,6 +83,8 @@ class LocalTrajectory {
   void CheckMemory(std::size_t k) const;
 
   const SlamOptions o_;
+  // front_end.fuse as RunLaserSlam resolved it: "true"; "false" and an unresolved "auto" are off.
+  const bool fuse_;
   const bool with_odometry_;
   SlamStats* stats_;
   const MotionModelOptions& motion_;  // o_'s, for odometry or constant velocity

@@ -28,6 +28,7 @@ core::Pose2 SubmapToMap(const Submap& s, const LocalTrajectory& front,
 
 LoopCloser::LoopCloser(const SlamOptions& options, int threads, SlamStats* stats)
     : o_(options),
+      fuse_(options.front_end.fuse == "true"),
       threads_(threads),
       stats_(stats),
       weights_{1.0, options.translation_weight, options.rotation_weight,
@@ -131,7 +132,7 @@ bool LoopCloser::Verify(const core::Pose2& predicted, const Eigen::Vector2d& win
                         core::Pose2* measured, Eigen::Matrix3d* information) {
   *measured = found.pose;
   *information = Information(o_.loop_sigma_xy, o_.loop_sigma_theta);
-  if (!o_.front_end.fuse) return true;
+  if (!fuse_) return true;
   // The search window is three standard deviations of the drift since the submap was anchored:
   // a prior on where the node lies in the submap. Fused with the match by its information, a
   // loop keeps the prior along what the scan does not constrain (along a corridor's length it
@@ -245,7 +246,7 @@ void LoopCloser::Search(int id, const std::vector<Eigen::Vector2d>& points,
         if (m.score > 0.0) {
           const Refined refined = RefineWithCeres(*s.grid, points, m.pose, weights_);
           m.pose = refined.pose;
-          if (o_.front_end.fuse)
+          if (fuse_)
             loop_information[i] = MatchInformation(points, normals, refined, cap_, o_.front_end);
           m.score = Score(*s.grid, points, m.pose, static_cast<float>(o_.loop_unknown));
           // The node's origin must lie in the submap's observed free space, and the scan

@@ -83,6 +83,8 @@ class LoopCloser {
   void Accept(Pending& p, core::PoseGraph2* graph);
 
   const SlamOptions o_;
+  // front_end.fuse as RunLaserSlam resolved it: "true"; "false" and an unresolved "auto" are off.
+  const bool fuse_;
   const int threads_;
   SlamStats* stats_;
   const RefineWeights weights_;

@@ -11,6 +11,7 @@
 #include "local_trajectory.hpp"
 #include "loop_closure.hpp"
 #include "pair_refinement.hpp"
+#include "scan_evidence.hpp"
 
 namespace headway::laser {
 
@@ -35,6 +36,10 @@ bool SlamOptions::IsValid(std::string* why) const {
   need(o.threads >= 0, "threads must be >= 0");
   need(o.loop_loss == "huber" || o.loop_loss == "cauchy", "loop_loss must be huber or cauchy");
   const FrontEndOptions& f = o.front_end;
+  need(f.fuse == "auto" || f.fuse == "true" || f.fuse == "false",
+       "front_end.fuse must be auto, true or false");
+  need(f.fuse_auto_share > 0.0 && f.fuse_auto_share <= 1.0,
+       "front_end.fuse_auto_share must be in (0, 1]");
   need(f.point_sigma > 0.0 && f.effective_points > 0.0 && f.gate > 0.0,
        "front_end.point_sigma, effective_points and gate must be > 0");
   need(f.max_incidence > 0.0 && f.max_incidence < 90.0,
@@ -85,8 +90,18 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
                           ? o.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const std::size_t n = scans.size();
-  internal::LocalTrajectory front(o, n, odometry != nullptr, &stats);
-  internal::LoopCloser loops(o, threads, &stats);
+  // front_end.fuse resolved: the front end and the loops see "true" or "false".
+  SlamOptions resolved = o;
+  if (o.front_end.fuse == "auto") {
+    const internal::GeometryCensus census = internal::CountDegenerateScans(scans, o);
+    stats.scans_degenerate_geometry = census.degenerate;
+    const bool corridor = static_cast<double>(census.degenerate) >=
+                          o.front_end.fuse_auto_share * static_cast<double>(census.scans);
+    resolved.front_end.fuse = odometry && census.scans > 0 && corridor ? "true" : "false";
+  }
+  stats.fused = resolved.front_end.fuse == "true";
+  internal::LocalTrajectory front(resolved, n, odometry != nullptr, &stats);
+  internal::LoopCloser loops(resolved, threads, &stats);
   core::PoseGraph2& graph = result.graph;
   // Per node: the scan-match part of the information of its edge from the previous node.
   std::vector<Eigen::Matrix3d> match_information(n, Eigen::Matrix3d::Zero());

@@ -96,6 +96,10 @@ std::string GridSummary(const std::string& mode, bool renumbered, std::size_t sc
         s->seconds_matching, s->seconds_loops, s->seconds_optimizing, s->refine_pairs,
         s->seconds_refining);
     text += buf;
+    text += fmt::sprintf("front_end_fused: %s\n", s->fused ? "yes" : "no");
+    if (s->scans_degenerate_geometry != static_cast<std::size_t>(-1)) {
+      text += fmt::sprintf("scans_degenerate_by_geometry: %zu\n", s->scans_degenerate_geometry);
+    }
     if (s->odometry_calibrated) {
       text += fmt::sprintf("odometry_scale: %.5f\nodometry_heading_per_metre: %.6f\n",
                            s->odometry_scale, s->odometry_heading_per_metre);

@@ -246,6 +246,7 @@ TEST(LaserSlam, ClosesLoopsOnASyntheticHall) {
   ASSERT_EQ(r.poses.size(), path.size());
   ASSERT_EQ(u.poses.size(), path.size());
   EXPECT_GT(r.stats.loops, 5u);
+  EXPECT_FALSE(r.stats.fused);  // front_end.fuse: auto; a hall is no corridor
   EXPECT_GT(r.stats.refine_pairs, path.size());
   EXPECT_EQ(u.stats.refine_pairs, 0u);
   const Error slam = error(r.poses, core::Pose2()), loops_only = error(u.poses, core::Pose2());
@@ -260,7 +261,7 @@ TEST(LaserSlam, ClosesLoopsOnASyntheticHall) {
   // degenerate for long, every scan is carried by a match or the prediction, and the map is as
   // good.
   SlamOptions fused;
-  fused.front_end.fuse = true;
+  fused.front_end.fuse = "true";
   const SlamResult f = RunLaserSlam(scans, &odom, fused);
   ASSERT_EQ(f.poses.size(), path.size());
   EXPECT_EQ(f.stats.scans_matched + f.stats.scans_degenerate + f.stats.scans_odometry +

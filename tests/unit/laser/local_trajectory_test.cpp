@@ -103,7 +103,7 @@ TEST(LocalTrajectory, CorridorMatchConstrainsAcrossNotAlong) {
   noise.seed = 3;
   const auto odom = NoisyOdometry(path, noise);
   SlamOptions o;
-  o.front_end.fuse = true;
+  o.front_end.fuse = "true";
   SlamStats stats;
   LocalTrajectory front(o, path.size(), true, &stats);
   const Fed fed = Feed(front, synthetic::Corridor(200.0, 4.0), path, odom, 2);

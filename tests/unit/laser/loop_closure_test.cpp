@@ -149,7 +149,7 @@ TEST(LoopCloser, NoLoopSlidesAlongAFeaturelessCorridor) {
   noise.heading_drift = 0.005;
   const auto odom = NoisyOdometry(path, noise);
   SlamOptions o;
-  o.front_end.fuse = true;
+  o.front_end.fuse = "true";
   const Closed c = Close(synthetic::Corridor(60.0, 4.0), path, odom, o);
   // Measured: 734 loops of 736 candidates, up to 1.18 m off the truth, each along the corridor
   // where it keeps the prior and holds no information; in its own sigmas none is beyond 1.9.

@@ -85,13 +85,20 @@ struct MotionModelOptions {
 // match whose offset from the prediction the two uncertainties cannot explain is refused: the
 // scan is carried by the prediction, whose uncertainty then grows until a match is accepted.
 struct FrontEndOptions {
-  // Off by default: the match replaces the prediction whatever it constrains. On, a simulated
-  // 160 m corridor maps with 0.35-0.55 m ATE (odometry seeds 1-3) instead of 34 m and
-  // freiburg-campus with 7.7 m mean relation error instead of 11.8 m, but mit-csail-raw's raw
+  // "false": the match replaces the prediction whatever it constrains. "true": fused as above.
+  // Fused, a simulated 160 m corridor maps with 0.35-0.55 m ATE (odometry seeds 1-3) instead of
+  // 34 m and the simulated 120 m roadway with 0.11 m instead of 0.81 m, but mit-csail-raw's raw
   // odometry breaks the gate (its jumps exceed the motion model: 347 scans refused, a skewed
-  // map) and the other corrected logs are no better (docs/maps.md). Turn it on for long
-  // featureless roadways with odometry that fits the motion model.
-  bool fuse = false;
+  // map) and the corrected logs are no better (docs/maps.md). "auto" (the default): fused when
+  // an odometry prior is given and at least `fuse_auto_share` of the scans are degenerate by
+  // their own geometry (internal::CountDegenerateScans: their normals pin some direction by less
+  // than one return's worth), that is when the log is mostly a featureless corridor.
+  std::string fuse = "auto";
+  // Share of degenerate scans from which "auto" fuses. Measured: 2-31 % on the twelve shared
+  // real logs (aces 31 %, intel 24 %, orebro 24 %), 65-94 % in the simulated floor plans and 73 %
+  // on the simulated roadway, 0 % on the short roadways (`small`, `dark`: the face and the end
+  // wall stay in view); one half lies in the gap, 19 points from either side.
+  double fuse_auto_share = 0.5;
   // A return's distance to the submap's wall, standard deviation: range noise of a 2D laser
   // (1-3 cm) and the submap's 5 cm cells.
   double point_sigma = 0.03;
@@ -217,6 +224,7 @@ void Fields(Io& io, MotionModelOptions& o) {
 template <typename Io>
 void Fields(Io& io, FrontEndOptions& o) {
   io.Field("fuse", o.fuse);
+  io.Field("fuse_auto_share", o.fuse_auto_share);
   io.Field("point_sigma", o.point_sigma);
   io.Field("effective_points", o.effective_points);
   io.Field("max_incidence", o.max_incidence);
@@ -315,6 +323,10 @@ struct SlamStats {
   // every direction, by one degenerate along some direction (the prediction kept there), by the
   // prediction alone (the match refused by the gate), or unmatched (match_nodes_only).
   std::size_t scans_matched = 0, scans_degenerate = 0, scans_odometry = 0, scans_unmatched = 0;
+  // Whether the front end fused (front_end.fuse, resolved), and with "auto" how many scans were
+  // degenerate by their own geometry (SIZE_MAX when that was not counted).
+  bool fused = false;
+  std::size_t scans_degenerate_geometry = static_cast<std::size_t>(-1);
   std::size_t loop_searches = 0, loop_candidates = 0, loops = 0, loops_rejected = 0;
   std::size_t loops_gated = 0;    // candidates the drift since the submap's anchor cannot explain
   std::size_t loops_on_edge = 0;  // candidates whose optimum lay on the search window's edge
