@@ -3,8 +3,10 @@
 #include <fmt/printf.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -48,7 +50,8 @@ LocalTrajectory::LocalTrajectory(const SlamOptions& options, std::size_t scans, 
       local_(scans),
       covariance_(scans, Eigen::Matrix3d::Zero()),
       node_of_(scans, -1),
-      driven_(scans, 0.0) {}
+      driven_(scans, 0.0),
+      matched_heading_(scans, std::numeric_limits<double>::quiet_NaN()) {}
 
 bool LocalTrajectory::MovedEnough(const core::Pose2& pose, double stamp) const {
   const core::Pose2 moved = local_[static_cast<std::size_t>(last_node_)].Inverse() * pose;
@@ -62,8 +65,13 @@ Eigen::Matrix3d LocalTrajectory::Place(std::size_t k, const core::LaserScan& sca
                                        const std::vector<Eigen::Vector2d>& normals) {
   const FrontEndOptions& fe = o_.front_end;
   core::Pose2 delta;
+  double odometry_length = 0.0;
   if (odometry_step) {
     delta = *odometry_step;
+    odometry_length = delta.translation().norm();
+    // The odometry's heading bias as estimated so far, taken out of its step.
+    if (fe.heading_bias)
+      delta = core::Pose2(delta.x(), delta.y(), delta.theta() - heading_bias_ * odometry_length);
   } else if (k > 1) {
     delta = local_[k - 2].Inverse() * local_[k - 1];
   }
@@ -101,13 +109,36 @@ Eigen::Matrix3d LocalTrajectory::Place(std::size_t k, const core::LaserScan& sca
     } else {
       ++stats_->scans_matched;
     }
+    if (fused.accepted) matched_heading_[k] = refined.pose.theta();
   } else {
     local_[k] = refined.pose;
+    matched_heading_[k] = refined.pose.theta();
     ++stats_->scans_matched;
   }
+  if (odometry_step && fe.heading_bias) UpdateHeadingBias(k, *odometry_step, odometry_length);
   score_sum_ += Score(grid, points, local_[k], grid.unknown());
   ++scored_;
   return match_information;
+}
+
+// Weighted least squares of the odometry's turn minus the matches' turn over the steps' lengths
+// (r = b d + noise, each step weighted by the motion model's rotation variance), with the
+// model's rotation_per_metre as the prior's standard deviation around 0. A step's residual is
+// clipped at three of the model's standard deviations, so one wrong match moves it little.
+void LocalTrajectory::UpdateHeadingBias(std::size_t k, const core::Pose2& odometry_step,
+                                        double length) {
+  if (k == 0 || std::isnan(matched_heading_[k]) || std::isnan(matched_heading_[k - 1])) return;
+  const double sigma = motion_.rotation_per_metre * length +
+                       motion_.rotation_per_radian * std::abs(odometry_step.theta()) +
+                       motion_.rotation_floor;
+  const double turned = core::NormalizeAngle(matched_heading_[k] - matched_heading_[k - 1]);
+  const double r =
+      std::clamp(core::NormalizeAngle(odometry_step.theta() - turned), -3.0 * sigma, 3.0 * sigma);
+  const double w = 1.0 / (sigma * sigma);
+  bias_rd_ += w * r * length;
+  bias_dd_ += w * length * length;
+  const double prior = 1.0 / (motion_.rotation_per_metre * motion_.rotation_per_metre);
+  heading_bias_ = bias_rd_ / (bias_dd_ + prior);
 }
 
 LocalTrajectory::Added LocalTrajectory::Add(std::size_t k, const core::LaserScan& scan,

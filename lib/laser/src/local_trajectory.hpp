@@ -71,6 +71,9 @@ class LocalTrajectory {
   // Every submap, oldest first; the loop closer sets their anchored_driven.
   const std::vector<std::unique_ptr<Submap>>& submaps() const { return submaps_; }
   double mean_match_score() const { return scored_ ? score_sum_ / scored_ : 0.0; }
+  // With front_end.heading_bias: the odometry's heading bias estimated so far, radians per metre
+  // driven (odometry turn = true turn + bias x distance); 0 without.
+  double heading_bias() const { return heading_bias_; }
 
  private:
   // Places scan k by prediction and match; returns the information of the match kept.
@@ -79,6 +82,8 @@ class LocalTrajectory {
                         const std::vector<Eigen::Vector2d>& points,
                         const std::vector<Eigen::Vector2d>& normals);
   bool MovedEnough(const core::Pose2& pose, double stamp) const;
+  // With front_end.heading_bias: the odometry's heading bias per metre, from scan k's step.
+  void UpdateHeadingBias(std::size_t k, const core::Pose2& odometry_step, double length);
   void Insert(std::size_t k, const core::LaserScan& scan);
   void CheckMemory(std::size_t k) const;
 
@@ -106,6 +111,10 @@ class LocalTrajectory {
   std::size_t finished_bytes_ = 0;  // held by finished submaps and their matchers
   double score_sum_ = 0.0;
   std::size_t scored_ = 0;
+  // Each scan's heading by its own match (NaN where the match was refused or not made), and the
+  // odometry's heading bias (radians per metre driven) with its least-squares sums.
+  std::vector<double> matched_heading_;
+  double heading_bias_ = 0.0, bias_rd_ = 0.0, bias_dd_ = 0.0;
 };
 
 }  // namespace headway::laser::internal

@@ -157,6 +157,7 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
         graph.vertices.at(node) * (local[static_cast<std::size_t>(node)].Inverse() * local[k]);
   }
   stats.submaps = front.submaps().size();
+  stats.odometry_heading_bias = front.heading_bias();
   stats.mean_match_score = front.mean_match_score();
   stats.seconds_total = seconds_since(t_start);
   return result;

@@ -97,6 +97,9 @@ std::string GridSummary(const std::string& mode, bool renumbered, std::size_t sc
         s->seconds_refining);
     text += buf;
     text += fmt::sprintf("front_end_fused: %s\n", s->fused ? "yes" : "no");
+    if (s->odometry_heading_bias != 0.0) {
+      text += fmt::sprintf("front_end_heading_bias_per_metre: %.6f\n", s->odometry_heading_bias);
+    }
     if (s->scans_degenerate_geometry != static_cast<std::size_t>(-1)) {
       text += fmt::sprintf("scans_degenerate_by_geometry: %zu\n", s->scans_degenerate_geometry);
     }

@@ -136,6 +136,28 @@ TEST(LocalTrajectory, CorridorMatchConstrainsAcrossNotAlong) {
   EXPECT_LT(plain.local().back().x(), 1.0);
 }
 
+// front_end.heading_bias: two laps of the hall with odometry turning 1.5 deg per metre too far
+// (and the benchmark's white noise): the estimate comes out near the bias (measured 0.0248 rad/m
+// for 0.026: the prior around 0 pulls a little), and with unbiased odometry near zero.
+TEST(LocalTrajectory, EstimatesTheOdometrysHeadingBias) {
+  const auto path = synthetic::Path(2);
+  auto run = [&](double drift, bool estimate) {
+    OdometryNoise noise;
+    noise.heading_drift = drift;
+    noise.seed = 7;
+    const auto odom = NoisyOdometry(path, noise);
+    SlamOptions o;
+    o.front_end.heading_bias = estimate;
+    SlamStats stats;
+    LocalTrajectory front(o, path.size(), true, &stats);
+    Feed(front, synthetic::World(), path, odom, 3);
+    return front.heading_bias();
+  };
+  EXPECT_NEAR(run(0.026, true), 0.026, 0.004);
+  EXPECT_NEAR(run(0.0, true), 0.0, 0.004);
+  EXPECT_EQ(run(0.026, false), 0.0);
+}
+
 // With a budget smaller than one submap the front end stops with an error naming the cause.
 TEST(LocalTrajectory, SubmapsBeyondTheMemoryBudgetAreAnError) {
   const auto path = synthetic::Path(1);

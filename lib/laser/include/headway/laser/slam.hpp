@@ -120,6 +120,12 @@ struct FrontEndOptions {
   // along a side were kept and the worst relation was 2.8 m. The return is still matched.
   // 0: every normal counts.
   double normal_fit_ratio = 2.0;
+  // With odometry: estimate the odometry's heading bias per metre driven (the systematic error
+  // of unequal wheel diameters, Borenstein & Feng's UMBmark) from the matched scans' turns, and
+  // take it out of each step's prediction. Off: on the simulated roadway the front end got
+  // better with it and the final map worse (ATE 0.08-0.12 -> 0.11-0.20 m, three scenes); on the
+  // floor plans' corridors and freiburg-campus it helped (docs/maps.md).
+  bool heading_bias = false;
   // Mahalanobis gate on the match's offset from the prediction, chi-square with 3 degrees of
   // freedom: 16.27 refuses one consistent match in a thousand.
   double gate = 16.27;
@@ -225,6 +231,7 @@ template <typename Io>
 void Fields(Io& io, FrontEndOptions& o) {
   io.Field("fuse", o.fuse);
   io.Field("fuse_auto_share", o.fuse_auto_share);
+  io.Field("heading_bias", o.heading_bias);
   io.Field("point_sigma", o.point_sigma);
   io.Field("effective_points", o.effective_points);
   io.Field("max_incidence", o.max_incidence);
@@ -326,6 +333,7 @@ struct SlamStats {
   // Whether the front end fused (front_end.fuse, resolved), and with "auto" how many scans were
   // degenerate by their own geometry (SIZE_MAX when that was not counted).
   bool fused = false;
+  double odometry_heading_bias = 0.0;  // front_end.heading_bias's final estimate, rad per metre
   std::size_t scans_degenerate_geometry = static_cast<std::size_t>(-1);
   std::size_t loop_searches = 0, loop_candidates = 0, loops = 0, loops_rejected = 0;
   std::size_t loops_gated = 0;    // candidates the drift since the submap's anchor cannot explain
