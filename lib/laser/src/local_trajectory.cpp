@@ -128,9 +128,7 @@ Eigen::Matrix3d LocalTrajectory::Place(std::size_t k, const core::LaserScan& sca
 void LocalTrajectory::UpdateHeadingBias(std::size_t k, const core::Pose2& odometry_step,
                                         double length) {
   if (k == 0 || std::isnan(matched_heading_[k]) || std::isnan(matched_heading_[k - 1])) return;
-  const double sigma = motion_.rotation_per_metre * length +
-                       motion_.rotation_per_radian * std::abs(odometry_step.theta()) +
-                       motion_.rotation_floor;
+  const double sigma = std::sqrt(StepCovariance(odometry_step, motion_)(2, 2));
   const double turned = core::NormalizeAngle(matched_heading_[k] - matched_heading_[k - 1]);
   const double r =
       std::clamp(core::NormalizeAngle(odometry_step.theta() - turned), -3.0 * sigma, 3.0 * sigma);
