@@ -41,11 +41,24 @@ bool LoopCloser::Consistent(const core::Pose2& a, const core::Pose2& b) const {
          std::abs(d.theta()) <= o_.loop_consistency_theta;
 }
 
+// loop_window_from_loops: three times the median correction per metre driven since the anchor
+// of the loops kept so far (a correction over less than 10 m says little of a rate), once five
+// are kept; never below 0.01 m a metre nor above loop_linear_per_metre. The median, so that one
+// wrong loop kept does not open every later window.
+double LoopCloser::WindowRate() const {
+  if (!o_.loop_window_from_loops || rates_.size() < 5) return o_.loop_linear_per_metre;
+  std::vector<double> r = rates_;
+  std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+  return std::clamp(3.0 * r[r.size() / 2], std::min(0.01, o_.loop_linear_per_metre),
+                    o_.loop_linear_per_metre);
+}
+
 void LoopCloser::Accept(Pending& p, core::PoseGraph2* graph) {
   if (p.accepted) return;
   p.accepted = true;
   if (!loop_edges_.insert({p.edge.from, p.edge.to}).second) return;
   graph->edges.push_back(p.edge);
+  rates_.push_back(p.correction.translation().norm() / std::max(p.span, 10.0));  // m per m
   ++stats_->loops;
   ++loops_since_optimization_;
 }
@@ -214,11 +227,14 @@ void LoopCloser::Search(int id, const std::vector<Eigen::Vector2d>& points,
   }
   // The window (linear, angular) grows with the path driven since the submap was anchored.
   std::vector<Eigen::Vector2d> windows;
+  std::vector<double> spans;
+  const double rate = WindowRate();
   for (const Near& n : near) {
     const double d = driven[k] - std::max(driven[static_cast<std::size_t>(n.submap->reference)],
                                           n.submap->anchored_driven);
+    spans.push_back(d);
     windows.emplace_back(
-        std::clamp(o_.loop_linear_per_metre * d, o_.loop_linear_min, o_.loop_linear),
+        std::clamp(rate * d, o_.loop_linear_min, o_.loop_linear),
         std::clamp(o_.loop_angular_per_metre * d, o_.loop_angular_min, o_.loop_angular));
   }
   // The score a candidate needs: loop_min_score, or (loop_score_from_front_end) the front end's
@@ -287,6 +303,7 @@ void LoopCloser::Search(int id, const std::vector<Eigen::Vector2d>& points,
     p.correction = near[i].in_submap.Inverse() * measured;
     p.node_count = stats_->nodes;
     p.driven = driven[k];
+    p.span = spans[i];
     bool confirmed = false;
     for (Pending& q : pending_) {
       if (Distinct(q, p.node_count, p.driven) && Consistent(q.correction, p.correction)) {

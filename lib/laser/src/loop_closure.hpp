@@ -64,6 +64,7 @@ class LoopCloser {
     core::Pose2 correction;      // predicted pose in the submap^-1 * found pose
     std::size_t node_count = 0;  // nodes in the graph when it was found
     double driven = 0.0;         // metres driven to its node
+    double span = 0.0;           // metres driven since the submap's anchor
     bool accepted = false;
   };
   // A candidate for node `id` at `found` in a submap, or why not (false).
@@ -71,6 +72,8 @@ class LoopCloser {
               const Eigen::Matrix3d& match_information, core::Pose2* measured,
               Eigen::Matrix3d* information);
   bool Consistent(const core::Pose2& a, const core::Pose2& b) const;
+  // Metres of loop window per metre driven since a submap's anchor.
+  double WindowRate() const;
   bool Awaiting(const Pending& p) const;
   // A node (the graph's node_count-th, `driven` metres along) is a view distinct from candidate
   // `a`'s when loop_every nodes apart (as the regular searches are), or loop_every *
@@ -90,6 +93,8 @@ class LoopCloser {
   const RefineWeights weights_;
   const double cap_;  // the matcher's distance cap, metres
   std::vector<Pending> pending_;
+  // Each kept loop's correction per metre driven since its submap's anchor.
+  std::vector<double> rates_;
   std::set<std::pair<int, int>> loop_edges_;  // (from, to) of the loop edges in the graph
   std::size_t nodes_since_optimization_ = 0, loops_since_optimization_ = 0;
 };

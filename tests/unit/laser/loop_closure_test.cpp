@@ -135,6 +135,23 @@ TEST(LoopCloser, AcceptedLoopsAgreeWithTheTruth) {
   EXPECT_LT(worst, 0.1 * odometry_worst);
 }
 
+// loop_window_from_loops with a 20 m cap: after the first loops the hall's windows follow its
+// small corrections, and every loop still agrees with the truth as with the 4 m default.
+TEST(LoopCloser, WindowFromTheKeptLoopsKeepsTheLoopsRight) {
+  const Laps laps;
+  SlamOptions o;
+  o.loop_linear = 20.0;
+  o.loop_window_from_loops = true;
+  const Closed c = Close(synthetic::World(), laps.path, laps.odom, o);
+  ASSERT_GT(c.loops.size(), 5u);
+  double worst = 0.0;
+  for (const auto& [from, to] : c.loops) {
+    worst = std::max(worst, EdgeError(c, laps.path, from, to).translation().norm());
+  }
+  EXPECT_LT(worst, 0.25);  // metres, as AcceptedLoopsAgreeWithTheTruth
+  ExpectLoopsWithinTheirSigmas(c, laps.path, o);
+}
+
 // A 60 m corridor with closed ends, driven to the far end and back from odometry 5 % long and
 // drifting in heading: on the way back every submap of the way out aliases along its length.
 // With front_end.fuse a loop keeps the drift prior along what its scan does not constrain, so no

@@ -176,6 +176,11 @@ struct SlamOptions {
   double loop_angular_per_metre = 0.01;  // radians of window per metre driven
   double loop_linear_min = 0.3;
   double loop_angular_min = 0.05;
+  // The linear window's growth per metre from the loops kept so far instead (three times their
+  // median correction per metre driven, at least 0.01 m a metre, at most loop_linear_per_metre,
+  // after five loops): where the estimate has shown it drifts little, a wide loop_linear no
+  // longer searches metres away (docs/maps.md).
+  bool loop_window_from_loops = false;
   double loop_min_score = 0.65;  // mean probability of the scan's cells ...
   double loop_unknown = 0.5;     // ... unseen cells counting as this (no evidence)
   // The threshold is the lower of loop_min_score and the front end's mean match score so far.
@@ -297,6 +302,7 @@ void Fields(Io& io, SlamOptions& o) {
   io.Field("loop_angular_per_metre", o.loop_angular_per_metre);
   io.Field("loop_linear_min", o.loop_linear_min);
   io.Field("loop_angular_min", o.loop_angular_min);
+  io.Field("loop_window_from_loops", o.loop_window_from_loops);
   io.Field("loop_min_score", o.loop_min_score);
   io.Field("loop_unknown", o.loop_unknown);
   io.Field("loop_score_from_front_end", o.loop_score_from_front_end);
