@@ -1,9 +1,11 @@
 #include "loop_closure.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <thread>
 #include <unordered_map>
 
@@ -58,9 +60,32 @@ void LoopCloser::Accept(Pending& p, core::PoseGraph2* graph) {
   p.accepted = true;
   if (!loop_edges_.insert({p.edge.from, p.edge.to}).second) return;
   graph->edges.push_back(p.edge);
+  // An anchor only where the loop pins the node in every direction to a third of the smallest
+  // window (0.1 m at the defaults); a loop in a featureless corridor (front_end.fuse) keeps the
+  // drift prior along it, which pins nothing there.
+  const Eigen::Matrix2d info_xy = p.edge.information.topLeftCorner<2, 2>();
+  const double weakest = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(info_xy).eigenvalues()(0);
+  const double sigma = o_.loop_linear_min / 3.0;
+  if (weakest * sigma * sigma >= 1.0) {
+    anchor_edges_.insert({p.edge.from, p.edge.to});
+    anchors_.insert(p.driven);
+  }
   rates_.push_back(p.correction.translation().norm() / std::max(p.span, 10.0));  // m per m
   ++stats_->loops;
   ++loops_since_optimization_;
+}
+
+double LoopCloser::UnanchoredPath(double driven, double reference_driven) const {
+  // The node's side: back to the last kept loop at or before it (the first node, the map's
+  // origin, is one). The submap's: to the nearest kept loop on either side of its reference.
+  auto before = [&](double x) {
+    auto it = anchors_.upper_bound(x);
+    return it == anchors_.begin() ? 0.0 : *std::prev(it);
+  };
+  const auto after = anchors_.lower_bound(reference_driven);
+  double submap_side = reference_driven - before(reference_driven);
+  if (after != anchors_.end()) submap_side = std::min(submap_side, *after - reference_driven);
+  return (driven - before(driven)) + submap_side;
 }
 
 bool LoopCloser::Awaiting(const Pending& p) const {
@@ -116,6 +141,11 @@ void LoopCloser::Optimize(const LocalTrajectory& front, core::PoseGraph2* graph)
                          const double r = std::sqrt(v.dot(e.information * v));
                          if (r <= o_.loop_reject_sigmas) return false;
                          loop_edges_.erase({e.from, e.to});
+                         if (anchor_edges_.erase({e.from, e.to}) > 0) {
+                           const auto a =
+                               anchors_.find(front.driven()[static_cast<std::size_t>(e.to)]);
+                           if (a != anchors_.end()) anchors_.erase(a);
+                         }
                          ++stats_->loops_rejected;
                          return true;
                        }),
@@ -230,12 +260,14 @@ void LoopCloser::Search(int id, const std::vector<Eigen::Vector2d>& points,
   std::vector<double> spans;
   const double rate = WindowRate();
   for (const Near& n : near) {
-    const double d = driven[k] - std::max(driven[static_cast<std::size_t>(n.submap->reference)],
-                                          n.submap->anchored_driven);
+    const double reference_driven = driven[static_cast<std::size_t>(n.submap->reference)];
+    double d = driven[k] - std::max(reference_driven, n.submap->anchored_driven);
+    if (o_.loop_window_path) d = std::min(d, UnanchoredPath(driven[k], reference_driven));
     spans.push_back(d);
     windows.emplace_back(
         std::clamp(rate * d, o_.loop_linear_min, o_.loop_linear),
         std::clamp(o_.loop_angular_per_metre * d, o_.loop_angular_min, o_.loop_angular));
+    stats_->loop_window_sum += windows.back().x();
   }
   // The score a candidate needs: loop_min_score, or (loop_score_from_front_end) the front end's
   // mean score so far where that is lower: a loop need not match better than the front end's own

@@ -1,12 +1,12 @@
 #pragma once
 // The laser SLAM's loop closure and global optimisation: a node is searched by branch and bound
-// against the finished submaps near it, in a window that grows with the path driven since the
-// submap was last anchored; a candidate is refined with Ceres, checked for overlap, (with
-// front_end.fuse) gated on the drift and refused on the window's edge, and kept only when another
-// candidate from a distinct view within loop_confirm_nodes implies the same correction (such views
-// are searched against the candidate's submap until then). Optimisation is the SE(2) pose graph of
-// `optimize` with a robust loss on loop edges; loops whose whitened residual then exceeds
-// loop_reject_sigmas are removed.
+// against the finished submaps near it, in a window that grows with the unanchored path between
+// them (since the submap's newest loop, or between the kept loops nearest each: loop_window_path);
+// a candidate is refined with Ceres, checked for overlap, (with front_end.fuse) gated on the drift
+// and refused on the window's edge, and kept only when another candidate from a distinct view
+// within loop_confirm_nodes implies the same correction (such views are searched against the
+// candidate's submap until then). Optimisation is the SE(2) pose graph of `optimize` with a robust
+// loss on loop edges; loops whose whitened residual then exceeds loop_reject_sigmas are removed.
 //
 // Frames: graph vertices are T_map_laser; a loop edge runs from a submap's reference node to the
 // node, its measurement in the reference node's frame.
@@ -84,6 +84,9 @@ class LoopCloser {
   // `p` awaits confirmation and the current node, `driven` metres along, may give it.
   bool CanConfirm(const Pending& p, double driven) const;
   void Accept(Pending& p, core::PoseGraph2* graph);
+  // loop_window_path: metres of unanchored path between the node `driven` metres along and the
+  // submap whose reference node lies `reference_driven` metres along.
+  double UnanchoredPath(double driven, double reference_driven) const;
 
   const SlamOptions o_;
   // front_end.fuse as RunLaserSlam resolved it: "true"; "false" and an unresolved "auto" are off.
@@ -96,6 +99,10 @@ class LoopCloser {
   // Each kept loop's correction per metre driven since its submap's anchor.
   std::vector<double> rates_;
   std::set<std::pair<int, int>> loop_edges_;  // (from, to) of the loop edges in the graph
+  // loop_window_path's anchors: the loop edges in the graph that pin their node in every
+  // direction (Accept), and the metres driven to their nodes.
+  std::set<std::pair<int, int>> anchor_edges_;
+  std::multiset<double> anchors_;
   std::size_t nodes_since_optimization_ = 0, loops_since_optimization_ = 0;
 };
 

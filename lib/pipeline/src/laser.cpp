@@ -97,6 +97,10 @@ std::string GridSummary(const std::string& mode, bool renumbered, std::size_t sc
         s->seconds_refining);
     text += buf;
     text += fmt::sprintf("front_end_fused: %s\n", s->fused ? "yes" : "no");
+    // Metres: the mean linear branch-and-bound window of the loop searches.
+    text += fmt::sprintf(
+        "loop_window_mean: %.3f\n",
+        s->loop_window_sum / static_cast<double>(std::max<std::size_t>(1, s->loop_searches)));
     if (s->odometry_heading_bias != 0.0) {
       text += fmt::sprintf("front_end_heading_bias_per_metre: %.6f\n", s->odometry_heading_bias);
     }

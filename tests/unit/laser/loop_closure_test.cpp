@@ -152,6 +152,32 @@ TEST(LoopCloser, WindowFromTheKeptLoopsKeepsTheLoopsRight) {
   ExpectLoopsWithinTheirSigmas(c, laps.path, o);
 }
 
+// loop_window_path: once the laps' loops are kept, a window grows only with the unanchored path
+// on either side, not with every metre since the submap's own last loop. With a 20 m cap (where
+// the path alone would open the windows metres wide) the windows are narrower on the mean and
+// every loop still agrees with the truth.
+TEST(LoopCloser, WindowFromTheUnanchoredPathIsNarrower) {
+  const Laps laps;
+  SlamOptions o;
+  o.loop_linear = 20.0;
+  o.loop_window_path = false;
+  const Closed wide = Close(synthetic::World(), laps.path, laps.odom, o);
+  o.loop_window_path = true;
+  const Closed c = Close(synthetic::World(), laps.path, laps.odom, o);
+  ASSERT_GT(c.loops.size(), 5u);
+  ASSERT_GT(wide.stats.loop_searches, 0u);
+  const double mean_wide = wide.stats.loop_window_sum / wide.stats.loop_searches;
+  const double mean_path = c.stats.loop_window_sum / c.stats.loop_searches;
+  // Measured: 0.39 m against 1.88 m (441 loops kept against 537).
+  EXPECT_LT(mean_path, 0.5 * mean_wide) << mean_path << " m against " << mean_wide << " m";
+  double worst = 0.0;
+  for (const auto& [from, to] : c.loops) {
+    worst = std::max(worst, EdgeError(c, laps.path, from, to).translation().norm());
+  }
+  EXPECT_LT(worst, 0.25);  // metres, as AcceptedLoopsAgreeWithTheTruth
+  ExpectLoopsWithinTheirSigmas(c, laps.path, o);
+}
+
 // A 60 m corridor with closed ends, driven to the far end and back from odometry 5 % long and
 // drifting in heading: on the way back every submap of the way out aliases along its length.
 // With front_end.fuse a loop keeps the drift prior along what its scan does not constrain, so no

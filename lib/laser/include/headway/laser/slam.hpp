@@ -181,6 +181,14 @@ struct SlamOptions {
   // after five loops): where the estimate has shown it drifts little, a wide loop_linear no
   // longer searches metres away (docs/maps.md).
   bool loop_window_from_loops = false;
+  // The path a window grows with also ends at the kept loops nearest the node and the submap:
+  // the metres driven since the node's last anchoring loop plus the submap's distance from its
+  // nearest one along the path (whichever of that and the path since the submap's own anchor is
+  // shorter). A loop that pins its node in every direction to a third of loop_linear_min pins
+  // the estimate there, so only the unanchored stretches on either side add drift. False: the
+  // path since the submap's anchor alone, which counted 600-900 m for loops whose correction
+  // was centimetres (docs/maps.md).
+  bool loop_window_path = true;
   double loop_min_score = 0.65;  // mean probability of the scan's cells ...
   double loop_unknown = 0.5;     // ... unseen cells counting as this (no evidence)
   // The threshold is the lower of loop_min_score and the front end's mean match score so far.
@@ -303,6 +311,7 @@ void Fields(Io& io, SlamOptions& o) {
   io.Field("loop_linear_min", o.loop_linear_min);
   io.Field("loop_angular_min", o.loop_angular_min);
   io.Field("loop_window_from_loops", o.loop_window_from_loops);
+  io.Field("loop_window_path", o.loop_window_path);
   io.Field("loop_min_score", o.loop_min_score);
   io.Field("loop_unknown", o.loop_unknown);
   io.Field("loop_score_from_front_end", o.loop_score_from_front_end);
@@ -344,6 +353,7 @@ struct SlamStats {
   std::size_t loop_searches = 0, loop_candidates = 0, loops = 0, loops_rejected = 0;
   std::size_t loops_gated = 0;    // candidates the drift since the submap's anchor cannot explain
   std::size_t loops_on_edge = 0;  // candidates whose optimum lay on the search window's edge
+  double loop_window_sum = 0.0;   // metres: the linear windows of the loop_searches, summed
   // Nodes off the loop_every rhythm searched only against the submaps of candidates awaiting
   // confirmation.
   std::size_t loop_confirm_searches = 0;
