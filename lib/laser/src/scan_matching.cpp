@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <opencv2/imgproc.hpp>
 
@@ -135,6 +137,41 @@ struct PriorCost {
   double wt, wr;
 };
 
+// out[i] = sum over k in order of at_k[i], at_k = base + index[k] + row, for i < W: W sums
+// side by side in registers, each in the points' order.
+template <int W>
+void SumColumnsOf(const float* base, const std::int64_t* index, std::size_t n, std::int64_t row,
+                  double* out) {
+  double s[W] = {};
+  for (std::size_t k = 0; k < n; ++k) {
+    const float* at = base + (index[k] + row);
+    for (int i = 0; i < W; ++i) s[i] += at[i];
+  }
+  for (int i = 0; i < W; ++i) out[i] = s[i];
+}
+
+void SumColumns(const float* base, const std::int64_t* index, std::size_t n, std::int64_t row,
+                std::size_t width, double* out) {
+  switch (width) {
+    case 1:
+      return SumColumnsOf<1>(base, index, n, row, out);
+    case 2:
+      return SumColumnsOf<2>(base, index, n, row, out);
+    case 3:
+      return SumColumnsOf<3>(base, index, n, row, out);
+    case 4:
+      return SumColumnsOf<4>(base, index, n, row, out);
+    case 5:
+      return SumColumnsOf<5>(base, index, n, row, out);
+    case 6:
+      return SumColumnsOf<6>(base, index, n, row, out);
+    case 7:
+      return SumColumnsOf<7>(base, index, n, row, out);
+    default:
+      return SumColumnsOf<8>(base, index, n, row, out);
+  }
+}
+
 }  // namespace
 
 double KnownFraction(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
@@ -160,22 +197,72 @@ double Score(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& po
 }
 
 Match CorrelativeSearch(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
-                        const core::Pose2& initial, double linear, double angular) {
+                        const core::Pose2& initial, double linear, double angular,
+                        std::int64_t max_crop_cells) {
   Match best{initial, Score(grid, points, initial, grid.unknown())};
   if (points.empty()) return best;
   const double step = AngularStep(grid, points);
   const int n_angles = static_cast<int>(std::ceil(angular / step));
   const int n_cells = static_cast<int>(std::ceil(linear / grid.resolution()));
-  std::vector<Eigen::Vector2i> cells;
+  // Every angle's cells first, and the box they span.
+  std::vector<std::vector<Eigen::Vector2i>> cells(static_cast<std::size_t>(2 * n_angles + 1));
+  Eigen::Vector2i lo = Eigen::Vector2i::Constant(std::numeric_limits<int>::max()), hi = -lo;
+  for (int a = -n_angles; a <= n_angles; ++a) {
+    auto& c = cells[static_cast<std::size_t>(a + n_angles)];
+    DiscretizePoints(grid, points, initial.theta() + a * step, initial.translation(), c);
+    for (const auto& q : c) {
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+  }
+  // The grid's values (`unknown` where never updated or outside) over that box widened by the
+  // window, copied once: each candidate then reads a cell by one offset into it, with no bounds
+  // check. The same values summed in the same order as ProbabilityGrid::At, so the same scores.
+  // A box beyond max_crop_cells reads the grid itself.
+  const Eigen::Vector2i origin = lo - Eigen::Vector2i::Constant(n_cells);
+  const std::int64_t crop_w = static_cast<std::int64_t>(hi.x()) - lo.x() + 1 + 2 * n_cells;
+  const std::int64_t crop_h = static_cast<std::int64_t>(hi.y()) - lo.y() + 1 + 2 * n_cells;
+  const bool cropped = crop_w * crop_h <= max_crop_cells;
+  std::vector<float> crop;
+  if (cropped) {
+    crop.resize(static_cast<std::size_t>(crop_w * crop_h));
+    for (std::int64_t y = 0; y < crop_h; ++y) {
+      for (std::int64_t x = 0; x < crop_w; ++x) {
+        crop[static_cast<std::size_t>(y * crop_w + x)] =
+            grid.At(origin.x() + static_cast<int>(x), origin.y() + static_cast<int>(y));
+      }
+    }
+  }
+  std::vector<std::int64_t> index(points.size());
+  std::vector<double> sums(static_cast<std::size_t>(2 * n_cells + 1));
   const double inv_n = 1.0 / points.size();
   for (int a = -n_angles; a <= n_angles; ++a) {
     const double theta = initial.theta() + a * step;
-    DiscretizePoints(grid, points, theta, initial.translation(), cells);
+    const auto& c = cells[static_cast<std::size_t>(a + n_angles)];
+    if (cropped) {
+      for (std::size_t k = 0; k < c.size(); ++k) {
+        index[k] =
+            (static_cast<std::int64_t>(c[k].y()) - origin.y()) * crop_w + (c[k].x() - origin.x());
+      }
+    }
     for (int dy = -n_cells; dy <= n_cells; ++dy) {
+      // The row's candidates summed side by side, each over the points in their order: the
+      // same sums, without one long chain of dependent additions.
+      std::fill(sums.begin(), sums.end(), 0.0);
+      if (cropped) {
+        const std::int64_t row = dy * crop_w - n_cells;
+        for (std::size_t j = 0; j < sums.size(); j += 8) {
+          SumColumns(crop.data() + j, index.data(), c.size(), row,
+                     std::min<std::size_t>(8, sums.size() - j), sums.data() + j);
+        }
+      } else {
+        for (int dx = -n_cells; dx <= n_cells; ++dx) {
+          double& sum = sums[static_cast<std::size_t>(dx + n_cells)];
+          for (const auto& q : c) sum += grid.At(q.x() + dx, q.y() + dy);
+        }
+      }
       for (int dx = -n_cells; dx <= n_cells; ++dx) {
-        double sum = 0.0;
-        for (const auto& c : cells) sum += grid.At(c.x() + dx, c.y() + dy);
-        const double score = sum * inv_n;
+        const double score = sums[static_cast<std::size_t>(dx + n_cells)] * inv_n;
         // Ties keep the candidate nearest the prior (visited first from the centre outwards
         // is not guaranteed, so compare distances).
         if (score > best.score + 1e-9) {

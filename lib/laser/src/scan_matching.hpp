@@ -18,9 +18,14 @@ struct Match {
 };
 
 // Exhaustive search over ±linear (metres) and ±angular (radians) around `initial`, at the grid
-// resolution and the angular step that moves the farthest point by one cell.
+// resolution and the angular step that moves the farthest point by one cell. The cells the
+// candidates read are copied once into a crop of at most `max_crop_cells` (16 MB of floats by
+// default); a larger span (a long range at a fine resolution) reads the grid itself. Either way
+// the same scores and the same result.
+inline constexpr std::int64_t kCorrelativeMaxCrop = std::int64_t{1} << 22;
 Match CorrelativeSearch(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
-                        const core::Pose2& initial, double linear, double angular);
+                        const core::Pose2& initial, double linear, double angular,
+                        std::int64_t max_crop_cells = kCorrelativeMaxCrop);
 
 struct RefineWeights {
   double occupied = 1.0;      // on the sum of (1 - P) over points (normalised by their count)

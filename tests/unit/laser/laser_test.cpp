@@ -113,6 +113,35 @@ TEST(ScanMatching, CorrelativeAndCeresRecoverAnOffset) {
   EXPECT_LT(std::abs(found.pose.theta() - truth.theta()), 0.01);
 }
 
+// The correlative search reads its candidates' cells from a crop of the grid copied once; with
+// no room for a crop it reads the grid itself. Both give the same pose and score to the bit, for
+// scans inside the submap and for one whose returns reach beyond it, where cells read unknown.
+TEST(ScanMatching, CorrelativeSearchFromACropIsTheSameSearch) {
+  std::mt19937 rng(3);
+  const auto world = World();
+  const auto path = Path(1);
+  internal::ProbabilityGrid grid(0.05, 0.7, 0.4, 0.12, 0.97, 0.5f);
+  for (int k = 0; k < 20; ++k) {
+    const auto s = CastScan(world, path[k], 0.01, rng, 0);
+    const auto m = ProjectScan(s, path[k], 30, 30);
+    grid.Insert(m.origin, m.hits, m.clears);
+  }
+  for (const int k : {24, 60}) {  // near the submap's scans, and half a lap on
+    const core::Pose2 truth = path[static_cast<std::size_t>(k)];
+    std::vector<Eigen::Vector2d> points;
+    for (const auto& p : CastScan(world, truth, 0.01, rng, 0).Points()) points.push_back(p);
+    points.emplace_back(12.0, -9.0);  // a stray return beyond the submap
+    const core::Pose2 guess(truth.x() + 0.06, truth.y() - 0.08, truth.theta() - 0.03);
+    const auto cropped = internal::CorrelativeSearch(grid, points, guess, 0.15, 0.09);
+    const auto direct = internal::CorrelativeSearch(grid, points, guess, 0.15, 0.09, 0);
+    EXPECT_EQ(cropped.score, direct.score) << "scan " << k;
+    EXPECT_EQ(cropped.pose.x(), direct.pose.x());
+    EXPECT_EQ(cropped.pose.y(), direct.pose.y());
+    EXPECT_EQ(cropped.pose.theta(), direct.pose.theta());
+    EXPECT_GT(cropped.score, internal::Score(grid, points, guess, 0.5f));
+  }
+}
+
 // Scans at the true poses of one lap, a graph whose vertices are off by centimetres and whose
 // consecutive edges are noisy: the pairs bring the poses back to the truth.
 TEST(PairRefinement, RecoversPerturbedPoses) {
