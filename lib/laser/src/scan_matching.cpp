@@ -152,24 +152,11 @@ void SumColumnsOf(const float* base, const std::int64_t* index, std::size_t n, s
 
 void SumColumns(const float* base, const std::int64_t* index, std::size_t n, std::int64_t row,
                 std::size_t width, double* out) {
-  switch (width) {
-    case 1:
-      return SumColumnsOf<1>(base, index, n, row, out);
-    case 2:
-      return SumColumnsOf<2>(base, index, n, row, out);
-    case 3:
-      return SumColumnsOf<3>(base, index, n, row, out);
-    case 4:
-      return SumColumnsOf<4>(base, index, n, row, out);
-    case 5:
-      return SumColumnsOf<5>(base, index, n, row, out);
-    case 6:
-      return SumColumnsOf<6>(base, index, n, row, out);
-    case 7:
-      return SumColumnsOf<7>(base, index, n, row, out);
-    default:
-      return SumColumnsOf<8>(base, index, n, row, out);
-  }
+  using Kernel = void (*)(const float*, const std::int64_t*, std::size_t, std::int64_t, double*);
+  static constexpr Kernel kBy[] = {SumColumnsOf<1>, SumColumnsOf<2>, SumColumnsOf<3>,
+                                   SumColumnsOf<4>, SumColumnsOf<5>, SumColumnsOf<6>,
+                                   SumColumnsOf<7>, SumColumnsOf<8>};
+  kBy[std::clamp<std::size_t>(width, 1, 8) - 1](base, index, n, row, out);
 }
 
 }  // namespace

@@ -81,17 +81,25 @@ TEST(Occupancy, BodyPathIsFreeAndInsideTheMap) {
   EXPECT_EQ(BuildOccupancyGrid({in_map}, off, body).CellOf({0.0, 0.0}), std::nullopt);
 }
 
+// A submap (5 cm) of the first `scans` scans of `path`, at their true poses.
+internal::ProbabilityGrid SubmapOfScans(const std::vector<synthetic::Segment>& world,
+                                        const std::vector<core::Pose2>& path, int scans,
+                                        std::mt19937& rng) {
+  internal::ProbabilityGrid grid(0.05, 0.7, 0.4, 0.12, 0.97, 0.5f);
+  for (int k = 0; k < scans; ++k) {
+    const auto s = CastScan(world, path[static_cast<std::size_t>(k)], 0.01, rng, 0);
+    const auto m = ProjectScan(s, path[static_cast<std::size_t>(k)], 30, 30);
+    grid.Insert(m.origin, m.hits, m.clears);
+  }
+  return grid;
+}
+
 // A submap from a few scans at the true poses; a perturbed scan is found again.
 TEST(ScanMatching, CorrelativeAndCeresRecoverAnOffset) {
   std::mt19937 rng(2);
   const auto world = World();
   const auto path = Path(1);
-  internal::ProbabilityGrid grid(0.05, 0.7, 0.4, 0.12, 0.97, 0.5f);
-  for (int k = 0; k < 30; ++k) {
-    const auto s = CastScan(world, path[k], 0.01, rng, 0);
-    const auto m = ProjectScan(s, path[k], 30, 30);
-    grid.Insert(m.origin, m.hits, m.clears);
-  }
+  const internal::ProbabilityGrid grid = SubmapOfScans(world, path, 30, rng);
   const core::Pose2 truth = path[32];
   const auto scan = CastScan(world, truth, 0.01, rng, 0);
   std::vector<Eigen::Vector2d> points;
@@ -120,12 +128,7 @@ TEST(ScanMatching, CorrelativeSearchFromACropIsTheSameSearch) {
   std::mt19937 rng(3);
   const auto world = World();
   const auto path = Path(1);
-  internal::ProbabilityGrid grid(0.05, 0.7, 0.4, 0.12, 0.97, 0.5f);
-  for (int k = 0; k < 20; ++k) {
-    const auto s = CastScan(world, path[k], 0.01, rng, 0);
-    const auto m = ProjectScan(s, path[k], 30, 30);
-    grid.Insert(m.origin, m.hits, m.clears);
-  }
+  const internal::ProbabilityGrid grid = SubmapOfScans(world, path, 20, rng);
   for (const int k : {24, 60}) {  // near the submap's scans, and half a lap on
     const core::Pose2 truth = path[static_cast<std::size_t>(k)];
     std::vector<Eigen::Vector2d> points;

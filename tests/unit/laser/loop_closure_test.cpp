@@ -66,6 +66,15 @@ core::Pose2 EdgeError(const Closed& c, const std::vector<core::Pose2>& path, int
   return {};
 }
 
+// The largest translation error of a kept loop edge against the truth, metres.
+double WorstLoopError(const Closed& c, const std::vector<core::Pose2>& path) {
+  double worst = 0.0;
+  for (const auto& [from, to] : c.loops) {
+    worst = std::max(worst, EdgeError(c, path, from, to).translation().norm());
+  }
+  return worst;
+}
+
 // The loop edge's error against the truth in its own sigmas: sqrt(e^T I e).
 double Whitened(const Closed& c, const std::vector<core::Pose2>& path, int from, int to) {
   for (const auto& e : c.graph.edges) {
@@ -144,11 +153,7 @@ TEST(LoopCloser, WindowFromTheKeptLoopsKeepsTheLoopsRight) {
   o.loop_window_from_loops = true;
   const Closed c = Close(synthetic::World(), laps.path, laps.odom, o);
   ASSERT_GT(c.loops.size(), 5u);
-  double worst = 0.0;
-  for (const auto& [from, to] : c.loops) {
-    worst = std::max(worst, EdgeError(c, laps.path, from, to).translation().norm());
-  }
-  EXPECT_LT(worst, 0.25);  // metres, as AcceptedLoopsAgreeWithTheTruth
+  EXPECT_LT(WorstLoopError(c, laps.path), 0.25);  // metres, as AcceptedLoopsAgreeWithTheTruth
   ExpectLoopsWithinTheirSigmas(c, laps.path, o);
 }
 
@@ -170,11 +175,7 @@ TEST(LoopCloser, WindowFromTheUnanchoredPathIsNarrower) {
   const double mean_path = c.stats.loop_window_sum / c.stats.loop_searches;
   // Measured: 0.39 m against 1.88 m (441 loops kept against 537).
   EXPECT_LT(mean_path, 0.5 * mean_wide) << mean_path << " m against " << mean_wide << " m";
-  double worst = 0.0;
-  for (const auto& [from, to] : c.loops) {
-    worst = std::max(worst, EdgeError(c, laps.path, from, to).translation().norm());
-  }
-  EXPECT_LT(worst, 0.25);  // metres, as AcceptedLoopsAgreeWithTheTruth
+  EXPECT_LT(WorstLoopError(c, laps.path), 0.25);  // metres, as AcceptedLoopsAgreeWithTheTruth
   ExpectLoopsWithinTheirSigmas(c, laps.path, o);
 }
 
