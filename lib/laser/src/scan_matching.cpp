@@ -209,7 +209,8 @@ Match CorrelativeSearch(const ProbabilityGrid& grid, const std::vector<Eigen::Ve
   const Eigen::Vector2i origin = lo - Eigen::Vector2i::Constant(n_cells);
   const std::int64_t crop_w = static_cast<std::int64_t>(hi.x()) - lo.x() + 1 + 2 * n_cells;
   const std::int64_t crop_h = static_cast<std::int64_t>(hi.y()) - lo.y() + 1 + 2 * n_cells;
-  const bool cropped = crop_w * crop_h <= max_crop_cells;
+  const bool cropped = crop_w <= max_crop_cells && crop_h <= max_crop_cells &&
+                       crop_w * crop_h <= max_crop_cells;  // each side first: no overflow
   std::vector<float> crop;
   if (cropped) {
     crop.resize(static_cast<std::size_t>(crop_w * crop_h));
