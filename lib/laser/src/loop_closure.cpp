@@ -43,10 +43,11 @@ bool LoopCloser::Consistent(const core::Pose2& a, const core::Pose2& b) const {
          std::abs(d.theta()) <= o_.loop_consistency_theta;
 }
 
-// loop_window_from_loops: three times the median correction per metre driven since the anchor
-// of the loops kept so far (a correction over less than 10 m says little of a rate), once five
-// are kept; never below 0.01 m a metre nor above loop_linear_per_metre. The median, so that one
-// wrong loop kept does not open every later window.
+// loop_window_from_loops: three times the median correction per metre of the path their window
+// grew with (since the anchor; with loop_window_path the unanchored path) of the loops kept so far
+// (a correction over less than 10 m says little of a rate), once five are kept; never below 0.01 m
+// a metre nor above loop_linear_per_metre. The median, so that one wrong loop kept does not open
+// every later window.
 double LoopCloser::WindowRate() const {
   if (!o_.loop_window_from_loops || rates_.size() < 5) return o_.loop_linear_per_metre;
   std::vector<double> r = rates_;

@@ -64,7 +64,7 @@ class LoopCloser {
     core::Pose2 correction;      // predicted pose in the submap^-1 * found pose
     std::size_t node_count = 0;  // nodes in the graph when it was found
     double driven = 0.0;         // metres driven to its node
-    double span = 0.0;           // metres driven since the submap's anchor
+    double span = 0.0;           // metres of path its window grew with (Search)
     bool accepted = false;
   };
   // A candidate for node `id` at `found` in a submap, or why not (false).
@@ -96,7 +96,7 @@ class LoopCloser {
   const RefineWeights weights_;
   const double cap_;  // the matcher's distance cap, metres
   std::vector<Pending> pending_;
-  // Each kept loop's correction per metre driven since its submap's anchor.
+  // Each kept loop's correction per metre of its span.
   std::vector<double> rates_;
   std::set<std::pair<int, int>> loop_edges_;  // (from, to) of the loop edges in the graph
   // loop_window_path's anchors: the loop edges in the graph that pin their node in every
