@@ -144,17 +144,28 @@ TEST(LoopCloser, AcceptedLoopsAgreeWithTheTruth) {
   EXPECT_LT(worst, 0.1 * odometry_worst);
 }
 
+// A 20 m cap on the loop window, where the path alone would open the windows metres wide.
+SlamOptions WideWindow() {
+  SlamOptions o;
+  o.loop_linear = 20.0;
+  return o;
+}
+
+// More than five loops kept on the laps, each within 0.25 m of the truth (as
+// AcceptedLoopsAgreeWithTheTruth) and within its own sigmas.
+void ExpectLoopsRight(const Closed& c, const Laps& laps, const SlamOptions& o) {
+  EXPECT_GT(c.loops.size(), 5u);
+  EXPECT_LT(WorstLoopError(c, laps.path), 0.25);  // metres
+  ExpectLoopsWithinTheirSigmas(c, laps.path, o);
+}
+
 // loop_window_from_loops with a 20 m cap: after the first loops the hall's windows follow its
 // small corrections, and every loop still agrees with the truth as with the 4 m default.
 TEST(LoopCloser, WindowFromTheKeptLoopsKeepsTheLoopsRight) {
   const Laps laps;
-  SlamOptions o;
-  o.loop_linear = 20.0;
+  SlamOptions o = WideWindow();
   o.loop_window_from_loops = true;
-  const Closed c = Close(synthetic::World(), laps.path, laps.odom, o);
-  ASSERT_GT(c.loops.size(), 5u);
-  EXPECT_LT(WorstLoopError(c, laps.path), 0.25);  // metres, as AcceptedLoopsAgreeWithTheTruth
-  ExpectLoopsWithinTheirSigmas(c, laps.path, o);
+  ExpectLoopsRight(Close(synthetic::World(), laps.path, laps.odom, o), laps, o);
 }
 
 // loop_window_path: once the laps' loops are kept, a window grows only with the unanchored path
@@ -163,20 +174,18 @@ TEST(LoopCloser, WindowFromTheKeptLoopsKeepsTheLoopsRight) {
 // every loop still agrees with the truth.
 TEST(LoopCloser, WindowFromTheUnanchoredPathIsNarrower) {
   const Laps laps;
-  SlamOptions o;
-  o.loop_linear = 20.0;
+  SlamOptions o = WideWindow();
   o.loop_window_path = false;
   const Closed wide = Close(synthetic::World(), laps.path, laps.odom, o);
   o.loop_window_path = true;
   const Closed c = Close(synthetic::World(), laps.path, laps.odom, o);
-  ASSERT_GT(c.loops.size(), 5u);
   ASSERT_GT(wide.stats.loop_searches, 0u);
+  ASSERT_GT(c.stats.loop_searches, 0u);
   const double mean_wide = wide.stats.loop_window_sum / wide.stats.loop_searches;
   const double mean_path = c.stats.loop_window_sum / c.stats.loop_searches;
   // Measured: 0.39 m against 1.88 m (441 loops kept against 537).
   EXPECT_LT(mean_path, 0.5 * mean_wide) << mean_path << " m against " << mean_wide << " m";
-  EXPECT_LT(WorstLoopError(c, laps.path), 0.25);  // metres, as AcceptedLoopsAgreeWithTheTruth
-  ExpectLoopsWithinTheirSigmas(c, laps.path, o);
+  ExpectLoopsRight(c, laps, o);
 }
 
 // A 60 m corridor with closed ends, driven to the far end and back from odometry 5 % long and
