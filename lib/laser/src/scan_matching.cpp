@@ -40,46 +40,10 @@ struct GridAdapter {
   void GetValue(int row, int col, double* f) const { *f = grid->At(col, row); }
 };
 
-// Distance (metres) from cell centres to the nearest occupied cell (p > 0.5), capped, over the
-// cells [x0, x0 + w) x [y0, y0 + h) of a grid; `cap` outside. Walls up to `cap` beyond the crop
-// count.
-struct DistanceCrop {
-  DistanceCrop(const ProbabilityGrid& grid, const Eigen::Vector2i& lo, const Eigen::Vector2i& hi,
-               double cap)
-      : x0(lo.x()),
-        y0(lo.y()),
-        w(hi.x() - lo.x() + 1),
-        h(hi.y() - lo.y() + 1),
-        cap(static_cast<float>(cap)) {
-    const int m = static_cast<int>(std::ceil(cap / grid.resolution())) + 1;
-    cv::Mat free_mask(h + 2 * m, w + 2 * m, CV_8UC1);
-    for (int y = 0; y < free_mask.rows; ++y) {
-      auto* row = free_mask.ptr<std::uint8_t>(y);
-      for (int x = 0; x < free_mask.cols; ++x) {
-        row[x] = grid.AtOr(x0 - m + x, y0 - m + y, 0.0f) > 0.5f ? 0 : 255;
-      }
-    }
-    cv::Mat dist;
-    cv::distanceTransform(free_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-    d.resize(static_cast<std::size_t>(w) * h);
-    const float res = static_cast<float>(grid.resolution());
-    for (int y = 0; y < h; ++y) {
-      const float* row = dist.ptr<float>(y + m);
-      for (int x = 0; x < w; ++x) {
-        d[static_cast<std::size_t>(y) * w + x] = std::min(this->cap, row[x + m] * res);
-      }
-    }
-  }
-  float At(int x, int y) const {
-    x -= x0;
-    y -= y0;
-    if (x < 0 || y < 0 || x >= w || y >= h) return cap;
-    return d[static_cast<std::size_t>(y) * w + x];
-  }
-  int x0, y0, w, h;
-  float cap;
-  std::vector<float> d;
-};
+// Share of occupied cells above which DistanceCrop's stamps (15 x 15 cells each at a 0.3 m cap
+// and 5 cm cells) cost more than the transform's few passes over every cell; the values are the
+// same either way.
+constexpr double kStampShare = 0.1;
 
 struct DistanceAdapter {
   enum { DATA_DIMENSION = 1 };
@@ -160,6 +124,56 @@ void SumColumns(const float* base, const std::int64_t* index, std::size_t n, std
 }
 
 }  // namespace
+
+DistanceCrop::DistanceCrop(const ProbabilityGrid& grid, const Eigen::Vector2i& lo,
+                           const Eigen::Vector2i& hi, double cap, bool transform)
+    : x0(lo.x()),
+      y0(lo.y()),
+      w(hi.x() - lo.x() + 1),
+      h(hi.y() - lo.y() + 1),
+      cap(static_cast<float>(cap)) {
+  const int m = static_cast<int>(std::ceil(cap / grid.resolution())) + 1;
+  const int pw = w + 2 * m, ph = h + 2 * m;  // the crop and its margin
+  std::vector<Eigen::Vector2i> occupied;     // in the padded crop's cells
+  for (int y = 0; y < ph; ++y) {
+    for (int x = 0; x < pw; ++x) {
+      if (grid.AtOr(x0 - m + x, y0 - m + y, 0.0f) > 0.5f) occupied.emplace_back(x, y);
+    }
+  }
+  d.resize(static_cast<std::size_t>(w) * h);
+  const float res = static_cast<float>(grid.resolution());
+  if (transform || static_cast<double>(occupied.size()) > kStampShare * pw * ph) {
+    cv::Mat free_mask(ph, pw, CV_8UC1, cv::Scalar(255));
+    for (const Eigen::Vector2i& c : occupied) free_mask.at<std::uint8_t>(c.y(), c.x()) = 0;
+    cv::Mat dist;
+    cv::distanceTransform(free_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    for (int y = 0; y < h; ++y) {
+      const float* row = dist.ptr<float>(y + m);
+      for (int x = 0; x < w; ++x) {
+        d[static_cast<std::size_t>(y) * w + x] = std::min(this->cap, row[x + m] * res);
+      }
+    }
+    return;
+  }
+  constexpr int kNone = std::numeric_limits<int>::max();
+  std::vector<int> squared(d.size(), kNone);  // cells squared to the nearest occupied cell
+  for (const Eigen::Vector2i& c : occupied) {
+    // The crop's cells (x, y) = c - m + offset, offsets within m along each axis.
+    for (int y = std::max(0, c.y() - 2 * m); y <= std::min(h - 1, c.y()); ++y) {
+      const int dy = c.y() - m - y;
+      int* row = squared.data() + static_cast<std::size_t>(y) * w;
+      for (int x = std::max(0, c.x() - 2 * m); x <= std::min(w - 1, c.x()); ++x) {
+        const int dx = c.x() - m - x;
+        row[x] = std::min(row[x], dx * dx + dy * dy);
+      }
+    }
+  }
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    d[i] = squared[i] == kNone
+               ? this->cap
+               : std::min(this->cap, std::sqrt(static_cast<float>(squared[i])) * res);
+  }
+}
 
 double KnownFraction(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
                      const core::Pose2& pose) {

@@ -79,6 +79,27 @@ Geometry MatchGeometry(const std::vector<Eigen::Vector2d>& points,
 Refined RefineWithCeres(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
                         const core::Pose2& initial, const RefineWeights& weights);
 
+// Distance (metres) from the centres of the cells [lo, hi] of a grid to the nearest occupied
+// cell (p > 0.5), capped at `cap`; `cap` outside them. Walls up to `cap` beyond the crop count.
+// Each occupied cell within `cap` stamps its squared distance in cells on the crop's cells
+// within m = ceil(cap / resolution) + 1 along each axis, the nearest one winning: the exact
+// Euclidean distance and the same floats as cv::distanceTransform (DIST_L2, DIST_MASK_PRECISE),
+// at a cost that goes with the walls' cells rather than the crop's. A crop with many occupied
+// cells, or `transform`, takes the transform.
+struct DistanceCrop {
+  DistanceCrop(const ProbabilityGrid& grid, const Eigen::Vector2i& lo, const Eigen::Vector2i& hi,
+               double cap, bool transform = false);
+  float At(int x, int y) const {
+    x -= x0;
+    y -= y0;
+    if (x < 0 || y < 0 || x >= w || y >= h) return cap;
+    return d[static_cast<std::size_t>(y) * w + x];
+  }
+  int x0, y0, w, h;
+  float cap;
+  std::vector<float> d;  // row-major, x fastest
+};
+
 // Fraction of the points that fall on cells the grid has observed.
 double KnownFraction(const ProbabilityGrid& grid, const std::vector<Eigen::Vector2d>& points,
                      const core::Pose2& pose);

@@ -145,6 +145,49 @@ TEST(ScanMatching, CorrelativeSearchFromACropIsTheSameSearch) {
   }
 }
 
+// The capped distance field from stamps is OpenCV's exact transform to the bit: on a submap's
+// walls, on a grid of scattered hits (a quarter of its cells occupied), and on
+// a crop reaching past the grid; and it reads what the geometry says.
+TEST(ScanMatching, StampedDistanceFieldIsTheTransform) {
+  std::mt19937 rng(4);
+  const auto world = World();
+  const auto path = Path(1);
+  const internal::ProbabilityGrid walls = SubmapOfScans(world, path, 20, rng);
+  internal::ProbabilityGrid scattered(0.05, 0.7, 0.4, 0.12, 0.97, 0.5f);
+  std::uniform_real_distribution<double> u(0.0, 4.0);
+  std::vector<Eigen::Vector2d> hits;
+  for (int i = 0; i < 2000; ++i) hits.emplace_back(u(rng), u(rng));
+  for (int pass = 0; pass < 3; ++pass) scattered.Insert({2.0, 2.0}, hits, {});
+  const std::vector<const internal::ProbabilityGrid*> grids = {&walls, &scattered};
+  for (const internal::ProbabilityGrid* grid : grids) {
+    const Eigen::Vector2i lo(-12, -7), hi(grid->width() + 9, grid->height() / 2);
+    for (const double cap : {0.3, 0.12}) {
+      const internal::DistanceCrop stamped(*grid, lo, hi, cap);
+      const internal::DistanceCrop transformed(*grid, lo, hi, cap, true);
+      ASSERT_EQ(stamped.d.size(), transformed.d.size());
+      std::size_t zero = 0, capped = 0;
+      for (std::size_t i = 0; i < stamped.d.size(); ++i) {
+        ASSERT_EQ(stamped.d[i], transformed.d[i]) << "cell " << i << " cap " << cap;
+        zero += stamped.d[i] == 0.0f;
+        capped += stamped.d[i] == static_cast<float>(cap);
+      }
+      EXPECT_GT(zero, 100u);
+      EXPECT_GT(capped, 100u);
+    }
+  }
+  // One occupied cell: 3 cells along x and 3 along y from it, 5 cells (3-4-5) diagonally.
+  internal::ProbabilityGrid lone(0.05, 0.7, 0.4, 0.12, 0.97, 0.5f);
+  for (int pass = 0; pass < 3; ++pass) lone.Insert({0.0, 0.0}, {{1.025, 1.025}}, {});
+  const Eigen::Vector2i c = lone.CellOf({1.025, 1.025});
+  const internal::DistanceCrop field(lone, c - Eigen::Vector2i(8, 8), c + Eigen::Vector2i(8, 8),
+                                     0.3);
+  EXPECT_EQ(field.At(c.x(), c.y()), 0.0f);
+  EXPECT_FLOAT_EQ(field.At(c.x() + 3, c.y()), 0.15f);
+  EXPECT_FLOAT_EQ(field.At(c.x() - 3, c.y() + 4), 0.25f);
+  EXPECT_FLOAT_EQ(field.At(c.x() + 7, c.y()), 0.3f);   // beyond the cap
+  EXPECT_FLOAT_EQ(field.At(c.x() + 40, c.y()), 0.3f);  // outside the crop
+}
+
 // Scans at the true poses of one lap, a graph whose vertices are off by centimetres and whose
 // consecutive edges are noisy: the pairs bring the poses back to the truth.
 TEST(PairRefinement, RecoversPerturbedPoses) {
