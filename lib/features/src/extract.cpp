@@ -76,7 +76,9 @@ class FrameExtractor {
                                   cv::ORB::HARRIS_SCORE, 31, o.min_fast_threshold)),
         lifter_(k, o) {}
 
-  core::FrameFeatures Extract(const core::RgbdFrames& source, std::size_t i) const {
+  // `detected` (optional): the keypoints' detected pixels, as Relift takes them.
+  core::FrameFeatures Extract(const core::RgbdFrames& source, std::size_t i,
+                              std::vector<Eigen::Vector2f>* detected = nullptr) const {
     const core::GrayImage gray_image = source.Gray(i);
     const core::DepthImage depth_image = source.Depth(i);
     // Headers on the images' data.
@@ -115,25 +117,40 @@ class FrameExtractor {
     out.frame = static_cast<std::uint32_t>(i);
     out.stamp = source.Stamp(i);
     if (kps.empty()) return out;
-    std::vector<cv::Point2f> raw, undistorted;
-    for (const auto& k : kps) raw.push_back(k.pt);
+    std::vector<cv::Point2f> raw;
+    out.keypoints.resize(kps.size());
+    for (std::size_t i = 0; i < kps.size(); ++i) {
+      auto& kp = out.keypoints[i];
+      raw.push_back(kps[i].pt);
+      kp.octave = kps[i].octave;
+      kp.angle = kps[i].angle;
+      kp.response = kps[i].response;
+      std::copy_n(descriptors.ptr<std::uint8_t>(static_cast<int>(i)), 32, kp.descriptor.begin());
+    }
+    Place(raw, depth, out.keypoints);
+    if (detected) {
+      detected->clear();
+      for (const auto& p : raw) detected->emplace_back(p.x, p.y);
+    }
+    return out;
+  }
+
+  // The keypoints detected at `raw` (distorted colour pixels, in order): undistorted through the
+  // colour pinhole and lifted with `depth`.
+  void Place(const std::vector<cv::Point2f>& raw, const cv::Mat& depth,
+             std::vector<core::Keypoint>& kps) const {
+    if (raw.empty()) return;
+    std::vector<cv::Point2f> undistorted;
     if (k_.HasDistortion()) {
       cv::undistortPoints(raw, undistorted, K_, dist_, cv::noArray(), K_);
     } else {
       undistorted = raw;
     }
-    out.keypoints.resize(kps.size());
     for (std::size_t i = 0; i < kps.size(); ++i) {
-      auto& kp = out.keypoints[i];
-      kp.u = undistorted[i].x;
-      kp.v = undistorted[i].y;
-      kp.octave = kps[i].octave;
-      kp.angle = kps[i].angle;
-      kp.response = kps[i].response;
-      std::copy_n(descriptors.ptr<std::uint8_t>(static_cast<int>(i)), 32, kp.descriptor.begin());
-      kp.point = lifter_.Lift(depth, kp.u, kp.v, kps[i].pt);
+      kps[i].u = undistorted[i].x;
+      kps[i].v = undistorted[i].y;
+      kps[i].point = lifter_.Lift(depth, kps[i].u, kps[i].v, raw[i]);
     }
-    return out;
   }
 
  private:
@@ -180,11 +197,12 @@ bool ExtractOptions::IsValid(std::string* why) const {
 
 ExtractResult ExtractFeatures(const core::RgbdFrames& source, const core::CameraIntrinsics& camera,
                               const ExtractOptions& options, const core::ProgressFn& progress,
-                              std::vector<core::FrameFeatures> known) {
+                              std::vector<core::FrameFeatures> known, bool keep_detected) {
   core::RequireValid(options);
   const auto start = std::chrono::steady_clock::now();
   ExtractResult result;
   result.frames.resize(source.size());
+  if (keep_detected) result.detected.resize(source.size());
   std::vector<bool> have(source.size(), false);
   for (auto& f : known) {
     if (f.frame >= source.size() || have[f.frame]) {
@@ -205,7 +223,8 @@ ExtractResult ExtractFeatures(const core::RgbdFrames& source, const core::Camera
       // One ORB per thread.
       return [&, extractor = FrameExtractor(camera, options)](std::size_t i) {
         if (!have[i]) {
-          result.frames[i] = extractor.Extract(source, i);
+          result.frames[i] =
+              extractor.Extract(source, i, keep_detected ? &result.detected[i] : nullptr);
         }
         if (progress) progress(++done, source.size());
       };
@@ -221,6 +240,22 @@ ExtractResult ExtractFeatures(const core::RgbdFrames& source, const core::Camera
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
+}
+
+core::FrameFeatures Relift(const core::RgbdFrames& source, std::size_t i,
+                           const core::CameraIntrinsics& camera, const ExtractOptions& options,
+                           core::FrameFeatures features,
+                           const std::vector<Eigen::Vector2f>& detected) {
+  if (detected.size() != features.keypoints.size()) {
+    throw std::invalid_argument("Relift: one detected pixel per keypoint");
+  }
+  const core::DepthImage depth_image = source.Depth(i);
+  const cv::Mat depth(depth_image.height, depth_image.width, CV_16UC1,
+                      const_cast<std::uint16_t*>(depth_image.data.data()));
+  std::vector<cv::Point2f> raw;
+  for (const auto& p : detected) raw.emplace_back(p.x(), p.y());
+  FrameExtractor(camera, options).Place(raw, depth, features.keypoints);
+  return features;
 }
 
 }  // namespace headway::features

@@ -166,6 +166,7 @@ ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
   features::ExtractOptions extract = options;
   extract.color_calibration.enabled = false;
   std::map<std::size_t, core::FrameFeatures> features_of;
+  std::map<std::size_t, std::vector<Eigen::Vector2f>> detected_of;  // ORB's pixels, for Relift
   auto extract_frames = [&](const std::vector<std::size_t>& wanted) {
     std::vector<std::size_t> index;
     for (std::size_t i : wanted) {
@@ -175,18 +176,27 @@ ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
       index.push_back(i);
     }
     if (index.empty()) return;
-    std::vector<core::FrameFeatures> bulk =
-        features::ExtractFeatures(core::RgbdFrameSubset(source, index), k, extract).frames;
+    features::ExtractResult bulk =
+        features::ExtractFeatures(core::RgbdFrameSubset(source, index), k, extract, {}, {}, true);
     for (std::size_t j = 0; j < index.size(); ++j) {
-      bulk[j].frame = static_cast<std::uint32_t>(index[j]);
-      features_of.emplace(index[j], std::move(bulk[j]));
+      bulk.frames[j].frame = static_cast<std::uint32_t>(index[j]);
+      features_of.emplace(index[j], std::move(bulk.frames[j]));
+      detected_of.emplace(index[j], std::move(bulk.detected[j]));
     }
   };
   auto features_at = [&](std::size_t i) -> const core::FrameFeatures& { return features_of.at(i); };
   // Hands the sampled features back, numbered as in the sequence (after the pairs are done).
+  // With the estimate applied, lifted again through the colour pinhole: ORB's keypoints and
+  // descriptors do not depend on it, so extract need not detect them twice.
   auto hand_over = [&]() {
     out.sampled.clear();
-    for (auto& [i, f] : features_of) out.sampled.push_back(std::move(f));
+    core::CameraIntrinsics with_color = k;
+    with_color.color = out.color;
+    for (auto& [i, f] : features_of) {
+      out.sampled.push_back(out.applied ? features::Relift(source, i, with_color, extract,
+                                                           std::move(f), detected_of.at(i))
+                                        : std::move(f));
+    }
   };
 
   // A step of a quarter per cent: the parabola refines within it.
@@ -348,8 +358,8 @@ ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
       : !differs  ? "within the tolerance of the depth pinhole; one pinhole kept"
                   : "too uncertain; one pinhole kept");
   out.summary = line;
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   hand_over();
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
 

@@ -107,16 +107,13 @@ ExtractReport Extract(const fs::path& sequence, const fs::path& ws,
   report.camera_source = seq.camera_source;
   // One pinhole given: find out whether colour is registered to depth, and if it is not, lift
   // the keypoints through the colour camera's own pinhole, which the manifest then keeps.
-  // When it finds one pinhole right, its sampled frames' features are already extract's.
+  // Its sampled frames' features are already extract's, through the pinhole it decided on.
   std::vector<core::FrameFeatures> known;
   if (!seq.camera.intrinsics.color && options.color_calibration.enabled) {
     odometry::ColorFocalEstimate c = odometry::EstimateColorFocal(
         io::SequenceFrames(seq, depth_cache), seq.camera.intrinsics, options);
-    if (c.applied) {
-      seq.camera.intrinsics.color = c.color;
-    } else {
-      known = std::move(c.sampled);
-    }
+    if (c.applied) seq.camera.intrinsics.color = c.color;
+    known = std::move(c.sampled);
     report.color_focal_summary = c.summary;
   }
   report.result =

@@ -163,6 +163,42 @@ TEST(Extract, KnownFramesAreKept) {
                std::invalid_argument);
 }
 
+// Features detected with one pinhole and lifted again through a colour pinhole are those
+// extracted through it directly, to the bit (fr1's distortion included).
+TEST(Extract, ReliftedFeaturesAreThoseExtractedWithTheColourPinhole) {
+  HEADWAY_REQUIRE_DATA(root, "tum/rgbd_dataset_freiburg1_desk_excerpt9");
+  const io::Sequence seq = io::ReadSequence(root);
+  const io::SequenceFrames frames(seq);
+  core::CameraIntrinsics depth_only = seq.camera.intrinsics;
+  depth_only.color.reset();
+  ASSERT_TRUE(depth_only.HasDistortion());
+  core::CameraIntrinsics with_color = depth_only;
+  with_color.color = core::Pinhole{depth_only.fx * 1.04, depth_only.fy * 1.04, depth_only.cx + 3.0,
+                                   depth_only.cy - 2.0};
+  const ExtractResult first = ExtractFeatures(frames, depth_only, {}, {}, {}, true);
+  const ExtractResult direct = ExtractFeatures(frames, with_color);
+  ASSERT_EQ(first.detected.size(), first.frames.size());
+  auto same = [](float a, float b) { return (std::isnan(a) && std::isnan(b)) || a == b; };
+  std::size_t lifted = 0, moved = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const core::FrameFeatures again =
+        Relift(frames, i, with_color, {}, first.frames[i], first.detected[i]);
+    ASSERT_EQ(again.keypoints.size(), direct.frames[i].keypoints.size());
+    for (std::size_t k = 0; k < again.keypoints.size(); ++k) {
+      const core::Keypoint &a = again.keypoints[k], &b = direct.frames[i].keypoints[k];
+      ASSERT_EQ(a.descriptor, b.descriptor);
+      ASSERT_EQ(a.u, b.u);
+      ASSERT_EQ(a.v, b.v);
+      for (int c = 0; c < 3; ++c) ASSERT_TRUE(same(a.point[c], b.point[c])) << i << " " << k;
+      lifted += std::isfinite(a.point.z());
+      moved += a.u != first.frames[i].keypoints[k].u;
+    }
+  }
+  EXPECT_GT(lifted, 4000u);
+  EXPECT_GT(moved, 4000u);  // the colour pinhole did move the undistorted keypoints
+  EXPECT_THROW(Relift(frames, 0, with_color, {}, first.frames[0], {}), std::invalid_argument);
+}
+
 TEST(Extract, RealTumFramesAreBucketedAndLifted) {
   HEADWAY_REQUIRE_DATA(root, "tum/rgbd_dataset_freiburg1_desk_excerpt9");
   const io::Sequence seq = io::ReadSequence(root);

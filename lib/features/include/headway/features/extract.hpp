@@ -2,6 +2,7 @@
 // `headway extract`: ORB keypoints spread over each colour image by grid bucketing, undistorted,
 // and lifted to 3D with the depth image.
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,9 @@ struct ExtractResult {
   std::size_t with_depth = 0;               // keypoints with a 3D point
   double seconds = 0.0;
   int threads = 1;
+  // With keep_detected: per frame, the pixels (distorted, colour image) ORB detected its
+  // keypoints at, in FrameFeatures order; empty for `known` frames.
+  std::vector<std::vector<Eigen::Vector2f>> detected;
 };
 
 // The features of every frame of `source`, seen by `camera`. Throws core::DataError naming the
@@ -70,7 +74,17 @@ struct ExtractResult {
 ExtractResult ExtractFeatures(const core::RgbdFrames& source, const core::CameraIntrinsics& camera,
                               const ExtractOptions& options = {},
                               const core::ProgressFn& progress = {},
-                              std::vector<core::FrameFeatures> known = {});
+                              std::vector<core::FrameFeatures> known = {},
+                              bool keep_detected = false);
+
+// Frame i's features, extracted with another colour pinhole (or none) and detected at `detected`
+// (ExtractResult::detected), as ExtractFeatures would give them with `camera`: ORB does not see
+// the pinhole, so the keypoints and descriptors stay, and they are undistorted and lifted again.
+// Throws core::DataError for an unreadable depth image.
+core::FrameFeatures Relift(const core::RgbdFrames& source, std::size_t i,
+                           const core::CameraIntrinsics& camera, const ExtractOptions& options,
+                           core::FrameFeatures features,
+                           const std::vector<Eigen::Vector2f>& detected);
 
 template <typename Io>
 void Fields(Io& io, ExtractOptions& o) {

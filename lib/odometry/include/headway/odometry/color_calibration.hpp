@@ -23,8 +23,8 @@ struct ColorFocalEstimate {
   int residuals = 0;     // keypoint reprojections per trial pinhole
   core::Pinhole color;   // the depth camera's principal point, its focal lengths times ratio
   double seconds = 0.0;
-  // The sampled frames' features, through the depth pinhole (frame = index in the sequence):
-  // extract's own for those frames when the estimate is not applied.
+  // The sampled frames' features (frame = index in the sequence) as extract gives them with the
+  // pinhole decided: the depth one, or the colour one when the estimate is applied.
   std::vector<core::FrameFeatures> sampled;
   std::string summary;  // one line: the estimate, and whether it is used and why
 };
