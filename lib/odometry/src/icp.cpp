@@ -4,6 +4,29 @@
 #include <cmath>
 
 namespace headway::odometry::internal {
+namespace {
+
+// std::lround for a float whose magnitude fits in an int: half away from zero, inline (the
+// library call was a tenth of the loop). The truncation and the fraction are exact in float.
+inline int RoundHalfAway(float x) {
+  int i = static_cast<int>(x);
+  const float fraction = x - static_cast<float>(i);
+  if (fraction >= 0.5f) ++i;
+  if (fraction <= -0.5f) --i;
+  return i;
+}
+
+// H += (w J) J^T, entry by entry as Eigen's outer product takes them (the column of w J times an
+// entry of J; SSE2 has no fused multiply-add), without its out-of-line call.
+inline void AddOuter(Eigen::Matrix<double, 6, 6>& H, double w,
+                     const Eigen::Matrix<double, 6, 1>& J) {
+  const Eigen::Matrix<double, 6, 1> wJ = w * J;
+  for (int j = 0; j < 6; ++j) {
+    for (int i = 0; i < 6; ++i) H(i, j) += J(j) * wJ(i);
+  }
+}
+
+}  // namespace
 
 IcpResult RefineIcp(const DepthMaps* ref_maps, const DepthMaps* cur_maps, const core::Pose3& init,
                     const FeaturePairs& features, const IcpOptions& o, const MotionPrior& prior) {
@@ -38,8 +61,11 @@ IcpResult RefineIcp(const DepthMaps* ref_maps, const DepthMaps* cur_maps, const 
     for (std::size_t k = 0; k < cur.cloud.size(); ++k) {
       const Eigen::Vector3f q = R * cur.cloud[k] + t;
       if (q.z() <= 0.05f) continue;
-      const int u = static_cast<int>(std::lround(cam.fx * q.x() / q.z() + cam.cx));
-      const int v = static_cast<int>(std::lround(cam.fy * q.y() / q.z() + cam.cy));
+      // Beyond +-1e6 pixels the point is outside any image (and the cast stays defined).
+      const float uf = cam.fx * q.x() / q.z() + cam.cx, vf = cam.fy * q.y() / q.z() + cam.cy;
+      if (!(std::abs(uf) < 1e6f && std::abs(vf) < 1e6f)) continue;
+      const int u = RoundHalfAway(uf);
+      const int v = RoundHalfAway(vf);
       if (u < 0 || v < 0 || u >= cam.width || v >= cam.height) continue;
       const std::size_t i = static_cast<std::size_t>(v) * cam.width + u;
       const Eigen::Vector3f& n = ref.normals[i];
@@ -58,7 +84,7 @@ IcpResult RefineIcp(const DepthMaps* ref_maps, const DepthMaps* cur_maps, const 
       Eigen::Matrix<double, 6, 1> J;
       J.head<3>() = n.cast<double>() / sigma;
       J.tail<3>() = q.cast<double>().cross(n.cast<double>()) / sigma;
-      H.noalias() += w * J * J.transpose();
+      AddOuter(H, w, J);
       g.noalias() += w * J * r;
       icp_r2 += w * r * r;
       ++count;
