@@ -72,6 +72,28 @@ grep -q '^scans_degenerate: [1-9]' "$WORK/corridor_slam/grid_summary.txt" ||
   fail "corridor: no scan was found degenerate"
 expect_exit 2 "floor-plan" "$HEADWAY" simulate --floor-plan maze --out "$WORK/maze"
 
+# freiburg-campus, a large outdoor loop: the defaults fail grossly on it (15 m mean relation,
+# 149 m worst, seed 1: the loop windows stop at 4 m after 630 m of drift). The shipped outdoor
+# preset closes it without a gross failure: measured 0.086 m mean, 1.34 m worst (seeds 2 and 3:
+# 0.115 / 0.127 m, 2.06 / 1.95 m; the baseline's tolerances cover them). The aim, 0.3 m
+# worst, is not met; a gross failure is above 3 m.
+if [ -e "$L/freiburg-campus-corrected.log.gz" ]; then
+  "$HEADWAY" grid "$L/freiburg-campus-corrected.log.gz" --out "$WORK/campus" --noisy-odometry 1 \
+    --config "$SOURCE_DIR/configs/laser-outdoor-loops.yaml" -q
+  "$HEADWAY" evaluate --gt "$WORK/campus/log_poses.txt" --make-relations "$WORK/campus/rel.txt" \
+    >/dev/null
+  "$HEADWAY" evaluate --relations "$WORK/campus/rel.txt" --est "$WORK/campus/laser_trajectory.txt" \
+    >"$WORK/campus/eval.txt"
+  mean=$(awk '$1 == "relations.translational_error" { print $2 }' "$WORK/campus/eval.txt")
+  worst=$(awk '$1 == "relations.max_translational_error" { print $2 }' "$WORK/campus/eval.txt")
+  echo "campus, outdoor preset: relations $mean m mean, $worst m worst"
+  metric campus_outdoor.relations_trans_m "$mean"
+  metric campus_outdoor.max_relation_m "$worst"
+  awk -v w="$worst" 'BEGIN { exit !(w < 3.0) }' || fail "campus: worst relation $worst m (gross failure)"
+else
+  echo "SKIP (campus): real data not found: $L/freiburg-campus-corrected.log.gz"
+fi
+
 # Bad input to the map simulation: named file and line, no log left behind.
 printf '0 1 2 0 0 0 0 1\n1 x 2 0 0 0 0 1\n' >"$WORK/bad_poses.txt"
 expect_exit 1 "bad_poses.txt:2" "$HEADWAY" simulate --laser-map "$WORK/aces_map/grid.yaml" \
