@@ -242,20 +242,29 @@ ExtractResult ExtractFeatures(const core::RgbdFrames& source, const core::Camera
   return result;
 }
 
-core::FrameFeatures Relift(const core::RgbdFrames& source, std::size_t i,
-                           const core::CameraIntrinsics& camera, const ExtractOptions& options,
-                           core::FrameFeatures features,
-                           const std::vector<Eigen::Vector2f>& detected) {
-  if (detected.size() != features.keypoints.size()) {
-    throw std::invalid_argument("Relift: one detected pixel per keypoint");
+std::vector<core::FrameFeatures> Relift(const core::RgbdFrames& source,
+                                        const core::CameraIntrinsics& camera,
+                                        const ExtractOptions& options,
+                                        std::vector<core::FrameFeatures> frames,
+                                        const std::vector<std::vector<Eigen::Vector2f>>& detected) {
+  if (detected.size() != frames.size()) {
+    throw std::invalid_argument("Relift: one list of detected pixels per frame");
   }
-  const core::DepthImage depth_image = source.Depth(i);
-  const cv::Mat depth(depth_image.height, depth_image.width, CV_16UC1,
-                      const_cast<std::uint16_t*>(depth_image.data.data()));
-  std::vector<cv::Point2f> raw;
-  for (const auto& p : detected) raw.emplace_back(p.x(), p.y());
-  FrameExtractor(camera, options).Place(raw, depth, features.keypoints);
-  return features;
+  const FrameExtractor extractor(camera, options);  // its lifter's maps, built once
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    core::FrameFeatures& features = frames[f];
+    if (detected[f].size() != features.keypoints.size()) {
+      throw std::invalid_argument("Relift: one detected pixel per keypoint");
+    }
+    if (features.frame >= source.size()) throw std::invalid_argument("Relift: no such frame");
+    const core::DepthImage depth_image = source.Depth(features.frame);
+    const cv::Mat depth(depth_image.height, depth_image.width, CV_16UC1,
+                        const_cast<std::uint16_t*>(depth_image.data.data()));
+    std::vector<cv::Point2f> raw;
+    for (const auto& p : detected[f]) raw.emplace_back(p.x(), p.y());
+    extractor.Place(raw, depth, features.keypoints);
+  }
+  return frames;
 }
 
 }  // namespace headway::features

@@ -40,10 +40,10 @@ struct GridAdapter {
   void GetValue(int row, int col, double* f) const { *f = grid->At(col, row); }
 };
 
-// Share of occupied cells above which DistanceCrop's stamps (15 x 15 cells each at a 0.3 m cap
-// and 5 cm cells) cost more than the transform's few passes over every cell; the values are the
-// same either way.
-constexpr double kStampShare = 0.1;
+// Operations a cell of OpenCV's exact transform takes, about (its passes over every cell):
+// DistanceCrop stamps only while (2m + 1)^2 per occupied cell cost less, i.e. up to 9 % of the
+// cells occupied at a 0.3 m cap and 5 cm cells. The values are the same either way.
+constexpr double kTransformOpsPerCell = 20.0;
 
 struct DistanceAdapter {
   enum { DATA_DIMENSION = 1 };
@@ -142,7 +142,8 @@ DistanceCrop::DistanceCrop(const ProbabilityGrid& grid, const Eigen::Vector2i& l
   }
   d.resize(static_cast<std::size_t>(w) * h);
   const float res = static_cast<float>(grid.resolution());
-  if (transform || static_cast<double>(occupied.size()) > kStampShare * pw * ph) {
+  const double stamps = static_cast<double>(occupied.size()) * (2 * m + 1) * (2 * m + 1);
+  if (transform || stamps > kTransformOpsPerCell * pw * ph) {
     cv::Mat free_mask(ph, pw, CV_8UC1, cv::Scalar(255));
     for (const Eigen::Vector2i& c : occupied) free_mask.at<std::uint8_t>(c.y(), c.x()) = 0;
     cv::Mat dist;

@@ -190,12 +190,15 @@ ColorFocalEstimate EstimateColorFocal(const core::RgbdFrames& source,
   // descriptors do not depend on it, so extract need not detect them twice.
   auto hand_over = [&]() {
     out.sampled.clear();
-    core::CameraIntrinsics with_color = k;
-    with_color.color = out.color;
+    std::vector<std::vector<Eigen::Vector2f>> detected;
     for (auto& [i, f] : features_of) {
-      out.sampled.push_back(out.applied ? features::Relift(source, i, with_color, extract,
-                                                           std::move(f), detected_of.at(i))
-                                        : std::move(f));
+      out.sampled.push_back(std::move(f));
+      detected.push_back(std::move(detected_of.at(i)));
+    }
+    if (out.applied) {
+      core::CameraIntrinsics with_color = k;
+      with_color.color = out.color;
+      out.sampled = features::Relift(source, with_color, extract, std::move(out.sampled), detected);
     }
   };
 

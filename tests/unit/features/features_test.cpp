@@ -180,9 +180,12 @@ TEST(Extract, ReliftedFeaturesAreThoseExtractedWithTheColourPinhole) {
   ASSERT_EQ(first.detected.size(), first.frames.size());
   auto same = [](float a, float b) { return (std::isnan(a) && std::isnan(b)) || a == b; };
   std::size_t lifted = 0, moved = 0;
+  const std::vector<core::FrameFeatures> relifted =
+      Relift(frames, with_color, {}, first.frames, first.detected);
+  ASSERT_EQ(relifted.size(), frames.size());
   for (std::size_t i = 0; i < frames.size(); ++i) {
-    const core::FrameFeatures again =
-        Relift(frames, i, with_color, {}, first.frames[i], first.detected[i]);
+    const core::FrameFeatures& again = relifted[i];
+    ASSERT_EQ(again.frame, i);
     ASSERT_EQ(again.keypoints.size(), direct.frames[i].keypoints.size());
     for (std::size_t k = 0; k < again.keypoints.size(); ++k) {
       const core::Keypoint &a = again.keypoints[k], &b = direct.frames[i].keypoints[k];
@@ -196,7 +199,8 @@ TEST(Extract, ReliftedFeaturesAreThoseExtractedWithTheColourPinhole) {
   }
   EXPECT_GT(lifted, 4000u);
   EXPECT_GT(moved, 4000u);  // the colour pinhole did move the undistorted keypoints
-  EXPECT_THROW(Relift(frames, 0, with_color, {}, first.frames[0], {}), std::invalid_argument);
+  EXPECT_THROW(Relift(frames, with_color, {}, first.frames, {}), std::invalid_argument);
+  EXPECT_THROW(Relift(frames, with_color, {}, {first.frames[0]}, {{}}), std::invalid_argument);
 }
 
 TEST(Extract, RealTumFramesAreBucketedAndLifted) {

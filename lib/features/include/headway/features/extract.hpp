@@ -77,14 +77,16 @@ ExtractResult ExtractFeatures(const core::RgbdFrames& source, const core::Camera
                               std::vector<core::FrameFeatures> known = {},
                               bool keep_detected = false);
 
-// Frame i's features, extracted with another colour pinhole (or none) and detected at `detected`
-// (ExtractResult::detected), as ExtractFeatures would give them with `camera`: ORB does not see
-// the pinhole, so the keypoints and descriptors stay, and they are undistorted and lifted again.
-// Throws core::DataError for an unreadable depth image.
-core::FrameFeatures Relift(const core::RgbdFrames& source, std::size_t i,
-                           const core::CameraIntrinsics& camera, const ExtractOptions& options,
-                           core::FrameFeatures features,
-                           const std::vector<Eigen::Vector2f>& detected);
+// Frames' features (FrameFeatures::frame = index in `source`) extracted with another colour
+// pinhole (or none) and detected at `detected` (ExtractResult::detected, one list a frame), as
+// ExtractFeatures would give them with `camera`: ORB does not see the pinhole, so the keypoints
+// and descriptors stay, and they are undistorted and lifted again. Throws core::DataError for an
+// unreadable depth image, std::invalid_argument for lists that do not fit the frames.
+std::vector<core::FrameFeatures> Relift(const core::RgbdFrames& source,
+                                        const core::CameraIntrinsics& camera,
+                                        const ExtractOptions& options,
+                                        std::vector<core::FrameFeatures> frames,
+                                        const std::vector<std::vector<Eigen::Vector2f>>& detected);
 
 template <typename Io>
 void Fields(Io& io, ExtractOptions& o) {
