@@ -29,6 +29,20 @@ bool SlamOptions::IsValid(std::string* why) const {
   need(o.loop_every >= 1 && o.loop_levels >= 1 && o.loop_levels <= 12 && o.loop_points >= 10,
        "loop_every must be >= 1, loop_levels in [1, 12] and loop_points >= 10");
   need(o.loop_min_score > 0.0 && o.loop_min_score < 1.0, "loop_min_score must be in (0, 1)");
+  need(o.loop_search_radius > 0.0 && o.loop_max_submaps >= 0,
+       "loop_search_radius must be > 0 and loop_max_submaps >= 0");
+  need(o.loop_linear_min > 0.0 && o.loop_linear >= o.loop_linear_min && o.loop_angular_min > 0.0 &&
+           o.loop_angular >= o.loop_angular_min,
+       "loop windows: loop_linear >= loop_linear_min > 0, loop_angular >= loop_angular_min > 0");
+  need(o.loop_angular <= M_PI, "loop_angular must be at most pi");
+  need(o.loop_linear_per_metre >= 0.0 && o.loop_angular_per_metre >= 0.0,
+       "loop_linear_per_metre and loop_angular_per_metre must be >= 0");
+  need(o.loop_unknown >= 0.0 && o.loop_unknown <= 1.0 && o.loop_min_overlap >= 0.0 &&
+           o.loop_min_overlap <= 1.0,
+       "loop_unknown and loop_min_overlap must be in [0, 1]");
+  need(o.loop_confirm_nodes >= 0 && o.loop_consistency_xy > 0.0 && o.loop_consistency_theta > 0.0,
+       "loop_confirm_nodes must be >= 0, loop_consistency_xy and _theta > 0");
+  need(o.loop_reject_sigmas > 0.0, "loop_reject_sigmas must be > 0");
   need(o.optimize_every >= 1, "optimize_every must be >= 1");
   need(o.odometry_sigma_xy > 0 && o.odometry_sigma_theta > 0 && o.loop_sigma_xy > 0 &&
            o.loop_sigma_theta > 0 && o.loop_loss_scale > 0,

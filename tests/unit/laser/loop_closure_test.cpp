@@ -243,5 +243,31 @@ TEST(LoopCloser, ThresholdFromTheFrontEndsScores) {
   ExpectLoopsWithinTheirSigmas(c, laps.path, o);
 }
 
+// The loop search's windows and checks are refused out of range, each naming itself; the
+// defaults and the shipped outdoor preset's values pass.
+TEST(LoopCloser, OptionsOutOfRangeAreRefused) {
+  SlamOptions o;
+  std::string why;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.loop_linear = 20.0;
+  o.loop_search_radius = 30.0;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  const auto refused = [&](auto set, const char* name) {
+    SlamOptions bad;
+    set(bad);
+    std::string reason;
+    EXPECT_FALSE(bad.IsValid(&reason)) << name;
+    EXPECT_NE(reason.find(name), std::string::npos) << reason;
+  };
+  refused([](SlamOptions& b) { b.loop_linear = -3.0; }, "loop_linear");
+  refused([](SlamOptions& b) { b.loop_linear = 0.1; }, "loop_linear");  // under loop_linear_min
+  refused([](SlamOptions& b) { b.loop_angular = 4.0; }, "loop_angular");
+  refused([](SlamOptions& b) { b.loop_linear_per_metre = -0.1; }, "loop_linear_per_metre");
+  refused([](SlamOptions& b) { b.loop_search_radius = 0.0; }, "loop_search_radius");
+  refused([](SlamOptions& b) { b.loop_min_overlap = 1.5; }, "loop_min_overlap");
+  refused([](SlamOptions& b) { b.loop_consistency_xy = 0.0; }, "loop_consistency_xy");
+  refused([](SlamOptions& b) { b.loop_reject_sigmas = 0.0; }, "loop_reject_sigmas");
+}
+
 }  // namespace
 }  // namespace headway::laser::internal
