@@ -1,6 +1,11 @@
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <thread>
 
 #include "headway/core/options.hpp"
 #include "headway/features/match.hpp"
@@ -21,8 +26,51 @@ bool LoopOptions::IsValid(std::string* why) const {
   }
   if (!(max_distance > 0 && max_correction > 0))
     return fail("loopclose distances must be positive");
+  if (threads < 0) return fail("loopclose.threads >= 0");
   return true;
 }
+
+namespace {
+
+// The L1 scores of one keyframe's words against every earlier keyframe at once, through an
+// inverted file (word -> the keyframes holding it, with their weights): the same terms as
+// core::BowScore, added in the same order (increasing word), so the same doubles; the work is
+// the postings of the query's words rather than every pair of word lists (quadratic in the
+// keyframes, most of loopclose's time on a hand-held sweep where nearly every frame is one).
+class InvertedFile {
+ public:
+  explicit InvertedFile(std::size_t keyframes) : sums_(keyframes, 0.0) {}
+  void Add(std::size_t keyframe, const core::BowVector& bow) {
+    for (const auto& [w, x] : bow) {
+      if (static_cast<std::size_t>(w) >= postings_.size()) {
+        postings_.resize(static_cast<std::size_t>(w) + 1);
+      }
+      postings_[static_cast<std::size_t>(w)].emplace_back(keyframe, x);
+    }
+  }
+  // scores[j] = core::BowScore(query, bow of j) for every keyframe j added; 0 for the rest.
+  const std::vector<double>& Scores(const core::BowVector& query) {
+    for (std::size_t j : touched_) sums_[j] = 0.0;
+    touched_.clear();
+    for (const auto& [w, x] : query) {
+      if (static_cast<std::size_t>(w) >= postings_.size()) continue;
+      for (const auto& [j, y] : postings_[static_cast<std::size_t>(w)]) {
+        if (sums_[j] == 0.0) touched_.push_back(j);
+        sums_[j] += std::abs(x) + std::abs(y) - std::abs(x - y);
+      }
+    }
+    scores_.assign(sums_.size(), 0.0);
+    for (std::size_t j : touched_) scores_[j] = 0.5 * sums_[j];
+    return scores_;
+  }
+
+ private:
+  std::vector<std::vector<std::pair<std::size_t, float>>> postings_;
+  std::vector<double> sums_, scores_;
+  std::vector<std::size_t> touched_;
+};
+
+}  // namespace
 
 LoopResult DetectLoops(const core::RgbdFrames& source, const core::CameraIntrinsics& camera,
                        const std::vector<core::FrameFeatures>& frames,
@@ -53,16 +101,19 @@ LoopResult DetectLoops(const core::RgbdFrames& source, const core::CameraIntrins
   auto pose = [&](std::size_t i) {
     return graph.vertices.at(static_cast<int>(keyframes[i].frame));
   };
-  // Candidate (best earlier keyframe) found for the previous keyframes, for temporal consistency.
-  std::vector<long> previous_best(n, -1);
-  features::MatchOptions match;
+  // 1. Candidates, keyframe after keyframe (the temporal check reads the earlier keyframes'
+  // best candidates): scored by words, then checked in time and space.
+  std::vector<long> previous_best(n, -1);  // best earlier keyframe found for each keyframe
+  std::vector<std::vector<std::pair<double, std::size_t>>> to_verify(n);
+  InvertedFile inverted(n);
   for (std::size_t i = 1; i < n; ++i) {
-    if (progress) progress(i + 1, n);
+    if (i >= 2) inverted.Add(i - 2, bow[i - 2]);  // the keyframes before the previous one
+    const std::vector<double>& score = inverted.Scores(bow[i]);
     const double reference = core::BowScore(bow[i], bow[i - 1]);
     std::vector<std::pair<double, std::size_t>> scored;
     for (std::size_t j = 0; j + 1 < i; ++j) {
       if (keyframes[i].stamp - keyframes[j].stamp < o.min_gap) continue;
-      const double s = core::BowScore(bow[i], bow[j]);
+      const double s = score[j];
       if (s < o.min_score || s < o.alpha * reference) continue;
       // Spatial consistency with the odometry, allowing for its drift.
       const double gap = travelled[i] - travelled[j];
@@ -84,15 +135,27 @@ LoopResult DetectLoops(const core::RgbdFrames& source, const core::CameraIntrins
       }
       return true;
     };
-    int tried = 0;
-    for (const auto& [s, j] : scored) {
-      if (tried >= o.candidates) break;
-      if (!consistent(j)) continue;
-      ++tried;
-      ++result.candidates;
+    for (const auto& c : scored) {
+      if (to_verify[i].size() >= static_cast<std::size_t>(o.candidates)) break;
+      if (consistent(c.second)) to_verify[i].push_back(c);
+    }
+  }
+
+  // 2. Geometric verification, each keyframe's candidates in order until one holds: keyframes
+  // are independent of each other here, so they are spread over threads and gathered in order
+  // (the result does not depend on the thread count).
+  struct Verdict {
+    std::size_t tried = 0;
+    std::optional<Loop> loop;
+  };
+  std::vector<Verdict> verdicts(n);
+  auto verify = [&](std::size_t i) {
+    Verdict& v = verdicts[i];
+    for (const auto& [s, j] : to_verify[i]) {
+      ++v.tried;
       const auto& fa = frames[keyframes[j].frame];
       const auto& fb = frames[keyframes[i].frame];
-      const core::FrameMatches m = features::MatchPair(fa, fb, match);
+      const core::FrameMatches m = features::MatchPair(fa, fb, features::MatchOptions{});
       odometry::RegistrationOptions reg = registration;
       reg.ransac.min_inliers = std::max(reg.ransac.min_inliers, o.min_inliers);
       const auto r = odometry::RegisterFramePair(source, camera, fa, fb, m, reg);
@@ -101,7 +164,6 @@ LoopResult DetectLoops(const core::RgbdFrames& source, const core::CameraIntrins
       const core::Pose3 odo = pose(j).Inverse() * pose(i);
       const double correction = (odo.translation() - r.T_a_b.translation()).norm();
       if (correction > o.max_correction + 0.05 * (travelled[i] - travelled[j])) continue;
-      ++result.verified;
       Loop loop;
       loop.from = static_cast<int>(keyframes[j].frame);
       loop.to = static_cast<int>(keyframes[i].frame);
@@ -109,8 +171,43 @@ LoopResult DetectLoops(const core::RgbdFrames& source, const core::CameraIntrins
       loop.inliers = r.inliers;
       loop.T_from_to = r.T_a_b;
       loop.information = r.information;
-      result.loops.push_back(loop);
-      break;  // one loop per keyframe
+      v.loop = loop;
+      return;  // one loop per keyframe
+    }
+  };
+  const int threads = o.threads > 0
+                          ? o.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  std::atomic<std::size_t> next{1}, done{1};
+  std::mutex progress_mutex;
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  auto work = [&](std::size_t w) {
+    try {
+      for (std::size_t i = next++; i < n; i = next++) {
+        verify(i);
+        const std::size_t k = ++done;
+        if (progress) {
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          progress(k, n);
+        }
+      }
+    } catch (...) {
+      errors[w] = std::current_exception();
+      next = n;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < threads; ++w) pool.emplace_back(work, static_cast<std::size_t>(w));
+  work(0);
+  for (auto& t : pool) t.join();
+  for (auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  for (const Verdict& v : verdicts) {
+    result.candidates += v.tried;
+    if (v.loop) {
+      ++result.verified;
+      result.loops.push_back(*v.loop);
     }
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -148,10 +148,11 @@ core::Pose3 MotionPlan::BodyAt(double t) const {
   }
   core::BodyAngles angles;
   // Weaving to the right (lateral growing with chainage) turns the heading right (yaw < 0).
+  const double w = 2.0 * M_PI * options_.oscillation_speedup;  // rad/s at a period of 1 s
   angles.yaw = midline_.Heading(s) - std::atan(slope) + cut +
-               Deg(options_.yaw_amplitude) * std::sin(2.0 * M_PI * t / 9.0);
-  angles.pitch = midline_.Grade() + Deg(options_.pitch_amplitude) * std::sin(2.0 * M_PI * t / 6.5);
-  angles.roll = Deg(options_.roll_amplitude) * std::sin(2.0 * M_PI * t / 11.0);
+               Deg(options_.yaw_amplitude) * std::sin(w * t / 9.0);
+  angles.pitch = midline_.Grade() + Deg(options_.pitch_amplitude) * std::sin(w * t / 6.5);
+  angles.roll = Deg(options_.roll_amplitude) * std::sin(w * t / 11.0);
   const Eigen::Vector3d position = midline_.Point(s) + lateral * midline_.Right(s);
   return core::Pose3(core::RotationFromBodyAngles(angles), position);
 }

@@ -49,6 +49,9 @@ bool SimOptions::IsValid(std::string* why) const {
   if (!(m.ramp > 0 && m.weave_wavelength > 0 && m.cut_duration >= 0)) {
     return fail("motion: ramp > 0, weave_wavelength > 0, cut_duration >= 0");
   }
+  if (!(m.oscillation_speedup > 0 && m.oscillation_speedup <= 20)) {
+    return fail("motion.oscillation_speedup in (0, 20]");
+  }
   const auto& c = camera;
   if (!(c.rate > 0 && c.rate <= 100)) return fail("camera.rate in (0, 100] Hz");
   if (!core::TumPresetFromName(c.intrinsics)) {

@@ -84,6 +84,28 @@ TEST(Loopclose, TrueLoopsOnTheWayBackAndABetterTrajectory) {
   const LoopResult loops = DetectLoops(sim.frames, camera.intrinsics, frames, odo.keyframes,
                                        odo.graph, ShippedVocabulary());
   ASSERT_GE(loops.loops.size(), 5u);
+  // Each loop's score is core::BowScore of the two keyframes' words to the bit (the inverted
+  // file adds the same terms in the same order), and the loops do not depend on how many
+  // threads verify them.
+  const core::Vocabulary vocabulary = ShippedVocabulary();
+  for (const auto& l : loops.loops) {
+    EXPECT_EQ(
+        l.score,
+        core::BowScore(vocabulary.Transform(frames[static_cast<std::size_t>(l.to)].keypoints),
+                       vocabulary.Transform(frames[static_cast<std::size_t>(l.from)].keypoints)));
+  }
+  LoopOptions one_thread;
+  one_thread.threads = 1;
+  const LoopResult serial = DetectLoops(sim.frames, camera.intrinsics, frames, odo.keyframes,
+                                        odo.graph, vocabulary, one_thread);
+  EXPECT_EQ(serial.candidates, loops.candidates);
+  ASSERT_EQ(serial.loops.size(), loops.loops.size());
+  for (std::size_t k = 0; k < loops.loops.size(); ++k) {
+    EXPECT_EQ(serial.loops[k].from, loops.loops[k].from);
+    EXPECT_EQ(serial.loops[k].to, loops.loops[k].to);
+    EXPECT_EQ(serial.loops[k].inliers, loops.loops[k].inliers);
+    EXPECT_TRUE(serial.loops[k].T_from_to.Matrix() == loops.loops[k].T_from_to.Matrix());
+  }
   const auto& gt = sim.recording.groundtruth;
   for (const auto& l : loops.loops) {
     const core::Pose3 truth = gt[static_cast<std::size_t>(l.from)].pose.Inverse() *

@@ -39,6 +39,7 @@ struct LoopOptions {
                               // path travelled between them)
   int min_inliers = 40;       // geometric verification
   double max_correction = 1.5;  // metres (plus 5 % of the path): the most a loop may correct
+  int threads = 0;  // keyframes verified at once (0: all cores); the loops do not depend on it
 
   bool IsValid(std::string* why) const;
 };
@@ -80,6 +81,7 @@ void Fields(Io& io, LoopOptions& o) {
   io.Field("max_distance", o.max_distance);
   io.Field("min_inliers", o.min_inliers);
   io.Field("max_correction", o.max_correction);
+  io.Field("threads", o.threads);
   io.EndSection();
 }
 

@@ -64,6 +64,10 @@ struct MotionOptions {
   double yaw_amplitude = 0.8;    // degrees of yaw oscillation on top of the path heading
   double pitch_amplitude = 0.5;  // degrees
   double roll_amplitude = 1.0;   // degrees
+  // Times faster the yaw, pitch and roll oscillations go than a roadheader's slow sway (periods
+  // 9, 6.5 and 11 s at 1): a hand-held camera swept at 25 degrees and 3 (9 / 3 s) sweeps
+  // 52 degrees/s at the peak, as TUM's hand-held fr1 sequences do.
+  double oscillation_speedup = 1.0;
   std::vector<double> cut_stops{30.0, 60.0};  // chainages from the start where it stops to cut
   double cut_duration = 20.0;                 // seconds per stop
   double cut_yaw = 3.0;                       // degrees of body yaw while the boom sweeps
@@ -162,6 +166,7 @@ void Fields(Io& io, Options& o) {
   io.Field("yaw_amplitude", o.motion.yaw_amplitude);
   io.Field("pitch_amplitude", o.motion.pitch_amplitude);
   io.Field("roll_amplitude", o.motion.roll_amplitude);
+  io.Field("oscillation_speedup", o.motion.oscillation_speedup);
   io.Field("cut_stops", o.motion.cut_stops);
   io.Field("cut_duration", o.motion.cut_duration);
   io.Field("cut_yaw", o.motion.cut_yaw);
