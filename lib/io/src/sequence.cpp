@@ -93,6 +93,7 @@ Sequence ReadSequence(const fs::path& folder_in, const SequenceOptions& options)
   } else if (auto preset = core::TumPresetFromName(folder.string())) {
     seq.camera.intrinsics = *preset;
     seq.camera_source = "TUM preset from the folder name";
+    seq.depth_registered = true;
   } else {
     throw DataError(folder, "",
                     "no camera.yaml and the folder name names no TUM camera (freiburg1/2/3)");

@@ -108,8 +108,10 @@ ExtractReport Extract(const fs::path& sequence, const fs::path& ws,
   // One pinhole given: find out whether colour is registered to depth, and if it is not, lift
   // the keypoints through the colour camera's own pinhole, which the manifest then keeps.
   // Its sampled frames' features are already extract's, through the pinhole it decided on.
+  // Not asked where the source says depth is registered (the TUM preset).
   std::vector<core::FrameFeatures> known;
-  if (!seq.camera.intrinsics.color && options.color_calibration.enabled) {
+  if (!seq.camera.intrinsics.color && !seq.depth_registered &&
+      options.color_calibration.enabled) {
     odometry::ColorFocalEstimate c = odometry::EstimateColorFocal(
         io::SequenceFrames(seq, depth_cache), seq.camera.intrinsics, options);
     if (c.applied) seq.camera.intrinsics.color = c.color;

@@ -122,6 +122,7 @@ TEST(Sequence, RealTumExcerpt) {
   const Sequence seq = ReadSequence(root);
   EXPECT_EQ(seq.frames.size(), 9u);
   EXPECT_DOUBLE_EQ(seq.camera.intrinsics.fx, 517.3);
+  EXPECT_TRUE(seq.depth_registered);  // the TUM preset: depth registered to colour
   ASSERT_TRUE(seq.groundtruth.has_value());
   EXPECT_EQ(seq.groundtruth->size(), 2335u);
   for (const auto& f : seq.frames) EXPECT_LT(std::abs(f.rgb_stamp - f.depth_stamp), 0.02);
@@ -133,6 +134,7 @@ TEST(Sequence, Real7Scenes) {
   EXPECT_EQ(seq.frames.size(), 600u);
   EXPECT_DOUBLE_EQ(seq.camera.intrinsics.fx, 585.0);
   EXPECT_DOUBLE_EQ(seq.camera.intrinsics.depth_scale, 1000.0);
+  EXPECT_FALSE(seq.depth_registered);  // one pinhole in camera.yaml: extract finds out
 }
 
 // The depth cache serves the decoded image, up to its budget, and the frames past the budget
