@@ -11,6 +11,8 @@
 
 namespace headway::odometry::internal {
 
+// Features alone (no ICP): 1 cm and 0.3 degrees (sigma) with 20 inliers, shrinking as 1/n
+// with more; the whitened refinement's own information is used where ICP ran.
 core::Matrix6d FeatureCovariance(int inliers) {
   core::Matrix6d c = core::Matrix6d::Zero();
   const double scale = 20.0 / std::max(20, inliers);
@@ -18,6 +20,7 @@ core::Matrix6d FeatureCovariance(int inliers) {
   return c * scale;
 }
 
+// A lost frame's constant-velocity guess: 1 m and 18 degrees (sigma), next to nothing.
 core::Matrix6d WeakCovariance() {
   core::Matrix6d c = core::Matrix6d::Zero();
   c.diagonal() << 1.0, 1.0, 1.0, 0.1, 0.1, 0.1;
@@ -98,7 +101,9 @@ Registration PairRegistrar::Register(std::size_t ref, std::size_t cur, const cor
   const bool use_depth = o_.icp.enabled && depth;
   if ((use_depth && ref + 1 == cur) || ransac.ok) {
     t0 = Clock::now();
-    // Without features, the constant-velocity guess holds what the depth leaves free.
+    // Without features, the constant-velocity guess holds what the depth leaves free: 2 cm and
+    // 1 degree (sigma), generous (2 m/s^2 of a hand-held camera takes it 1 mm off the constant
+    // velocity in a 30 Hz frame) so that the depth, where it constrains, decides.
     internal::MotionPrior prior;
     if (!ransac.ok) {
       prior.enabled = true;
@@ -111,7 +116,8 @@ Registration PairRegistrar::Register(std::size_t ref, std::size_t cur, const cor
                   : internal::RefineIcp(nullptr, nullptr, init, pairs, o_.icp);
     times_->icp += Since(t0);
     if (icp.ok) {
-      // ICP may slide along a corridor's symmetry: it must stay near the features' answer.
+      // ICP may slide along a corridor's symmetry: it must stay near the features' answer,
+      // within 5 cm and 3 degrees (many times the features' own 1 cm and 0.3 degrees).
       const core::Pose3 change = init.Inverse() * icp.T_ref_cur;
       const bool near =
           !ransac.ok || (change.translation().norm() < 0.05 && change.Angle() < 3.0 * M_PI / 180);

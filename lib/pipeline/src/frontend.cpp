@@ -110,8 +110,7 @@ ExtractReport Extract(const fs::path& sequence, const fs::path& ws,
   // Its sampled frames' features are already extract's, through the pinhole it decided on.
   // Not asked where the source says depth is registered (the TUM preset).
   std::vector<core::FrameFeatures> known;
-  if (!seq.camera.intrinsics.color && !seq.depth_registered &&
-      options.color_calibration.enabled) {
+  if (!seq.camera.intrinsics.color && !seq.depth_registered && options.color_calibration.enabled) {
     odometry::ColorFocalEstimate c = odometry::EstimateColorFocal(
         io::SequenceFrames(seq, depth_cache), seq.camera.intrinsics, options);
     if (c.applied) seq.camera.intrinsics.color = c.color;

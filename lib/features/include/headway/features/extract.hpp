@@ -37,6 +37,8 @@ struct ColorCalibrationOptions {
   double max_translation_sigma = 0.015;  // ... each in all directions to this (metres, 1 sigma)
 };
 
+// Defaults for ORB's pyramid and FAST thresholds are ORB-SLAM2's for 640x480 RGB-D (its TUM
+// settings: 1000 features, 8 levels of 1.2, FAST 20 with 7 where a cell has too few, border 19).
 struct ExtractOptions {
   int features = 1000;         // keypoints kept per frame
   int levels = 8;              // pyramid levels
@@ -44,7 +46,9 @@ struct ExtractOptions {
   int fast_threshold = 20;     // FAST threshold (grey levels)
   int min_fast_threshold = 7;  // fallback threshold when too few keypoints pass the first
   int edge_threshold = 19;     // border without keypoints, pixels (and the descriptor patch)
-  int grid_cols = 8;           // bucketing grid: each cell keeps its share of the best
+  // Bucketing grid: each cell keeps its share of the best, so that keypoints spread over the
+  // image (cells of 80 x 80 px at 640 x 480) rather than crowd on one textured patch.
+  int grid_cols = 8;
   int grid_rows = 6;
   double oversample = 2.0;  // ORB detects this many times `features` before bucketing
   int depth_window = 2;     // radius (pixels) searched for the nearest valid depth

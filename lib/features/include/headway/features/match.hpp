@@ -10,9 +10,12 @@
 namespace headway::features {
 
 struct MatchOptions {
-  int window = 1;           // match each frame with this many previous frames
-  double min_factor = 2.0;  // keep a match when distance < max(min_factor * min distance, floor)
-  int distance_floor = 30;  // bits
+  int window = 1;  // match each frame with this many previous frames
+  // The paper's filter: keep a match when its distance < max(min_factor * the pair's minimum
+  // distance, distance_floor); the floor (bits of 256) keeps a pair whose best match is nearly
+  // exact from refusing every other good one.
+  double min_factor = 2.0;
+  int distance_floor = 30;
   bool cross_check = true;  // mutual best matches only
   double ratio = 0.0;       // Lowe's ratio test on the two best (0 = off)
   int threads = 0;          // 0 = all cores

@@ -30,7 +30,7 @@ struct Sequence {
   std::filesystem::path root;     // absolute
   std::vector<RgbdFrame> frames;  // associated colour/depth pairs in time order
   CameraConfig camera;
-  std::string camera_source;                    // "camera.yaml" or "TUM preset freiburgN"
+  std::string camera_source;  // "camera.yaml" or "TUM preset freiburgN"
   // Depth known to be registered to colour, one pinhole for both: the TUM preset (the benchmark
   // ships depth images registered to the colour camera by the OpenNI driver). With camera.yaml
   // and one pinhole it is not known (raw Kinect frames, 7-Scenes): extract estimates it.

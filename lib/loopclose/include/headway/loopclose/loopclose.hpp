@@ -30,17 +30,30 @@ core::Vocabulary TrainVocabulary(const std::vector<core::FrameFeatures>& frames,
                                  const TrainOptions& options = {});
 
 struct LoopOptions {
-  double alpha = 0.5;         // candidate when score >= alpha * score(keyframe, previous keyframe)
-  double min_score = 0.03;    // and at least this
-  double min_gap = 10.0;      // seconds between the two keyframes
-  int consistency = 2;        // consecutive keyframes whose candidates agree (within 3 keyframes)
-  int candidates = 3;         // best-scoring candidates verified per keyframe
-  double max_distance = 6.0;  // metres between the keyframes in the odometry (plus 5 % of the
-                              // path travelled between them)
-  int min_inliers = 40;       // geometric verification
-  double max_correction = 1.5;  // metres (plus 5 % of the path): the most a loop may correct
+  // The paper's rule: a candidate scores at least alpha times the keyframe's score against its
+  // previous keyframe (the same view a moment earlier), so the bar follows how distinctive the
+  // view's words are, not a fixed score; min_score is the floor for views whose words are so
+  // common that even that reference is near 0.
+  double alpha = 0.5;
+  double min_score = 0.03;
+  // Seconds between the two keyframes: nearer in time the odometry chain and its window already
+  // join them (3 m of travel at the roadheader's 0.3 m/s).
+  double min_gap = 10.0;
+  // Keyframes in a row whose best candidates lie within 3 keyframes of each other (DBoW2's and
+  // ORB-SLAM's temporal consistency: one keyframe's match alone may be chance).
+  int consistency = 2;
+  int candidates = 3;  // best-scoring candidates verified per keyframe, at most
+  // Metres between the two keyframes in the odometry, plus 5 % of the path travelled between
+  // them: the same scene seen from either side of a 4-6 m roadway, and a drift bound six times
+  // the visual odometry's (0.86 % over 10 m on the simulated roadway).
+  double max_distance = 6.0;
+  // RANSAC inliers to accept a loop: more than the odometry's 15, since the two frames are not
+  // known to overlap at all (the odometry's pairs are neighbours in time).
+  int min_inliers = 40;
+  // Metres, plus 5 % of the path: the most a loop may correct the odometry's relative pose (the
+  // simulated roadway's visual odometry ends 1.1 m RMS off after 120 m in and out).
+  double max_correction = 1.5;
   int threads = 0;  // keyframes verified at once (0: all cores); the loops do not depend on it
-
   bool IsValid(std::string* why) const;
 };
 

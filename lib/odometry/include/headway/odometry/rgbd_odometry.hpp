@@ -19,27 +19,37 @@
 namespace headway::odometry {
 
 struct RansacOptions {
+  // Draws at most; fewer once `confidence` that one 3-point sample was all inliers is reached.
+  // 300 reach 99.9 % down to an inlier share of 29 % (log(0.001) / log(1 - 0.29^3) = 280).
   int max_iterations = 300;
   double confidence = 0.999;
-  double threshold = 0.015;             // metres at zero depth ...
-  double threshold_per_m2 = 0.004;      // ... plus this times depth^2 (the depth noise grows so)
-  double reprojection_threshold = 3.0;  // pixels in the reference image
+  // Metres at zero depth (a keypoint's pixel and the depth interpolated under it) plus this times
+  // depth^2: three standard deviations of the Kinect's depth noise, 1.4e-3 z^2.
+  double threshold = 0.015;
+  double threshold_per_m2 = 0.004;
+  // Pixels in the reference image: three standard deviations of a keypoint's position (1 px).
+  double reprojection_threshold = 3.0;
+  // Inliers below which a pair is not registered by features (the frame then tries its
+  // predecessor, then depth alone from the constant-velocity guess).
   int min_inliers = 15;
 };
 
 struct IcpOptions {
   bool enabled = true;
   int iterations = 15;
-  double voxel = 0.025;            // source cloud voxel size, metres
-  double max_distance = 0.08;      // correspondence distance, first iteration, metres
-  double min_distance = 0.02;      // ... shrinking to this in the last iteration
+  double voxel = 0.025;  // source cloud voxel size, metres
+  // Correspondence distance, metres, in the first iteration (RANSAC's start is within a few
+  // centimetres), shrinking to min_distance in the last: three standard deviations of the depth
+  // noise at 2.2 m (widened with depth by depth_noise).
+  double max_distance = 0.08;
+  double min_distance = 0.02;
   double max_normal_angle = 30.0;  // degrees between a point's and its match's normals
   double huber = 2.0;              // Huber threshold, in units of the residual's noise sigma
   double depth_noise = 1.4e-3;     // sigma = depth_noise * z^2, widens the gates with depth
   int min_correspondences = 300;
   double effective_points = 50.0;    // the depth cloud weighs as much as this many points
   double feature_pixel_sigma = 1.0;  // keypoint position noise, pixels
-  double max_depth = 4.0;            // metres; farther depth is too noisy for ICP
+  double max_depth = 4.0;            // metres; farther the depth noise passes 2.2 cm (1.4e-3 z^2)
 };
 
 struct KeyframeOptions {
@@ -47,13 +57,17 @@ struct KeyframeOptions {
   double weight_rotation = 3.0;     // per radian: 0.1 is 10 cm or 1.9 degrees
   double threshold = 0.1;           // motion index that makes a new keyframe
   // Degrees: a turn this large makes a new keyframe whatever the index (0 = off). Registering
-  // across a turn is less precise than across the same index of travel (a hand-held camera).
+  // across a turn is less precise than across the same index of travel (a hand-held camera):
+  // on 7-Scenes 0-599 it takes the ATE from 3.5 to 2.4 cm. On a hand-held sweep (1.7 degrees a
+  // frame) nearly every frame becomes a keyframe, as with the index alone, at no cost in
+  // accuracy there, only in time (docs/odometry.md, "A hand-held sweep, simulated").
   double max_angle = 0.6;
   // Share of the keyframe's view still seen (0 = off): a frame whose RANSAC inliers against the
   // keyframe fall below this share of the inliers the keyframe's next frame had makes a new
   // keyframe (ORB-SLAM's covisibility idea: a keyframe when the view has moved on). Off by
-  // default: 0.85 was best on 7-Scenes 0-299 and still cost 0.1-0.7 cm of ATE against the turn
-  // rule on the other half and on faster motion (docs/odometry.md).
+  // default: with or in place of the turn rule, 0.7-0.95 cost ATE on 7-Scenes or on the
+  // roadheader's slow motion (where 5 % fewer inliers is noise), and on the sweep no share did
+  // better than the turn rule after loop closure (docs/odometry.md).
   double min_shared = 0.0;
 };
 
