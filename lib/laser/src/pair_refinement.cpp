@@ -102,23 +102,21 @@ class PointIndex {
 // A node's points (referenced, not copied) and their unit normals: across the line fitted to the
 // point and its `neighbours` nearest (with itself) within `normal_radius`; zero where there are
 // fewer than three, or where they lie farther than `max_rms` from their line (0: no limit).
+// With grow_rms > 0 the neighbourhood then doubles (2, 4, 8 ... times `neighbours`, all within
+// normal_radius) while its points stay within grow_rms (RMS) of their line, and the widest such
+// fit gives the normal: a long wall gets a normal from many points, whose range noise averages
+// out, a short surface keeps its few.
 struct Target {
   Target(const std::vector<Eigen::Vector2d>& p, double normal_radius, std::size_t neighbours,
-         double max_rms)
+         double max_rms, double grow_rms = 0.0)
       : points(p) {
     normals.assign(p.size(), Eigen::Vector2d::Zero());
     const double r2 = normal_radius * normal_radius;
     const PointIndex wide(p, normal_radius);
     std::vector<std::pair<double, int>> near;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      near.clear();
-      wide.ForNear(p[i], [&](int j) {
-        const double d2 = (p[static_cast<std::size_t>(j)] - p[i]).squaredNorm();
-        if (d2 <= r2) near.push_back({d2, j});
-      });
-      if (near.size() < 3) continue;
-      const std::size_t k = std::min(neighbours, near.size());
-      std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
+    // The line through the k nearest: its unit normal and the points' smallest scatter (the sum
+    // of their squared distances from it).
+    auto fit = [&](std::size_t k, Eigen::Vector2d* normal) {
       Eigen::Vector2d mean = Eigen::Vector2d::Zero();
       for (std::size_t m = 0; m < k; ++m) mean += p[static_cast<std::size_t>(near[m].second)];
       mean /= static_cast<double>(k);
@@ -128,11 +126,33 @@ struct Target {
         cov += d * d.transpose();
       }
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+      *normal = eig.eigenvectors().col(0);  // smallest eigenvalue: across the line
+      return eig.eigenvalues()(0);
+    };
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      near.clear();
+      wide.ForNear(p[i], [&](int j) {
+        const double d2 = (p[static_cast<std::size_t>(j)] - p[i]).squaredNorm();
+        if (d2 <= r2) near.push_back({d2, j});
+      });
+      if (near.size() < 3) continue;
+      const std::size_t k = std::min(neighbours, near.size());
+      const std::size_t sorted = grow_rms > 0.0 ? near.size() : k;
+      std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(sorted),
+                        near.end());
+      Eigen::Vector2d normal;
       // Points farther from their line than max_rms (RMS) lie on a corner or clutter.
-      if (max_rms > 0.0 && eig.eigenvalues()(0) > max_rms * max_rms * static_cast<double>(k)) {
-        continue;
+      if (fit(k, &normal) > max_rms * max_rms * static_cast<double>(k) && max_rms > 0.0) continue;
+      if (grow_rms > 0.0) {
+        for (std::size_t wider = 2 * k, last = k; last < near.size(); wider *= 2) {
+          const std::size_t n = std::min(wider, near.size());
+          Eigen::Vector2d grown;
+          if (fit(n, &grown) > grow_rms * grow_rms * static_cast<double>(n)) break;
+          normal = grown;
+          last = n;
+        }
       }
-      normals[i] = eig.eigenvectors().col(0);  // smallest eigenvalue: across the line
+      normals[i] = normal;
     }
   }
   const std::vector<Eigen::Vector2d>& points;
@@ -218,7 +238,8 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
   targets.reserve(n);
   for (int id : ids) {
     targets.emplace_back(points.at(static_cast<std::size_t>(id)), o.normal_radius,
-                         static_cast<std::size_t>(o.normal_neighbours), o.max_normal_rms);
+                         static_cast<std::size_t>(o.normal_neighbours), o.max_normal_rms,
+                         o.normal_grow_rms);
   }
   const bool calibrate = o.calibrate_odometry && odometry != nullptr;
 

@@ -76,6 +76,8 @@ bool SlamOptions::IsValid(std::string* why) const {
        "refine.normal_neighbours must be in [3, 1000]");
   need(std::isfinite(r.max_normal_rms) && r.max_normal_rms >= 0.0,
        "refine.max_normal_rms must be >= 0 (0: no limit)");
+  need(std::isfinite(r.normal_grow_rms) && r.normal_grow_rms >= 0.0,
+       "refine.normal_grow_rms must be >= 0 (0: off)");
   need(r.max_rms > 0.0 && r.max_correction_xy > 0.0 && r.max_correction_theta > 0.0,
        "refine.max_rms and refine.max_correction_* must be > 0");
   need(r.sigma > 0.0 && r.effective_points > 0.0 && r.loss_scale > 0.0,

@@ -282,6 +282,14 @@ TEST(PairRefinement, PairsDoNotShrinkAFeaturelessCorridor) {
       internal::RefineByScanPairs(graph, points, nullptr, nullptr, {}, options, 2);
   EXPECT_LT(length(all.graph), odometry_length - 0.3)
       << "odometry " << odometry_length << ", refined " << length(kept.graph);
+  // The shrink comes from normals tilted by the range noise: grown along the walls while their
+  // points stay within 2 cm of a line, they average it out, and every pair kept in full no
+  // longer shrinks the corridor by much.
+  options.normal_grow_rms = 0.02;
+  const internal::PairRefineResult grown =
+      internal::RefineByScanPairs(graph, points, nullptr, nullptr, {}, options, 2);
+  // Measured: 21.042 m with every pair in full (20.664 m with 5-point normals).
+  EXPECT_NEAR(length(grown.graph), odometry_length, 0.05);
 }
 
 // Two laps with drifting odometry: the front end and the loops keep the relative error small,

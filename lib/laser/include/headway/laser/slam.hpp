@@ -45,6 +45,13 @@ struct PairRefineOptions {
   // Metres, RMS of those points about their line: farther, they lie on a corner or clutter and
   // give no normal (0: no limit). Twice the range noise of a 2D laser.
   double max_normal_rms = 0.0;
+  // Metres (0: off): the neighbourhood then doubles (10, 20, 40 ... points within normal_radius)
+  // while its points stay within this RMS of their line, and the widest such fit gives the
+  // normal, so that a long wall's normal averages the range noise out and a short surface keeps
+  // its few points (0.02: twice the range noise). With calibrate_odometry it brought the ring's
+  // and the simulated roadway's ATE down and the branches' and a 160 m corridor's up
+  // (docs/maps.md): off.
+  double normal_grow_rms = 0.0;
   double min_overlap = 0.5;           // fraction of a scan's points with a correspondence
   double max_rms = 0.05;              // metres, point-to-line residual of an accepted pair
   double max_correction_xy = 0.5;     // metres an accepted pair may move from the estimate
@@ -270,6 +277,7 @@ void Fields(Io& io, PairRefineOptions& o) {
   io.Field("normal_radius", o.normal_radius);
   io.Field("normal_neighbours", o.normal_neighbours);
   io.Field("max_normal_rms", o.max_normal_rms);
+  io.Field("normal_grow_rms", o.normal_grow_rms);
   io.Field("min_overlap", o.min_overlap);
   io.Field("max_rms", o.max_rms);
   io.Field("max_correction_xy", o.max_correction_xy);
