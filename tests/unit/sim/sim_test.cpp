@@ -253,6 +253,32 @@ TEST(SimOptions, PresetsValidateAndConfigRoundTrips) {
   EXPECT_FALSE(fs::exists(dir / "x"));
 }
 
+// configs/sim-handheld.yaml on the `small` preset: a camera swept as a hand holds it, 52 degrees/s
+// of yaw at the peak (25 degrees over 3 s periods), at 30 frames a second.
+TEST(SimOptions, HandHeldSweepConfig) {
+  SimOptions o = Preset("small");
+  io::ConfigReader reader(fs::path(HEADWAY_SOURCE_DIR) / "configs" / "sim-handheld.yaml");
+  Fields(reader, o);
+  reader.Finish();
+  std::string why;
+  ASSERT_TRUE(o.IsValid(&why)) << why;
+  EXPECT_EQ(o.camera.rate, 30.0);
+  const Midline midline(o.roadway);
+  const MotionPlan plan(midline, o.motion, o.roadway.drive_length);
+  auto yaw = [&](double t) {
+    return core::BodyAnglesFromRotation(plan.BodyAt(t).RotationMatrix()).yaw;
+  };
+  // At the start the machine stands on the midline, so the yaw rate is the sweep's alone:
+  // 25 degrees x 2 pi x 3 / 9 s.
+  const double rate = (yaw(0.01) - yaw(0.0)) / 0.01 * 180.0 / M_PI;
+  EXPECT_NEAR(rate, 25.0 * 2.0 * M_PI * 3.0 / 9.0, 0.5);
+  // Half a period later (1.5 s) it sweeps back as fast.
+  EXPECT_NEAR((yaw(1.51) - yaw(1.5)) / 0.01 * 180.0 / M_PI, -rate, 1.0);
+  SimOptions bad = o;
+  bad.motion.oscillation_speedup = 0.0;
+  EXPECT_FALSE(bad.IsValid(&why));
+}
+
 TEST(Simulate, RefusesToReplaceAForeignFolder) {
   testing::TempDir dir;
   fs::create_directories(dir / "mine");
