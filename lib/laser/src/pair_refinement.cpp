@@ -142,7 +142,8 @@ struct Target {
                         near.end());
       Eigen::Vector2d normal;
       // Points farther from their line than max_rms (RMS) lie on a corner or clutter.
-      if (fit(k, &normal) > max_rms * max_rms * static_cast<double>(k) && max_rms > 0.0) continue;
+      const double scatter = fit(k, &normal);
+      if (max_rms > 0.0 && scatter > max_rms * max_rms * static_cast<double>(k)) continue;
       if (grow_rms > 0.0) {
         for (std::size_t wider = 2 * k, last = k; last < near.size(); wider *= 2) {
           const std::size_t n = std::min(wider, near.size());
