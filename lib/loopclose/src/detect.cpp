@@ -2,6 +2,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <mutex>
 #include <optional>
@@ -45,7 +46,7 @@ class InvertedFile {
       if (static_cast<std::size_t>(w) >= postings_.size()) {
         postings_.resize(static_cast<std::size_t>(w) + 1);
       }
-      postings_[static_cast<std::size_t>(w)].emplace_back(keyframe, x);
+      postings_[static_cast<std::size_t>(w)].emplace_back(static_cast<std::uint32_t>(keyframe), x);
     }
   }
   // scores[j] = core::BowScore(query, bow of j) for every keyframe j added; 0 for the rest.
@@ -65,7 +66,8 @@ class InvertedFile {
   }
 
  private:
-  std::vector<std::vector<std::pair<std::size_t, float>>> postings_;
+  // 8 bytes a posting, as much again as the keyframes' word vectors.
+  std::vector<std::vector<std::pair<std::uint32_t, float>>> postings_;
   std::vector<double> sums_, scores_;
   std::vector<std::size_t> touched_;
 };
