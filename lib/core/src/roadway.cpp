@@ -45,9 +45,12 @@ MidlineOffset RoadwayDesign::Locate(const Eigen::Vector3d& p) const {
 
 MidlineOffset RoadwayDesign::LocateAmong(const Eigen::Vector3d& p,
                                          const std::vector<std::size_t>& segments) const {
-  // Nearest point over the segments (horizontal distance first, so a grade does not bias it).
+  // Nearest point over the segments (horizontal distance first, so a grade does not bias it);
+  // the first of equally near ones. The offsets (a square root, atan2, asin) only for it.
   double best = 1e300;
-  MidlineOffset out;
+  std::size_t best_i = 0;
+  double best_f = 0.0;
+  bool found = false;
   for (const std::size_t i : segments) {
     const Eigen::Vector3d a = midline_[i], d = midline_[i + 1] - midline_[i];
     const Eigen::Vector2d d2 = d.head<2>();
@@ -57,15 +60,24 @@ MidlineOffset RoadwayDesign::LocateAmong(const Eigen::Vector3d& p,
     const double dist = (p - q).head<2>().squaredNorm();
     if (dist < best) {
       best = dist;
-      const Eigen::Vector3d t = d.normalized();
-      const Eigen::Vector2d right = Eigen::Vector2d(t.y(), -t.x()).normalized();
-      out.chainage = chainage_[i] + f * (chainage_[i + 1] - chainage_[i]);
-      out.lateral = (p - q).head<2>().dot(right);
-      out.vertical = p.z() - q.z();
-      out.heading = std::atan2(-t.x(), t.y());
-      out.grade = std::asin(std::max(-1.0, std::min(1.0, t.z())));
+      best_i = i;
+      best_f = f;
+      found = true;
     }
   }
+  MidlineOffset out;
+  if (!found) return out;
+  const std::size_t i = best_i;
+  const double f = best_f;
+  const Eigen::Vector3d a = midline_[i], d = midline_[i + 1] - midline_[i];
+  const Eigen::Vector3d q = a + f * d;
+  const Eigen::Vector3d t = d.normalized();
+  const Eigen::Vector2d right = Eigen::Vector2d(t.y(), -t.x()).normalized();
+  out.chainage = chainage_[i] + f * (chainage_[i + 1] - chainage_[i]);
+  out.lateral = (p - q).head<2>().dot(right);
+  out.vertical = p.z() - q.z();
+  out.heading = std::atan2(-t.x(), t.y());
+  out.grade = std::asin(std::max(-1.0, std::min(1.0, t.z())));
   return out;
 }
 
