@@ -74,7 +74,7 @@ double BowScore(const BowVector& a, const BowVector& b) {
     } else if (ib->first < ia->first) {
       ++ib;
     } else {
-      shared += std::abs(ia->second) + std::abs(ib->second) - std::abs(ia->second - ib->second);
+      shared += BowSharedTerm(ia->second, ib->second);
       ++ia;
       ++ib;
     }

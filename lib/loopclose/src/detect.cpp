@@ -49,26 +49,25 @@ class InvertedFile {
       postings_[static_cast<std::size_t>(w)].emplace_back(static_cast<std::uint32_t>(keyframe), x);
     }
   }
-  // scores[j] = core::BowScore(query, bow of j) for every keyframe j added; 0 for the rest.
-  const std::vector<double>& Scores(const core::BowVector& query) {
+  // shared[j], for every keyframe j added (0 for the rest), such that 0.5 * shared[j] is
+  // core::BowScore(query, bow of j).
+  const std::vector<double>& Shared(const core::BowVector& query) {
     for (std::size_t j : touched_) sums_[j] = 0.0;
     touched_.clear();
     for (const auto& [w, x] : query) {
       if (static_cast<std::size_t>(w) >= postings_.size()) continue;
       for (const auto& [j, y] : postings_[static_cast<std::size_t>(w)]) {
         if (sums_[j] == 0.0) touched_.push_back(j);
-        sums_[j] += std::abs(x) + std::abs(y) - std::abs(x - y);
+        sums_[j] += core::BowSharedTerm(x, y);
       }
     }
-    scores_.assign(sums_.size(), 0.0);
-    for (std::size_t j : touched_) scores_[j] = 0.5 * sums_[j];
-    return scores_;
+    return sums_;
   }
 
  private:
   // 8 bytes a posting, as much again as the keyframes' word vectors.
   std::vector<std::vector<std::pair<std::uint32_t, float>>> postings_;
-  std::vector<double> sums_, scores_;
+  std::vector<double> sums_;
   std::vector<std::size_t> touched_;
 };
 
@@ -110,12 +109,12 @@ LoopResult DetectLoops(const core::RgbdFrames& source, const core::CameraIntrins
   InvertedFile inverted(n);
   for (std::size_t i = 1; i < n; ++i) {
     if (i >= 2) inverted.Add(i - 2, bow[i - 2]);  // the keyframes before the previous one
-    const std::vector<double>& score = inverted.Scores(bow[i]);
+    const std::vector<double>& shared = inverted.Shared(bow[i]);
     const double reference = core::BowScore(bow[i], bow[i - 1]);
     std::vector<std::pair<double, std::size_t>> scored;
     for (std::size_t j = 0; j + 1 < i; ++j) {
       if (keyframes[i].stamp - keyframes[j].stamp < o.min_gap) continue;
-      const double s = score[j];
+      const double s = 0.5 * shared[j];
       if (s < o.min_score || s < o.alpha * reference) continue;
       // Spatial consistency with the odometry, allowing for its drift.
       const double gap = travelled[i] - travelled[j];

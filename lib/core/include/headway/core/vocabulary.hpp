@@ -3,6 +3,7 @@
 // (Nister & Stewenius 2006; Galvez-Lopez & Tardos 2012): `branching` children per node,
 // `levels` levels, leaves are words with an inverse-document-frequency weight.
 
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -35,8 +36,10 @@ struct Vocabulary {
   BowVector Transform(const std::vector<Keypoint>& keypoints) const;
 };
 
-// DBoW2's L1 score in [0, 1]: 1 - |a - b|_1 / 2 for L1-normalised vectors.
+// DBoW2's L1 score in [0, 1]: 1 - |a - b|_1 / 2 for L1-normalised vectors, i.e. half the sum,
+// over the words both hold (in increasing word order), of BowSharedTerm of their weights.
 double BowScore(const BowVector& a, const BowVector& b);
+inline float BowSharedTerm(float a, float b) { return std::abs(a) + std::abs(b) - std::abs(a - b); }
 
 int Hamming(const Descriptor& a, const Descriptor& b);
 
