@@ -66,7 +66,8 @@ struct MotionOptions {
   double roll_amplitude = 1.0;   // degrees
   // Times faster the yaw, pitch and roll oscillations go than a roadheader's slow sway (periods
   // 9, 6.5 and 11 s at 1). At 3, a yaw amplitude of 25 degrees sweeps 52 degrees/s at the peak
-  // (a 3 s period), as a hand-held camera turns in TUM's fr1 sequences.
+  // (a 3 s period), as a hand-held camera turns in TUM's fr1 sequences. At most 20 (a 0.45 s
+  // yaw period, faster than any hand sweeps a camera).
   double oscillation_speedup = 1.0;
   std::vector<double> cut_stops{30.0, 60.0};  // chainages from the start where it stops to cut
   double cut_duration = 20.0;                 // seconds per stop
