@@ -61,15 +61,16 @@ void PairRegistrar::Prefetch(std::size_t i) {
   }
 }
 
-const DepthMaps& PairRegistrar::Maps(std::size_t i) {
+const DepthMaps& PairRegistrar::Maps(std::size_t i, StageTimes* times) {
   const auto t0 = Clock::now();
   const DepthMaps& m = maps_[i].get();
-  times_->depth += Since(t0);
+  times->depth += Since(t0);
   return m;
 }
 
 Registration PairRegistrar::Register(std::size_t ref, std::size_t cur, const core::Pose3& guess,
-                                     bool depth) {
+                                     bool depth, StageTimes* times) {
+  StageTimes* const step_times = times != nullptr ? times : times_;
   Registration r;
   r.status.reference = ref;
   const auto it = by_pair_.find({ref, cur});
@@ -80,14 +81,14 @@ Registration PairRegistrar::Register(std::size_t ref, std::size_t cur, const cor
   } else if (ref + 1 < cur) {  // a keyframe beyond the match window
     const auto t0 = Clock::now();
     const core::FrameMatches m = features::MatchPair(frames_[ref], frames_[cur], o_.keyframe_match);
-    times_->match += Since(t0);
+    step_times->match += Since(t0);
     all = internal::LiftMatches(frames_[ref], frames_[cur], m, o_.icp.feature_pixel_sigma, focal_);
   }
   r.status.matches = static_cast<int>(all.ref.size());
   auto t0 = Clock::now();
   const internal::RansacResult ransac = internal::EstimateRigidRansac(
       all.ref, all.cur, o_.ransac, focal_, o_.seed * 1000003ULL + cur * 131ULL + ref);
-  times_->ransac += Since(t0);
+  step_times->ransac += Since(t0);
   core::Pose3 init = guess;
   if (ransac.ok) {
     r.status.inliers = static_cast<int>(ransac.inliers.size());
@@ -112,9 +113,10 @@ Registration PairRegistrar::Register(std::size_t ref, std::size_t cur, const cor
           1.0 / (0.017 * 0.017), 1.0 / (0.017 * 0.017), 1.0 / (0.017 * 0.017);
     }
     const internal::IcpResult icp =
-        use_depth ? internal::RefineIcp(&Maps(ref), &Maps(cur), init, pairs, o_.icp, prior)
+        use_depth ? internal::RefineIcp(&Maps(ref, step_times), &Maps(cur, step_times), init, pairs,
+                                        o_.icp, prior)
                   : internal::RefineIcp(nullptr, nullptr, init, pairs, o_.icp);
-    times_->icp += Since(t0);
+    step_times->icp += Since(t0);
     if (icp.ok) {
       // ICP may slide along a corridor's symmetry: it must stay near the features' answer,
       // within 5 cm and 3 degrees (many times the features' own 1 cm and 0.3 degrees).

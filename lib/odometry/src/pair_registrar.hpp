@@ -54,12 +54,14 @@ class PairRegistrar {
   void Release(std::size_t i) { maps_[i] = {}; }
 
   // Frame `cur` against `ref`, from `guess` (T_ref_cur) where the features fail. `depth`: refine
-  // with ICP on the depth maps, else with the features alone.
+  // with ICP on the depth maps, else with the features alone. `times` (optional): where this
+  // call's step times go instead of the constructor's. Without depth, calls may run on several
+  // threads at once, each with times of its own (they read only the features and matches).
   Registration Register(std::size_t ref, std::size_t cur, const core::Pose3& guess,
-                        bool depth = true);
+                        bool depth = true, StageTimes* times = nullptr);
 
  private:
-  const DepthMaps& Maps(std::size_t i);
+  const DepthMaps& Maps(std::size_t i, StageTimes* times);
 
   const core::RgbdFrames& source_;
   const std::vector<core::FrameFeatures>& frames_;

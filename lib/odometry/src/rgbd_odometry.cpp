@@ -137,9 +137,33 @@ OdometryResult RunOdometry(const core::RgbdFrames& source, const core::CameraCon
       if (window.enabled()) {
         const auto t0 = Clock::now();
         const std::vector<std::size_t> dropped = window.Add(e, cov_since_kf[k]);
-        for (const std::size_t j : window.Partners()) {
-          const internal::Registration w =
-              register_pair(j, k, T_c0[j].Inverse() * T_c0[k], o.window.icp);
+        // The partners' registrations, the first here and the others on threads of their own
+        // when they use the features alone (PairRegistrar::Register); kept in partner order.
+        const std::vector<std::size_t> partners = window.Partners();
+        std::vector<internal::Registration> registered(partners.size());
+        std::vector<StageTimes> partner_times(partners.size());
+        auto register_partner = [&](std::size_t i) {
+          const std::size_t j = partners[i];
+          registered[i] = registrar.Register(j, k, T_c0[j].Inverse() * T_c0[k], o.window.icp,
+                                             &partner_times[i]);
+        };
+        std::vector<std::future<void>> running;
+        for (std::size_t i = 1; i < partners.size() && !o.window.icp; ++i) {
+          running.push_back(std::async(std::launch::async, register_partner, i));
+        }
+        for (std::size_t i = 0; i < partners.size(); ++i) {
+          if (i == 0 || o.window.icp) register_partner(i);
+        }
+        for (auto& r : running) r.get();
+        for (const StageTimes& t : partner_times) {
+          result.times.depth += t.depth;
+          result.times.match += t.match;
+          result.times.ransac += t.ransac;
+          result.times.icp += t.icp;
+        }
+        for (std::size_t i = 0; i < partners.size(); ++i) {
+          const std::size_t j = partners[i];
+          const internal::Registration& w = registered[i];
           ++result.window_pairs;
           if (!w.ok || w.status.inliers < o.ransac.min_inliers) continue;
           core::Edge3 extra;
