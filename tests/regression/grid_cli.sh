@@ -132,6 +132,10 @@ for bad in "normal_neighbours: 2" "max_normal_rms: -0.01"; do
     --out "$WORK/bad_option" --config "$WORK/bad_option.yaml"
   [ ! -e "$WORK/bad_option" ] || fail "grid left an output folder after a bad ${bad%%:*}"
 done
+printf 'grid:\n  slam:\n    match_nodes_only: maybe\n' >"$WORK/bad_option.yaml"
+expect_exit 1 "match_nodes_only" "$HEADWAY" grid "$L/aces-corrected.log.gz" \
+  --out "$WORK/bad_option" --config "$WORK/bad_option.yaml"
+[ ! -e "$WORK/bad_option" ] || fail "grid left an output folder after a bad match_nodes_only"
 for bad in "normal_fit_ratio: -1" "fuse: maybe" "fuse_auto_share: 0"; do
   printf 'grid:\n  slam:\n    front_end:\n      %s\n' "$bad" >"$WORK/bad_option.yaml"
   expect_exit 1 "front_end.${bad%%:*}" "$HEADWAY" grid "$L/aces-corrected.log.gz" \

@@ -36,11 +36,31 @@ std::vector<Eigen::Vector2d> MatchPoints(const core::LaserScan& scan, const Slam
   return points;
 }
 
+bool MovedEnough(const core::Pose2& moved, double seconds, const SlamOptions& o) {
+  return moved.translation().norm() >= o.node_translation ||
+         std::abs(moved.theta()) >= o.node_rotation || seconds >= o.node_seconds;
+}
+
+std::size_t CountOdometryNodes(const std::vector<core::LaserScan>& scans,
+                               const std::vector<core::Pose2>& odometry, const SlamOptions& o) {
+  std::size_t nodes = 0, last = 0;
+  for (std::size_t k = 0; k < scans.size() && k < odometry.size(); ++k) {
+    if (k > 0 && !MovedEnough(odometry[last].Inverse() * odometry[k],
+                              scans[k].stamp - scans[last].stamp, o)) {
+      continue;
+    }
+    ++nodes;
+    last = k;
+  }
+  return nodes;
+}
+
 LocalTrajectory::LocalTrajectory(const SlamOptions& options, std::size_t scans, bool with_odometry,
                                  SlamStats* stats)
     : o_(options),
       fuse_(options.front_end.fuse == "true"),
       with_odometry_(with_odometry),
+      match_nodes_only_(with_odometry && options.match_nodes_only == "true"),
       stats_(stats),
       motion_(with_odometry ? o_.front_end.odometry : o_.front_end.constant_velocity),
       weights_{1.0, options.translation_weight, options.rotation_weight,
@@ -54,21 +74,16 @@ LocalTrajectory::LocalTrajectory(const SlamOptions& options, std::size_t scans, 
       matched_heading_(scans, std::numeric_limits<double>::quiet_NaN()) {}
 
 bool LocalTrajectory::MovedEnough(const core::Pose2& pose, double stamp) const {
-  const core::Pose2 moved = local_[static_cast<std::size_t>(last_node_)].Inverse() * pose;
-  return moved.translation().norm() >= o_.node_translation ||
-         std::abs(moved.theta()) >= o_.node_rotation || stamp - last_node_stamp_ >= o_.node_seconds;
+  return internal::MovedEnough(local_[static_cast<std::size_t>(last_node_)].Inverse() * pose,
+                               stamp - last_node_stamp_, o_);
 }
 
-Eigen::Matrix3d LocalTrajectory::Place(std::size_t k, const core::LaserScan& scan,
-                                       const core::Pose2* odometry_step,
-                                       const std::vector<Eigen::Vector2d>& points,
-                                       const std::vector<Eigen::Vector2d>& normals) {
+void LocalTrajectory::Predict(std::size_t k, const core::Pose2* odometry_step) {
   const FrontEndOptions& fe = o_.front_end;
   core::Pose2 delta;
-  double odometry_length = 0.0;
   if (odometry_step) {
     delta = *odometry_step;
-    odometry_length = delta.translation().norm();
+    const double odometry_length = delta.translation().norm();
     // The odometry's heading bias as estimated so far, taken out of its step.
     if (fe.heading_bias)
       delta = core::Pose2(delta.x(), delta.y(), delta.theta() - heading_bias_ * odometry_length);
@@ -83,12 +98,14 @@ Eigen::Matrix3d LocalTrajectory::Place(std::size_t k, const core::LaserScan& sca
   chain_ = chain_ * delta;
   local_[k] = predicted;
   covariance_[k] = predicted_covariance;
-  // With odometry, match_nodes_only matches only the scans that will be nodes.
-  if (with_odometry_ && o_.match_nodes_only && last_node_ >= 0 &&
-      !MovedEnough(predicted, scan.stamp)) {
-    ++stats_->scans_unmatched;
-    return Eigen::Matrix3d::Zero();
-  }
+}
+
+Eigen::Matrix3d LocalTrajectory::MatchScan(std::size_t k, const core::Pose2* odometry_step,
+                                           const std::vector<Eigen::Vector2d>& points,
+                                           const std::vector<Eigen::Vector2d>& normals) {
+  const FrontEndOptions& fe = o_.front_end;
+  const core::Pose2 predicted = local_[k];
+  const Eigen::Matrix3d predicted_covariance = covariance_[k];
   const ProbabilityGrid& grid = *active_.front()->grid;
   const Match coarse =
       CorrelativeSearch(grid, points, predicted, o_.search_linear, o_.search_angular);
@@ -115,7 +132,9 @@ Eigen::Matrix3d LocalTrajectory::Place(std::size_t k, const core::LaserScan& sca
     matched_heading_[k] = refined.pose.theta();
     ++stats_->scans_matched;
   }
-  if (odometry_step && fe.heading_bias) UpdateHeadingBias(k, *odometry_step, odometry_length);
+  if (odometry_step && fe.heading_bias) {
+    UpdateHeadingBias(k, *odometry_step, odometry_step->translation().norm());
+  }
   score_sum_ += Score(grid, points, local_[k], grid.unknown());
   ++scored_;
   return match_information;
@@ -143,12 +162,21 @@ LocalTrajectory::Added LocalTrajectory::Add(std::size_t k, const core::LaserScan
                                             const core::Pose2* odometry_step) {
   const FrontEndOptions& fe = o_.front_end;
   Added added;
-  added.points = MatchPoints(scan, o_);
-  // Only the returns with a normal are matched: no grazing ones.
-  if (fuse_) added.normals = KeepReturnsWithNormals(&added.points, scan.angle_increment, fe);
   const auto t_match = std::chrono::steady_clock::now();
+  if (k > 0) Predict(k, odometry_step);
+  // With match_nodes_only, a scan the prediction leaves short of a node is neither matched nor
+  // a node: its returns are not needed.
+  const bool unmatched =
+      k > 0 && match_nodes_only_ && last_node_ >= 0 && !MovedEnough(local_[k], scan.stamp);
   Eigen::Matrix3d match_information = Eigen::Matrix3d::Zero();  // of local_[k], this scan's
-  if (k > 0) match_information = Place(k, scan, odometry_step, added.points, added.normals);
+  if (unmatched) {
+    ++stats_->scans_unmatched;
+  } else {
+    added.points = MatchPoints(scan, o_);
+    // Only the returns with a normal are matched: no grazing ones.
+    if (fuse_) added.normals = KeepReturnsWithNormals(&added.points, scan.angle_increment, fe);
+    if (k > 0) match_information = MatchScan(k, odometry_step, added.points, added.normals);
+  }
   stats_->seconds_matching +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_match).count();
   if (k > 0)

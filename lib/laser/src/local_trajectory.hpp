@@ -37,6 +37,16 @@ struct Submap {
 // Returns within [min_range, max_range] of `options`, laser frame, for matching.
 std::vector<Eigen::Vector2d> MatchPoints(const core::LaserScan& scan, const SlamOptions& options);
 
+// The motion filter: a scan `moved` (relative pose) and `seconds` from the last node becomes a
+// node (node_translation, node_rotation, node_seconds).
+bool MovedEnough(const core::Pose2& moved, double seconds, const SlamOptions& options);
+
+// How many of `scans` the motion filter makes nodes when run on `odometry` (one pose per scan):
+// what match_nodes_only: auto decides by.
+std::size_t CountOdometryNodes(const std::vector<core::LaserScan>& scans,
+                               const std::vector<core::Pose2>& odometry,
+                               const SlamOptions& options);
+
 class LocalTrajectory {
  public:
   // `scans`: how many will be added; `with_odometry`: each Add brings the odometry's step.
@@ -76,11 +86,14 @@ class LocalTrajectory {
   double heading_bias() const { return heading_bias_; }
 
  private:
-  // Places scan k by prediction and match; returns the information of the match kept.
-  Eigen::Matrix3d Place(std::size_t k, const core::LaserScan& scan,
-                        const core::Pose2* odometry_step,
-                        const std::vector<Eigen::Vector2d>& points,
-                        const std::vector<Eigen::Vector2d>& normals);
+  // Places scan k by the prediction from scan k-1 (local_, covariance_, the chain since the
+  // last node).
+  void Predict(std::size_t k, const core::Pose2* odometry_step);
+  // Then by the match of its returns (`points`, `normals` as in Added); returns the information
+  // of the match kept.
+  Eigen::Matrix3d MatchScan(std::size_t k, const core::Pose2* odometry_step,
+                            const std::vector<Eigen::Vector2d>& points,
+                            const std::vector<Eigen::Vector2d>& normals);
   bool MovedEnough(const core::Pose2& pose, double stamp) const;
   // With front_end.heading_bias: the odometry's heading bias per metre, from scan k's step.
   void UpdateHeadingBias(std::size_t k, const core::Pose2& odometry_step, double length);
@@ -91,6 +104,8 @@ class LocalTrajectory {
   // front_end.fuse as RunLaserSlam resolved it: "true"; "false" and an unresolved "auto" are off.
   const bool fuse_;
   const bool with_odometry_;
+  // match_nodes_only as RunLaserSlam resolved it, with odometry.
+  const bool match_nodes_only_;
   SlamStats* stats_;
   const MotionModelOptions& motion_;  // o_'s, for odometry or constant velocity
   const RefineWeights weights_;

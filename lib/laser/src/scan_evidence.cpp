@@ -2,8 +2,10 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "local_trajectory.hpp"
 #include "scan_matching.hpp"
@@ -57,17 +59,22 @@ double WeakestDirectionReturns(const std::vector<Eigen::Vector2d>& normals,
       .minCoeff();
 }
 
-GeometryCensus CountDegenerateScans(const std::vector<core::LaserScan>& scans,
-                                    const SlamOptions& o) {
-  GeometryCensus census;
-  for (const core::LaserScan& scan : scans) {
-    std::vector<Eigen::Vector2d> points = MatchPoints(scan, o);
-    const std::vector<Eigen::Vector2d> normals =
-        KeepReturnsWithNormals(&points, scan.angle_increment, o.front_end);
-    ++census.scans;
-    if (WeakestDirectionReturns(normals, o.front_end.effective_points) < 1.0) ++census.degenerate;
-  }
-  return census;
+GeometryCensus CountDegenerateScans(const std::vector<core::LaserScan>& scans, const SlamOptions& o,
+                                    int threads) {
+  std::atomic<std::size_t> next{0}, degenerate{0};
+  auto work = [&]() {
+    for (std::size_t k; (k = next++) < scans.size();) {
+      std::vector<Eigen::Vector2d> points = MatchPoints(scans[k], o);
+      const std::vector<Eigen::Vector2d> normals =
+          KeepReturnsWithNormals(&points, scans[k].angle_increment, o.front_end);
+      if (WeakestDirectionReturns(normals, o.front_end.effective_points) < 1.0) ++degenerate;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  return {scans.size(), degenerate.load()};
 }
 
 }  // namespace headway::laser::internal

@@ -30,11 +30,12 @@ double WeakestDirectionReturns(const std::vector<Eigen::Vector2d>& normals,
                                double effective_points);
 
 // Of `scans`, how many pin some direction by less than one return's worth on their own
-// geometry (WeakestDirectionReturns < 1), with the options' range limits and normals.
+// geometry (WeakestDirectionReturns < 1), with the options' range limits and normals; the scans
+// shared among `threads` threads.
 struct GeometryCensus {
   std::size_t scans = 0, degenerate = 0;
 };
 GeometryCensus CountDegenerateScans(const std::vector<core::LaserScan>& scans,
-                                    const SlamOptions& options);
+                                    const SlamOptions& options, int threads = 1);
 
 }  // namespace headway::laser::internal

@@ -50,6 +50,9 @@ bool SlamOptions::IsValid(std::string* why) const {
   need(o.threads >= 0, "threads must be >= 0");
   need(o.loop_loss == "huber" || o.loop_loss == "cauchy", "loop_loss must be huber or cauchy");
   const FrontEndOptions& f = o.front_end;
+  need(
+      o.match_nodes_only == "auto" || o.match_nodes_only == "true" || o.match_nodes_only == "false",
+      "match_nodes_only must be auto, true or false");
   need(f.fuse == "auto" || f.fuse == "true" || f.fuse == "false",
        "front_end.fuse must be auto, true or false");
   need(f.fuse_auto_share > 0.0 && f.fuse_auto_share <= 1.0,
@@ -109,13 +112,22 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
   // front_end.fuse resolved: the front end and the loops see "true" or "false".
   SlamOptions resolved = o;
   if (o.front_end.fuse == "auto") {
-    const internal::GeometryCensus census = internal::CountDegenerateScans(scans, o);
+    const internal::GeometryCensus census = internal::CountDegenerateScans(scans, o, threads);
     stats.scans_degenerate_geometry = census.degenerate;
     const bool corridor = static_cast<double>(census.degenerate) >=
                           o.front_end.fuse_auto_share * static_cast<double>(census.scans);
     resolved.front_end.fuse = odometry && census.scans > 0 && corridor ? "true" : "false";
   }
   stats.fused = resolved.front_end.fuse == "true";
+  if (o.match_nodes_only == "auto") {
+    bool dense = false;
+    if (odometry) {
+      stats.odometry_nodes = internal::CountOdometryNodes(scans, *odometry, o);
+      dense = 2 * stats.odometry_nodes < n;
+    }
+    resolved.match_nodes_only = dense ? "true" : "false";
+  }
+  stats.matched_nodes_only = odometry && resolved.match_nodes_only == "true";
   internal::LocalTrajectory front(resolved, n, odometry != nullptr, &stats);
   internal::LoopCloser loops(resolved, threads, &stats);
   core::PoseGraph2& graph = result.graph;

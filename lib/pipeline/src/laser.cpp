@@ -97,6 +97,10 @@ std::string GridSummary(const std::string& mode, bool renumbered, std::size_t sc
         s->seconds_refining);
     text += buf;
     text += fmt::sprintf("front_end_fused: %s\n", s->fused ? "yes" : "no");
+    text += fmt::sprintf("match_nodes_only: %s\n", s->matched_nodes_only ? "yes" : "no");
+    if (s->odometry_nodes != static_cast<std::size_t>(-1)) {
+      text += fmt::sprintf("odometry_nodes: %zu\n", s->odometry_nodes);
+    }
     // Metres: the mean linear branch-and-bound window of the loop searches.
     text += fmt::sprintf(
         "loop_window_mean: %.3f\n",
@@ -223,9 +227,12 @@ GridReport Grid(const GridRequest& a, const core::ProgressFn& progress) {
     } else if (in.sequence) {
       T_map_first = core::Pose2::FromPose3(T_body_laser);
     }
+    // Matched only at its nodes, the map holds only them (SlamOptions::match_nodes_only).
+    const bool nodes_only = slam->stats.matched_nodes_only;
     for (std::size_t k = 0; k < n; ++k) {
       poses[k] = T_map_first * slam->poses[k];
       valid[k] = true;
+      if (nodes_only && slam->graph.vertices.count(static_cast<int>(k)) == 0) continue;
       projected.push_back(laser::ProjectScan(scans[k], poses[k], a.options.occupancy.max_range,
                                              a.options.occupancy.no_return_range));
     }

@@ -356,5 +356,75 @@ TEST(LaserSlam, ClosesLoopsOnASyntheticHall) {
   EXPECT_LT(fused_error.worst, 0.08) << "mean " << fused_error.mean;
 }
 
+// A dense log (the hall's lap at 3.3 cm a scan): match_nodes_only: auto matches only the scans
+// that will be nodes (a node every 0.1 m, so a third of them) and the map is as good as
+// with every scan matched; on the 0.1 m log every scan is a node and auto changes nothing.
+TEST(LaserSlam, MatchesOnlyTheNodesOfADenseLog) {
+  std::mt19937 rng(5);
+  const auto world = World();
+  const auto sparse = Path(1);
+  std::vector<core::Pose2> path;
+  for (std::size_t k = 0; k + 1 < sparse.size(); ++k) {
+    for (int i = 0; i < 3; ++i) {
+      const double f = i / 3.0;
+      const Eigen::Vector2d t = (1 - f) * sparse[k].translation() + f * sparse[k + 1].translation();
+      const double turn = core::NormalizeAngle(sparse[k + 1].theta() - sparse[k].theta());
+      path.emplace_back(t.x(), t.y(), sparse[k].theta() + f * turn);
+    }
+  }
+  std::vector<core::LaserScan> scans;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    scans.push_back(CastScan(world, path[k], 0.01, rng, 0.03 * k));
+  }
+  OdometryNoise noise;
+  noise.seed = 6;
+  const auto odom = NoisyOdometry(path, noise);
+  const SlamOptions o;
+  SlamOptions every = o;
+  every.match_nodes_only = "false";
+  const SlamResult a = RunLaserSlam(scans, &odom, o);
+  const SlamResult e = RunLaserSlam(scans, &odom, every);
+  ASSERT_EQ(SlamOptions{}.match_nodes_only, "auto");
+  EXPECT_TRUE(a.stats.matched_nodes_only);
+  EXPECT_FALSE(e.stats.matched_nodes_only);
+  EXPECT_LT(2 * a.stats.odometry_nodes, scans.size());
+  EXPECT_GT(a.stats.scans_unmatched, scans.size() / 2);
+  EXPECT_EQ(e.stats.scans_unmatched, 0u);
+  EXPECT_EQ(e.stats.odometry_nodes, static_cast<std::size_t>(-1));  // counted only for auto
+  auto worst = [&](const SlamResult& r) {
+    double w = 0;
+    for (std::size_t k = 0; k < path.size(); k += 7) {
+      const core::Pose2 t = path[0].Inverse() * path[k];
+      w = std::max(w, (t.translation() - r.poses[k].translation()).norm());
+    }
+    return w;
+  };
+  // Measured: 0.114 m worst matching only the nodes, 0.115 m matching every scan (from the first
+  // scan's frame, unaligned: the start's heading error swings the far side of the lap).
+  EXPECT_LT(worst(a), 0.2);
+  EXPECT_LT(worst(a), 1.2 * worst(e));
+
+  std::vector<core::LaserScan> sparse_scans;
+  for (std::size_t k = 0; k < sparse.size(); ++k) {
+    sparse_scans.push_back(CastScan(world, sparse[k], 0.01, rng, 0.1 * k));
+  }
+  const auto sparse_odom = NoisyOdometry(sparse, noise);
+  const SlamResult s = RunLaserSlam(sparse_scans, &sparse_odom, o);
+  const SlamResult se = RunLaserSlam(sparse_scans, &sparse_odom, every);
+  EXPECT_FALSE(s.stats.matched_nodes_only);
+  ASSERT_EQ(s.poses.size(), se.poses.size());
+  for (std::size_t k = 0; k < s.poses.size(); ++k) {
+    EXPECT_EQ(s.poses[k].translation(), se.poses[k].translation());
+  }
+  // Without odometry there is nothing to carry the unmatched scans: every scan is matched.
+  const std::vector<core::LaserScan> start(scans.begin(), scans.begin() + 100);
+  const SlamResult no_odometry = RunLaserSlam(start, nullptr, o);
+  EXPECT_FALSE(no_odometry.stats.matched_nodes_only);
+  EXPECT_EQ(no_odometry.stats.scans_unmatched, 0u);
+  SlamOptions bad;
+  bad.match_nodes_only = "yes";
+  EXPECT_THROW(RunLaserSlam(scans, &odom, bad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace headway::laser

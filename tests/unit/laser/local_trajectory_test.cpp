@@ -94,6 +94,26 @@ TEST(LocalTrajectory, MotionFilterAndSubmaps) {
 // front_end.fuse the along-corridor position follows the odometry (the matcher cannot slide it),
 // the scans count as degenerate, and each node edge's information across the corridor dwarfs
 // that along it.
+// The motion filter run on odometry alone (what match_nodes_only: auto decides by): steps of
+// 1/64 m (exact in binary) make a node every 7th scan (0.109 m), a turn of 0.03 rad a node
+// every 2nd, and with node_seconds every scan past it.
+TEST(LocalTrajectory, CountsTheNodesTheOdometryMakes) {
+  SlamOptions o;
+  std::vector<core::LaserScan> scans(71);
+  std::vector<core::Pose2> straight, turning;
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    scans[k].stamp = 0.05 * static_cast<double>(k);
+    straight.emplace_back(static_cast<double>(k) / 64.0, 0.0, 0.0);
+    turning.emplace_back(0.0, 0.0, 0.03 * static_cast<double>(k));
+  }
+  EXPECT_EQ(CountOdometryNodes(scans, straight, o), 11u);  // scans 0, 7, ..., 70
+  EXPECT_EQ(CountOdometryNodes(scans, turning, o), 36u);   // 0, 2, ..., 70
+  o.node_seconds = 0.01;
+  EXPECT_EQ(CountOdometryNodes(scans, straight, o), scans.size());
+  EXPECT_TRUE(MovedEnough(core::Pose2(0.1, 0.0, 0.0), 0.0, SlamOptions{}));
+  EXPECT_FALSE(MovedEnough(core::Pose2(0.099, 0.0, 0.049), 4.9, SlamOptions{}));
+}
+
 TEST(LocalTrajectory, CorridorMatchConstrainsAcrossNotAlong) {
   std::vector<core::Pose2> path;
   for (int k = 0; k <= 200; ++k) path.emplace_back(20.0 + 0.1 * k, 0.3, 0.0);

@@ -152,10 +152,17 @@ struct SlamOptions {
   double node_translation = 0.1;
   double node_rotation = 0.05;
   double node_seconds = 5.0;
-  // With odometry: match only the scans that will be nodes (the odometry's motion since the last
-  // node reaches a node threshold); the others take the odometry's pose relative to the previous
-  // scan, as Karto's minimum travel distance. Off: every scan is matched.
-  bool match_nodes_only = false;
+  // With odometry, "true": match only the scans that will be nodes (the odometry's motion since
+  // the last node reaches a node threshold); the others take the odometry's pose relative to the
+  // previous scan, as Karto's minimum travel distance, and are left out of the grid (mapped, they
+  // blur its walls by the odometry's error: on the simulated roadway 94.7 -> 84.6 % of the true
+  // walls within a cell, seed 1). "false": every scan is matched and mapped. "auto" (the
+  // default): "true" when the odometry's motion filter makes fewer than half of the scans nodes,
+  // that is when most of the matching would go to scans that will not be nodes (a dense log: the
+  // simulated roadway's 20 Hz at 1.35 cm a scan, 13 % nodes; the shared real logs 79-100 %, the
+  // simulated floor plans 97-100 %). Between two nodes 0.1 m apart the odometry errs by about
+  // 2 cm (front_end.odometry), under half a 5 cm cell.
+  std::string match_nodes_only = "auto";
   // Front end: correlative window around the prediction, then Ceres.
   double search_linear = 0.15;      // metres
   double search_angular = 0.09;     // radians (about 5 degrees)
@@ -356,6 +363,10 @@ struct SlamStats {
   // Whether the front end fused (front_end.fuse, resolved), and with "auto" how many scans were
   // degenerate by their own geometry (SIZE_MAX when that was not counted).
   bool fused = false;
+  // Whether only the nodes were matched (match_nodes_only, resolved), and with "auto" how many
+  // scans the odometry's motion filter made nodes (SIZE_MAX when that was not counted).
+  bool matched_nodes_only = false;
+  std::size_t odometry_nodes = static_cast<std::size_t>(-1);
   double odometry_heading_bias = 0.0;  // front_end.heading_bias's final estimate, rad per metre
   std::size_t scans_degenerate_geometry = static_cast<std::size_t>(-1);
   std::size_t loop_searches = 0, loop_candidates = 0, loops = 0, loops_rejected = 0;
