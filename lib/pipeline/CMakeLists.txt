@@ -6,4 +6,4 @@ headway_add_library(pipeline
           headway::loopclose headway::octree headway::render
           headway::backend headway::navigation headway::laser
           headway::eval headway::survey headway::rosbag1
-  PRIVATE_DEPENDS fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE_DEPENDS headway::pointcloud fmt::fmt nlohmann_json::nlohmann_json)

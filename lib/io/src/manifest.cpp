@@ -3,12 +3,17 @@
 #include <fmt/printf.h>
 #include <zlib.h>
 
+#include <cstdint>
 #include <ctime>
 #include <fstream>
+#include <mutex>
+#include <optional>
+#include <utility>
 
 #include "camera_yaml.hpp"
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
+#include "headway/io/file_state.hpp"
 #include "yaml_util.hpp"
 
 namespace headway::io {
@@ -28,9 +33,20 @@ std::map<std::string, std::string> StringMap(const internal::YamlMap& parent,
   return out;
 }
 
+// Checksums this process computed, by file state: `headway run`'s stages record and check the
+// same inputs (features.hwf, 38 MB for 600 frames, 46 ms a pass) four times.
+std::mutex checksum_mutex;
+std::map<std::pair<std::string, FileState>, std::string> checksums;
+
 }  // namespace
 
 std::string FileChecksum(const fs::path& file) {
+  const std::optional<FileState> state = StateOf(file);
+  if (state) {
+    std::lock_guard<std::mutex> lock(checksum_mutex);
+    const auto it = checksums.find({file.string(), *state});
+    if (it != checksums.end()) return it->second;
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) throw DataError(file, "", "cannot open");
   uLong crc = crc32(0L, Z_NULL, 0);
@@ -43,7 +59,13 @@ std::string FileChecksum(const fs::path& file) {
     crc = crc32(crc, reinterpret_cast<const Bytef*>(buffer), static_cast<uInt>(n));
     size += static_cast<std::uint64_t>(n);
   }
-  return fmt::sprintf("%08lx-%llu", crc, static_cast<unsigned long long>(size));
+  std::string sum = fmt::sprintf("%08lx-%llu", crc, static_cast<unsigned long long>(size));
+  // Kept only when the file did not change while it was read.
+  if (state && StateOf(file) == state) {
+    std::lock_guard<std::mutex> lock(checksum_mutex);
+    checksums.emplace(std::make_pair(file.string(), *state), sum);
+  }
+  return sum;
 }
 
 std::string UtcNow() {

@@ -12,6 +12,7 @@
 #include "headway/io/feature_io.hpp"
 #include "headway/io/g2o.hpp"
 #include "headway/io/manifest.hpp"
+#include "headway/io/run_cache.hpp"
 #include "headway/io/sequence_frames.hpp"
 #include "headway/io/trajectory_io.hpp"
 #include "headway/odometry/color_calibration.hpp"
@@ -97,11 +98,28 @@ void CheckFeaturesAndMatches(const fs::path& ws, const io::Sequence& seq,
   }
 }
 
+// features.hwf through the run's cache when there is one, else read into `read`.
+const std::vector<core::FrameFeatures>& FeaturesOf(const fs::path& file, io::RunCache* cache,
+                                                   std::vector<core::FrameFeatures>& read) {
+  if (cache) return cache->Features(file);
+  read = io::ReadFeatures(file);
+  return read;
+}
+
+// matches.hwm, the same way.
+const std::vector<core::FrameMatches>& MatchesOf(const fs::path& file, io::RunCache* cache,
+                                                 std::vector<core::FrameMatches>& read) {
+  if (cache) return cache->Matches(file);
+  read = io::ReadMatches(file);
+  return read;
+}
+
 }  // namespace
 
 ExtractReport Extract(const fs::path& sequence, const fs::path& ws,
                       const features::ExtractOptions& options, const core::ProgressFn& progress,
-                      io::DepthCache* depth_cache) {
+                      io::RunCache* cache) {
+  io::DepthCache* depth_cache = cache ? &cache->depth : nullptr;
   io::Sequence seq = io::ReadSequence(sequence);
   ExtractReport report;
   report.camera_source = seq.camera_source;
@@ -121,7 +139,11 @@ ExtractReport Extract(const fs::path& sequence, const fs::path& ws,
       features::ExtractFeatures(io::SequenceFrames(seq, depth_cache), seq.camera.intrinsics,
                                 options, progress, std::move(known));
   fs::create_directories(ws);
-  io::WriteFeatures(ws / "features.hwf", report.result.frames);
+  if (cache) {
+    cache->WriteFeatures(ws / "features.hwf", report.result.frames);
+  } else {
+    io::WriteFeatures(ws / "features.hwf", report.result.frames);
+  }
   io::Manifest m;
   if (fs::exists(io::ManifestPath(ws))) m = io::ReadManifest(ws);
   m.sequence = seq.root;
@@ -136,12 +158,17 @@ ExtractReport Extract(const fs::path& sequence, const fs::path& ws,
 }
 
 MatchReport Match(const fs::path& ws, const features::MatchOptions& options,
-                  const core::ProgressFn& progress) {
+                  const core::ProgressFn& progress, io::RunCache* cache) {
   io::ReadManifest(ws);  // a workspace made by extract
   const auto t0 = std::chrono::steady_clock::now();
-  const auto frames = io::ReadFeatures(ws / "features.hwf");
+  std::vector<core::FrameFeatures> read;
+  const auto& frames = FeaturesOf(ws / "features.hwf", cache, read);
   const auto pairs = features::MatchSequence(frames, options, progress);
-  io::WriteMatches(ws / "matches.hwm", pairs);
+  if (cache) {
+    cache->WriteMatches(ws / "matches.hwm", pairs);
+  } else {
+    io::WriteMatches(ws / "matches.hwm", pairs);
+  }
   io::RecordStage(ws, "match", FlattenOptions(options), {ws / "features.hwf"}, {"matches.hwm"});
   MatchReport report;
   report.seconds = Since(t0);
@@ -152,16 +179,19 @@ MatchReport Match(const fs::path& ws, const features::MatchOptions& options,
 }
 
 OdometryReport Odometry(const fs::path& ws, const odometry::OdometryOptions& options,
-                        const core::ProgressFn& progress, io::DepthCache* depth_cache) {
+                        const core::ProgressFn& progress, io::RunCache* cache) {
   const auto t0 = std::chrono::steady_clock::now();
   const io::Manifest manifest = io::ReadManifest(ws);
   io::RequireCurrent(ws, manifest, "match", "matches.hwm");
   const io::Sequence seq = io::ReadWorkspaceSequence(manifest);
-  const auto frames = io::ReadFeatures(ws / "features.hwf");
+  std::vector<core::FrameFeatures> read_frames;
+  const auto& frames = FeaturesOf(ws / "features.hwf", cache, read_frames);
   if (!fs::exists(ws / "matches.hwm")) {
     throw io::DataError(ws / "matches.hwm", "", "missing: run `headway match WS` first");
   }
-  const auto matches = io::ReadMatches(ws / "matches.hwm");
+  std::vector<core::FrameMatches> read_matches;
+  const auto& matches = MatchesOf(ws / "matches.hwm", cache, read_matches);
+  io::DepthCache* depth_cache = cache ? &cache->depth : nullptr;
   CheckFeaturesAndMatches(ws, seq, frames, matches);
   OdometryReport report;
   report.read_seconds = Since(t0);
@@ -181,10 +211,12 @@ OdometryReport Odometry(const fs::path& ws, const odometry::OdometryOptions& opt
 
 LoopcloseReport Loopclose(const fs::path& ws, const fs::path& vocabulary_file,
                           const loopclose::LoopOptions& options, const core::ProgressFn& progress,
-                          io::DepthCache* depth_cache) {
+                          io::RunCache* cache) {
   const io::Manifest manifest = io::ReadManifest(ws);
   const io::Sequence seq = io::ReadWorkspaceSequence(manifest);
-  const auto frames = io::ReadFeatures(ws / "features.hwf");
+  std::vector<core::FrameFeatures> read_frames;
+  const auto& frames = FeaturesOf(ws / "features.hwf", cache, read_frames);
+  io::DepthCache* depth_cache = cache ? &cache->depth : nullptr;
   if (!fs::exists(ws / "graph.g2o")) {
     throw io::DataError(ws / "graph.g2o", "", "missing: run `headway odometry WS` first");
   }

@@ -15,6 +15,7 @@
 #include "headway/io/image_io.hpp"
 #include "headway/io/manifest.hpp"
 #include "headway/io/map_server.hpp"
+#include "headway/io/run_cache.hpp"
 #include "headway/io/sequence_frames.hpp"
 #include "headway/io/trajectory_io.hpp"
 #include "headway/pipeline/workspace.hpp"
@@ -71,7 +72,7 @@ OctreeReport Octree(const OctreeRequest& request, const core::ProgressFn& progre
     for (const auto& k : io::ReadKeyframes(ws / "keyframes.txt")) keyframes.push_back(k.frame);
   }
   std::size_t repeating = 0;  // frames left out as repeating the last one's rays (min_shift)
-  const io::SequenceFrames source(seq, request.depth_cache);
+  const io::SequenceFrames source(seq, request.cache ? &request.cache->depth : nullptr);
   const auto frames = octree::SelectMapFrames(
       source, T_map_camera, o.keyframes_only ? &keyframes : nullptr, o, &repeating);
   if (frames.empty()) {

@@ -7,12 +7,13 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <thread>
 
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/config.hpp"
 #include "headway/io/error.hpp"
 #include "headway/io/manifest.hpp"
-#include "headway/io/sequence_frames.hpp"
+#include "headway/io/run_cache.hpp"
 #include "headway/pipeline/backend.hpp"
 #include "headway/pipeline/evaluation.hpp"
 #include "headway/pipeline/frontend.hpp"
@@ -22,6 +23,7 @@
 #include "headway/pipeline/report.hpp"
 #include "headway/pipeline/survey.hpp"
 #include "headway/pipeline/workspace.hpp"
+#include "headway/pointcloud/pcl_ops.hpp"
 
 namespace headway::pipeline {
 namespace fs = std::filesystem;
@@ -134,11 +136,14 @@ fs::path CostmapGrid(const fs::path& ws) {
 // throws.
 std::string RunStage(const std::string& stage, const RunRequest& request, const fs::path& seq,
                      const fs::path& ws, const RunOptions& o, const core::ProgressFn& progress,
-                     io::DepthCache& depth) {
-  if (stage == "extract") Extract(seq, ws, o.extract, progress, &depth);
-  if (stage == "match") Match(ws, o.match, progress);
-  if (stage == "odometry") Odometry(ws, o.odometry, progress, &depth);
-  if (stage == "loopclose") Loopclose(ws, request.vocabulary, o.loopclose, progress, &depth);
+                     io::RunCache& cache) {
+  if (stage == "extract") Extract(seq, ws, o.extract, progress, &cache);
+  if (stage == "match") Match(ws, o.match, progress, &cache);
+  if (stage == "odometry") Odometry(ws, o.odometry, progress, &cache);
+  if (stage == "loopclose") {
+    Loopclose(ws, request.vocabulary, o.loopclose, progress, &cache);
+    cache.DropFeatures();  // no later stage reads them
+  }
   if (stage == "optimize") {
     OptimizeRequest r{ws, {}, {}, o.optimize, o.weights, o.init, o.loss};
     ResolveOptimizeNames(r);
@@ -151,7 +156,7 @@ std::string RunStage(const std::string& stage, const RunRequest& request, const 
     }
   }
   if (stage == "pose") BodyPose({ws, {}, {}, {}, {}, true});
-  if (stage == "octree") Octree({ws, {}, false, o.octree, &depth}, progress);
+  if (stage == "octree") Octree({ws, {}, false, o.octree, &cache}, progress);
   if (stage == "profile") Profile({ws, seq / "roadway.yaml", {}, o.profile});
   if (stage == "grid") {
     GridRequest r;
@@ -218,7 +223,17 @@ RunReport Run(const RunRequest& request, RunObserver& observer) {
 
   const auto t_start = std::chrono::steady_clock::now();
   const std::size_t n = static_cast<std::size_t>(to - from) + 1;
-  io::DepthCache depth(request.depth_cache_mb << 20);
+  // The octree's PCL plugin (some 70 libraries, 50 ms) loads while the first stages run.
+  std::thread load_plugin;
+  const auto octree = std::find(stages.begin(), stages.end(), "octree");
+  if (from <= octree && octree <= to) load_plugin = std::thread(pointcloud::LoadPlugin);
+  struct Joined {
+    std::thread& t;
+    ~Joined() {
+      if (t.joinable()) t.join();
+    }
+  } joined{load_plugin};
+  io::RunCache cache(request.depth_cache_mb << 20);
   for (auto it = from; it <= to; ++it) {
     const std::string& stage = *it;
     const std::size_t index = static_cast<std::size_t>(it - from) + 1;
@@ -251,7 +266,7 @@ RunReport Run(const RunRequest& request, RunObserver& observer) {
       observer.Starting(index, n, stage);
       const auto t0 = std::chrono::steady_clock::now();
       try {
-        r.message = RunStage(stage, request, seq, ws, options, observer.Progress(stage), depth);
+        r.message = RunStage(stage, request, seq, ws, options, observer.Progress(stage), cache);
         r.status = "ran";
         StoreRunHash(ws, stage, hash);
       } catch (const std::exception& e) {
@@ -273,8 +288,8 @@ RunReport Run(const RunRequest& request, RunObserver& observer) {
   }
   report.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  report.depth_cache_mb = static_cast<double>(depth.bytes()) / (1 << 20);
-  report.depth_cache_hits = depth.hits();
+  report.depth_cache_mb = static_cast<double>(cache.depth.bytes()) / (1 << 20);
+  report.depth_cache_hits = cache.depth.hits();
   WriteRunReports(report);
   return report;
 }

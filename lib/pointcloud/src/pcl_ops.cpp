@@ -129,4 +129,12 @@ ColorCloud RemoveStatisticalOutliersWithPcl(const ColorCloud::ConstPtr& in, int 
   return Outliers(&PluginApi::outlier_removal_pcl, in, mean_k, stddev_mul);
 }
 
+void LoadPlugin() {
+  try {
+    Plugin();
+  } catch (const std::runtime_error&) {
+    // Kept: the first function that needs the plugin throws it.
+  }
+}
+
 }  // namespace headway::pointcloud

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "headway/io/error.hpp"
+#include "headway/io/run_cache.hpp"
 #include "test_helpers.hpp"
 
 namespace headway::io {
@@ -30,6 +31,37 @@ std::vector<core::FrameFeatures> SampleFeatures() {
     }
   }
   return frames;
+}
+
+// `run`'s cache serves what the file holds: what it wrote, what it read, and what another
+// writer put there since (read again); a missing file is the reader's error.
+TEST(RunCache, ServesWhatTheFileHolds) {
+  TempDir dir;
+  const auto file = dir / "features.hwf";
+  RunCache cache(0);
+  auto frames = SampleFeatures();
+  cache.WriteFeatures(file, frames);
+  EXPECT_EQ(ReadFeatures(file).size(), 3u);  // written as WriteFeatures writes
+  const auto& held = cache.Features(file);
+  ASSERT_EQ(held.size(), 3u);
+  EXPECT_EQ(held[2].keypoints[3].u, frames[2].keypoints[3].u);
+  // Another writer (a new file renamed over it): read again.
+  frames.pop_back();
+  WriteFeatures(file, frames);
+  EXPECT_EQ(cache.Features(file).size(), 2u);
+  // Matches the same way.
+  std::vector<core::FrameMatches> pairs(1);
+  pairs[0].frame_a = 0;
+  pairs[0].frame_b = 2;
+  pairs[0].matches.push_back({1, 2, 17});
+  cache.WriteMatches(dir / "matches.hwm", pairs);
+  EXPECT_EQ(cache.Matches(dir / "matches.hwm").at(0).matches.size(), 1u);
+  pairs[0].matches.push_back({3, 4, 5});
+  WriteMatches(dir / "matches.hwm", pairs);
+  EXPECT_EQ(cache.Matches(dir / "matches.hwm").at(0).matches.size(), 2u);
+  cache.DropFeatures();
+  EXPECT_EQ(cache.Features(file).size(), 2u);
+  EXPECT_THROW(cache.Features(dir / "none.hwf"), DataError);
 }
 
 TEST(Features, RoundTrip) {

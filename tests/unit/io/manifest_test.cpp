@@ -39,6 +39,16 @@ TEST(Manifest, ChecksumChangesWithContent) {
   EXPECT_EQ(a, "3610a686-5");  // CRC-32 of "hello"
   testing::WriteText(dir / "a", "hellp");
   EXPECT_NE(FileChecksum(dir / "a"), a);
+  // A file renamed over it with the same size and modification time (as outputs are replaced):
+  // another inode, so computed again.
+  const std::string b = FileChecksum(dir / "a");
+  testing::WriteText(dir / "b", "hellq");
+  const auto when = std::filesystem::last_write_time(dir / "a");
+  std::filesystem::last_write_time(dir / "b", when);
+  std::filesystem::rename(dir / "b", dir / "a");
+  ASSERT_EQ(std::filesystem::last_write_time(dir / "a"), when);
+  EXPECT_NE(FileChecksum(dir / "a"), b);
+  EXPECT_EQ(FileChecksum(dir / "a"), FileChecksum(dir / "a"));
 }
 
 TEST(Manifest, ErrorsNameTheFile) {

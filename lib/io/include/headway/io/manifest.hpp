@@ -26,7 +26,9 @@ struct Manifest {
   std::map<std::string, StageRecord> stages;  // by stage name ("extract", "match", ...)
 };
 
-// `<crc32 hex>-<size in bytes>` of a file's contents; throws DataError when unreadable.
+// `<crc32 hex>-<size in bytes>` of a file's contents; throws DataError when unreadable. Kept
+// for the life of the process while the file keeps its inode, size and modification time (a
+// file replaced by renaming, as every output here is, gets a new inode): read once per state.
 std::string FileChecksum(const std::filesystem::path& file);
 // Current UTC time as 2026-12-12T11:19:09Z.
 std::string UtcNow();

@@ -13,13 +13,13 @@
 #include "headway/odometry/rgbd_odometry.hpp"
 
 namespace headway::io {
-class DepthCache;
+class RunCache;
 }
 
 namespace headway::pipeline {
 
-// `depth_cache` (optional, all stages): decoded depth images shared with the stages before and
-// after, as `run` does (io/sequence_frames.hpp); the outputs are the same without it.
+// `cache` (optional, all stages): decoded depth images, features and matches shared with the
+// stages before and after, as `run` does (io/run_cache.hpp); the outputs are the same without it.
 
 struct ExtractReport {
   features::ExtractResult result;
@@ -29,7 +29,7 @@ struct ExtractReport {
 // `extract SEQ --out WS`: features.hwf, and the workspace's manifest (sequence, camera).
 ExtractReport Extract(const std::filesystem::path& sequence, const std::filesystem::path& workspace,
                       const features::ExtractOptions& options,
-                      const core::ProgressFn& progress = {}, io::DepthCache* depth_cache = nullptr);
+                      const core::ProgressFn& progress = {}, io::RunCache* cache = nullptr);
 
 struct MatchReport {
   std::size_t frames = 0, pairs = 0, matches = 0;
@@ -37,7 +37,7 @@ struct MatchReport {
 };
 // `match WS`: matches.hwm from features.hwf.
 MatchReport Match(const std::filesystem::path& workspace, const features::MatchOptions& options,
-                  const core::ProgressFn& progress = {});
+                  const core::ProgressFn& progress = {}, io::RunCache* cache = nullptr);
 
 struct OdometryReport {
   odometry::OdometryResult result;
@@ -46,8 +46,7 @@ struct OdometryReport {
 // `odometry WS`: odometry.txt, keyframes.txt, graph.g2o, odometry_summary.txt.
 OdometryReport Odometry(const std::filesystem::path& workspace,
                         const odometry::OdometryOptions& options,
-                        const core::ProgressFn& progress = {},
-                        io::DepthCache* depth_cache = nullptr);
+                        const core::ProgressFn& progress = {}, io::RunCache* cache = nullptr);
 
 struct LoopcloseReport {
   loopclose::LoopResult result;
@@ -57,7 +56,6 @@ struct LoopcloseReport {
 LoopcloseReport Loopclose(const std::filesystem::path& workspace,
                           const std::filesystem::path& vocabulary,
                           const loopclose::LoopOptions& options,
-                          const core::ProgressFn& progress = {},
-                          io::DepthCache* depth_cache = nullptr);
+                          const core::ProgressFn& progress = {}, io::RunCache* cache = nullptr);
 
 }  // namespace headway::pipeline

@@ -9,7 +9,7 @@
 #include "headway/octree/octree_map.hpp"
 
 namespace headway::io {
-class DepthCache;
+class RunCache;
 }
 
 namespace headway::pipeline {
@@ -19,7 +19,7 @@ struct OctreeRequest {
   std::filesystem::path poses;  // camera poses, TUM; empty: the workspace's (DefaultPosesFile)
   bool ply = false;             // also cloud.ply
   octree::OctreeOptions options;
-  io::DepthCache* depth_cache = nullptr;  // optional, as in frontend.hpp
+  io::RunCache* cache = nullptr;  // optional, as in frontend.hpp
 };
 
 struct OctreeReport {

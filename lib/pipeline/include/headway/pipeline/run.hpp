@@ -24,7 +24,7 @@ struct RunRequest {
   std::string from = "extract", to = "evaluate";
   std::optional<Eigen::Vector3d> start, goal;  // plan; default the first and last keyframe
   bool force = false;                          // run every stage even when up to date
-  // Decoded depth images kept for the stages after the first to read them (io::DepthCache), in
+  // Decoded depth images kept for the stages after the first to read them (io::RunCache), in
   // MiB; 0: each stage decodes its own. 1024 MiB hold the depth of 1747 640x480 frames (58 s
   // at 30 Hz) and save two decodes of 3 ms per frame; longer recordings keep their first frames.
   std::size_t depth_cache_mb = 1024;

@@ -15,6 +15,11 @@
 
 namespace headway::pointcloud {
 
+// Loads the plugin now rather than at the first call that needs it (safe beside those calls,
+// which wait for it): a command that will need it can load it on a thread of its own while it
+// does other work. Throws nothing; a plugin that cannot be loaded is reported by those calls.
+void LoadPlugin();
+
 // Coloured points in metres, in whatever frame the caller keeps them (the map frame between
 // stages).
 using ColorCloud = pcl::PointCloud<pcl::PointXYZRGB>;
