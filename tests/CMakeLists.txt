@@ -37,7 +37,7 @@ headway_add_test(io_test
   SOURCES unit/io/trajectory_io_test.cpp unit/io/sequence_test.cpp unit/io/g2o_test.cpp
           unit/io/laser_io_test.cpp unit/io/map_server_test.cpp unit/io/feature_io_test.cpp
           unit/io/manifest_test.cpp unit/io/image_io_test.cpp unit/io/text_reader_test.cpp
-          unit/io/atomic_file_test.cpp unit/io/survey_io_test.cpp unit/io/png_gray16_test.cpp
+          unit/io/atomic_file_test.cpp unit/io/survey_io_test.cpp unit/io/png_direct_test.cpp
   DEPENDS headway::io ${OpenCV_LIBS} ZLIB::ZLIB PNG::PNG)
 # The tokenizer's test reads the library's private header.
 target_include_directories(io_test PRIVATE ${PROJECT_SOURCE_DIR}/lib/io/src)

@@ -15,7 +15,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "png_gray16.hpp"
+#include "png_direct.hpp"
 
 namespace headway::io {
 namespace {
@@ -72,12 +72,11 @@ struct PngState {
 };
 
 cv::Mat DecodePng(const std::vector<std::uint8_t>& bytes, ImageMode mode) {
-  // Depth images: the same pixels as libpng's, faster (png_gray16.hpp); anything else, libpng.
-  if (mode == ImageMode::kUnchanged) {
-    cv::Mat depth =
-        internal::DecodeGray16Png(bytes, kMaxPixels, kMaxDeflateRatio * bytes.size() + (1u << 20));
-    if (!depth.empty()) return depth;
-  }
+  // Depth and RGB colour: the same pixels as libpng's, faster (png_direct.hpp); anything else,
+  // libpng.
+  cv::Mat direct = internal::DecodePngDirect(bytes, mode, kMaxPixels,
+                                             kMaxDeflateRatio * bytes.size() + (1u << 20));
+  if (!direct.empty()) return direct;
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, PngError, PngWarning);
   if (png == nullptr) return {};
   png_infop info = png_create_info_struct(png);
