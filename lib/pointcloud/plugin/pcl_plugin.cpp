@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <flann/flann.hpp>
 #include <thread>
 #include <vector>
 
@@ -71,12 +72,14 @@ int VoxelGrid(const ColorCloud::ConstPtr& in, float leaf, ColorCloud& out) {
 }
 
 // pcl::StatisticalOutlierRemoval's rule (PCL 1.13, filters/impl/statistical_outlier_removal.hpp)
-// with its neighbour searches spread over the cores: the same k-d tree (pcl::search::KdTree,
-// unsorted results, whose searches are const), the same sums in the same order, so the same
-// points are kept. A point's distance is the mean distance to its mean_k nearest neighbours; a
-// point is an outlier when its distance exceeds the mean of all distances plus stddev_mul of
-// their standard deviation. PCL's own filter searches on one thread (5.9 s of a 9 s cloud step
-// on 1.1 M points).
+// with its neighbour searches spread over the cores: the k-d tree pcl::search::KdTree builds
+// (FLANN's single index with leaves of 15 over the finite points' x y z, exact unsorted
+// searches), searched in blocks of points, one FLANN call a block instead of one a point (each
+// call enters an OpenMP region: on a simulated roadway's 1.1 M points that was most of the
+// step), and the same sums in the same order, so the same points are kept. A point's distance
+// is the mean distance to its mean_k nearest neighbours; a point is an outlier when its
+// distance exceeds the mean of all distances plus stddev_mul of their standard deviation.
+// PCL's own filter searches on one thread (5.9 s of a 9 s cloud step on 1.1 M points).
 int OutlierRemoval(const ColorCloud::ConstPtr& in, int mean_k, double stddev_mul, ColorCloud& out) {
   try {
     const std::size_t n = in->size();
@@ -85,38 +88,56 @@ int OutlierRemoval(const ColorCloud::ConstPtr& in, int mean_k, double stddev_mul
     out.sensor_origin_ = in->sensor_origin_;
     out.sensor_orientation_ = in->sensor_orientation_;
     if (n == 0) return 0;
-    pcl::search::KdTree<pcl::PointXYZRGB> tree(false);
-    tree.setInputCloud(in);
+    // The finite points, in order, as PCL's KdTreeFLANN copies them into its index.
+    std::vector<float> xyz;
+    std::vector<std::size_t> original;
+    xyz.reserve(3 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& p = (*in)[i];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+      xyz.insert(xyz.end(), {p.x, p.y, p.z});
+      original.push_back(i);
+    }
+    const std::size_t m = original.size();
     const int searcher_k = mean_k + 1;  // the results include the query point
     std::vector<float> distances(n, 0.0f);
     std::vector<char> valid(n, 0);
-    const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-    std::atomic<std::size_t> next{0};
-    constexpr std::size_t kBlock = 4096;
-    auto work = [&]() {
-      pcl::Indices nn_indices(searcher_k);
-      std::vector<float> nn_dists(searcher_k);
-      for (std::size_t begin = next.fetch_add(kBlock); begin < n; begin = next.fetch_add(kBlock)) {
-        const std::size_t end = std::min(n, begin + kBlock);
-        for (std::size_t i = begin; i < end; ++i) {
-          const auto& p = (*in)[i];
-          if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-          if (tree.nearestKSearch(static_cast<pcl::index_t>(i), searcher_k, nn_indices, nn_dists) ==
-              0) {
-            continue;
+    if (m >= static_cast<std::size_t>(searcher_k)) {
+      ::flann::Index<::flann::L2_Simple<float>> index(::flann::Matrix<float>(xyz.data(), m, 3),
+                                                      ::flann::KDTreeSingleIndexParams(15));
+      index.buildIndex();
+      ::flann::SearchParams params(-1, 0.0f, false);  // as KdTreeFLANN's: exact, unsorted
+      params.cores = 1;
+      const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+      std::atomic<std::size_t> next{0};
+      constexpr std::size_t kBlock = 4096;
+      auto work = [&]() {
+        std::vector<int> nn_indices(kBlock * static_cast<std::size_t>(searcher_k));
+        std::vector<float> nn_dists(kBlock * static_cast<std::size_t>(searcher_k));
+        for (std::size_t begin = next.fetch_add(kBlock); begin < m;
+             begin = next.fetch_add(kBlock)) {
+          const std::size_t count = std::min(m, begin + kBlock) - begin;
+          ::flann::Matrix<float> queries(xyz.data() + 3 * begin, count, 3);
+          ::flann::Matrix<int> found(nn_indices.data(), count,
+                                     static_cast<std::size_t>(searcher_k));
+          ::flann::Matrix<float> dists(nn_dists.data(), count,
+                                       static_cast<std::size_t>(searcher_k));
+          index.knnSearch(queries, found, dists, static_cast<std::size_t>(searcher_k), params);
+          for (std::size_t q = 0; q < count; ++q) {
+            const float* d = dists[q];
+            double dist_sum = 0.0;
+            for (int k = 1; k < searcher_k; ++k) dist_sum += std::sqrt(static_cast<double>(d[k]));
+            const std::size_t i = original[begin + q];
+            distances[i] = static_cast<float>(dist_sum / mean_k);
+            valid[i] = 1;
           }
-          double dist_sum = 0.0;
-          for (int k = 1; k < searcher_k; ++k)
-            dist_sum += std::sqrt(static_cast<double>(nn_dists[k]));
-          distances[i] = static_cast<float>(dist_sum / mean_k);
-          valid[i] = 1;
         }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
+      };
+      std::vector<std::thread> pool;
+      for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+      work();
+      for (auto& t : pool) t.join();
+    }
     double sum = 0, sq_sum = 0;
     int valid_distances = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -141,7 +162,6 @@ int OutlierRemoval(const ColorCloud::ConstPtr& in, int mean_k, double stddev_mul
   }
 }
 
-// PCL's own filter, for the test that the parallel one keeps the same points.
 int OutlierRemovalPcl(const ColorCloud::ConstPtr& in, int mean_k, double stddev_mul,
                       ColorCloud& out) {
   try {

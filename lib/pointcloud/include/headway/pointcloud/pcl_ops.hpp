@@ -45,8 +45,9 @@ ColorCloud VoxelGrid(const ColorCloud::ConstPtr& in, float leaf);
 
 // pcl::StatisticalOutlierRemoval's rule: drops a point whose mean distance to its `mean_k`
 // nearest neighbours exceeds the cloud's mean of that distance by `stddev_mul` standard
-// deviations. The neighbour searches run on every core; the points kept, and their order, are
-// PCL's (RemoveStatisticalOutliersWithPcl, one thread, which a test compares it with).
+// deviations. The neighbour searches run on every core, a block of points a FLANN call; the
+// points kept, and their order, are PCL's (RemoveStatisticalOutliersWithPcl, one thread, which
+// a test compares it with).
 ColorCloud RemoveStatisticalOutliers(const ColorCloud::ConstPtr& in, int mean_k, double stddev_mul);
 ColorCloud RemoveStatisticalOutliersWithPcl(const ColorCloud::ConstPtr& in, int mean_k,
                                             double stddev_mul);
