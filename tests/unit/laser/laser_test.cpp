@@ -19,6 +19,17 @@ using synthetic::CastScan;
 using synthetic::Path;
 using synthetic::World;
 
+// `path`'s scans cast in `world` with 1 cm of range noise, `dt` seconds apart.
+std::vector<core::LaserScan> CastAlong(const std::vector<synthetic::Segment>& world,
+                                       const std::vector<core::Pose2>& path, std::mt19937& rng,
+                                       double dt) {
+  std::vector<core::LaserScan> scans;
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    scans.push_back(CastScan(world, path[k], 0.01, rng, dt * static_cast<double>(k)));
+  }
+  return scans;
+}
+
 TEST(Occupancy, WallsOccupiedInteriorFreeOutsideUnknown) {
   std::mt19937 rng(1);
   const auto world = World();
@@ -298,10 +309,7 @@ TEST(LaserSlam, ClosesLoopsOnASyntheticHall) {
   std::mt19937 rng(3);
   const auto world = World();
   const auto path = Path(2);
-  std::vector<core::LaserScan> scans;
-  for (std::size_t k = 0; k < path.size(); ++k) {
-    scans.push_back(CastScan(world, path[k], 0.01, rng, 0.1 * k));
-  }
+  const std::vector<core::LaserScan> scans = CastAlong(world, path, rng, 0.1);
   OdometryNoise noise;
   noise.seed = 4;
   const auto odom = NoisyOdometry(path, noise);
@@ -372,10 +380,7 @@ TEST(LaserSlam, MatchesOnlyTheNodesOfADenseLog) {
       path.emplace_back(t.x(), t.y(), sparse[k].theta() + f * turn);
     }
   }
-  std::vector<core::LaserScan> scans;
-  for (std::size_t k = 0; k < path.size(); ++k) {
-    scans.push_back(CastScan(world, path[k], 0.01, rng, 0.03 * k));
-  }
+  const std::vector<core::LaserScan> scans = CastAlong(world, path, rng, 0.03);
   OdometryNoise noise;
   noise.seed = 6;
   const auto odom = NoisyOdometry(path, noise);
@@ -404,10 +409,7 @@ TEST(LaserSlam, MatchesOnlyTheNodesOfADenseLog) {
   EXPECT_LT(worst(a), 0.2);
   EXPECT_LT(worst(a), 1.2 * worst(e));
 
-  std::vector<core::LaserScan> sparse_scans;
-  for (std::size_t k = 0; k < sparse.size(); ++k) {
-    sparse_scans.push_back(CastScan(world, sparse[k], 0.01, rng, 0.1 * k));
-  }
+  const std::vector<core::LaserScan> sparse_scans = CastAlong(world, sparse, rng, 0.1);
   const auto sparse_odom = NoisyOdometry(sparse, noise);
   const SlamResult s = RunLaserSlam(sparse_scans, &sparse_odom, o);
   const SlamResult se = RunLaserSlam(sparse_scans, &sparse_odom, every);
