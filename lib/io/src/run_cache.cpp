@@ -5,45 +5,52 @@
 namespace headway::io {
 namespace fs = std::filesystem;
 
-const std::vector<core::FrameFeatures>& RunCache::Features(const fs::path& file) {
+namespace {
+
+// What `kept` holds while `file` keeps its state, else `read(file)` (its errors) kept.
+template <typename Kept, typename Read>
+const auto& Through(Kept& kept, const fs::path& file, Read read) {
   const std::optional<FileState> now = StateOf(file);
-  if (!now || !features_stamp_ || !(*now == *features_stamp_)) {
-    features_stamp_.reset();
-    features_ = ReadFeatures(file);  // throws on a missing or bad file
-    features_stamp_ = now;
+  if (!now || !kept.state || !(*now == *kept.state)) {
+    kept.state.reset();
+    kept.value = read(file);
+    kept.state = now;
   }
-  return features_;
+  return kept.value;
+}
+
+// `write(file, value)`, then `value` kept with the file's new state.
+template <typename Kept, typename Value, typename Write>
+void WriteThrough(Kept& kept, const fs::path& file, const Value& value, Write write) {
+  kept.state.reset();
+  write(file, value);
+  kept.value = value;
+  kept.state = StateOf(file);
+}
+
+}  // namespace
+
+const std::vector<core::FrameFeatures>& RunCache::Features(const fs::path& file) {
+  return Through(features_, file, [](const fs::path& f) { return ReadFeatures(f); });
 }
 
 const std::vector<core::FrameMatches>& RunCache::Matches(const fs::path& file) {
-  const std::optional<FileState> now = StateOf(file);
-  if (!now || !matches_stamp_ || !(*now == *matches_stamp_)) {
-    matches_stamp_.reset();
-    matches_ = ReadMatches(file);
-    matches_stamp_ = now;
-  }
-  return matches_;
+  return Through(matches_, file, [](const fs::path& f) { return ReadMatches(f); });
 }
 
 void RunCache::WriteFeatures(const fs::path& file, const std::vector<core::FrameFeatures>& frames) {
-  features_stamp_.reset();
-  io::WriteFeatures(file, frames);
-  features_ = frames;
-  features_stamp_ = StateOf(file);
+  WriteThrough(features_, file, frames,
+               [](const fs::path& f, const auto& v) { io::WriteFeatures(f, v); });
 }
 
 void RunCache::WriteMatches(const fs::path& file, const std::vector<core::FrameMatches>& pairs) {
-  matches_stamp_.reset();
-  io::WriteMatches(file, pairs);
-  matches_ = pairs;
-  matches_stamp_ = StateOf(file);
+  WriteThrough(matches_, file, pairs,
+               [](const fs::path& f, const auto& v) { io::WriteMatches(f, v); });
 }
 
 void RunCache::DropFeatures() {
-  features_stamp_.reset();
-  matches_stamp_.reset();
-  std::vector<core::FrameFeatures>().swap(features_);
-  std::vector<core::FrameMatches>().swap(matches_);
+  features_ = {};
+  matches_ = {};
 }
 
 }  // namespace headway::io

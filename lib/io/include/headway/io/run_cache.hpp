@@ -36,10 +36,14 @@ class RunCache {
   void DropFeatures();
 
  private:
-  // The files' states when their contents were kept.
-  std::optional<FileState> features_stamp_, matches_stamp_;
-  std::vector<core::FrameFeatures> features_;
-  std::vector<core::FrameMatches> matches_;
+  // A file's contents as kept, with the file's state when they were (file_state.hpp).
+  template <typename T>
+  struct Kept {
+    std::optional<FileState> state;
+    T value;
+  };
+  Kept<std::vector<core::FrameFeatures>> features_;
+  Kept<std::vector<core::FrameMatches>> matches_;
 };
 
 }  // namespace headway::io
