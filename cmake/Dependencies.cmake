@@ -10,9 +10,14 @@ find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(ZLIB REQUIRED)
-# libdeflate (no CMake package in Debian 12's 1.14): the depth PNGs' streams, lib/io/src/png_gray16.cpp.
+# libdeflate (no CMake package in Debian 12's 1.14): the PNGs' streams, lib/io/src/png_direct.cpp;
+# liblzf: the PCD files' binary-compressed blocks, lib/io/src/pcd_direct.cpp. FLANN's headers
+# (libflann-dev, which PCL needs too), whose index code calls liblz4: the outlier filter's k-d
+# tree, lib/pointcloud/src/filters.cpp.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+pkg_check_modules(LIBLZF REQUIRED IMPORTED_TARGET liblzf)
+pkg_check_modules(LIBLZ4 REQUIRED IMPORTED_TARGET liblz4)
 find_package(Threads REQUIRED)
 find_package(CLI11 2.1 CONFIG REQUIRED)
 find_package(octomap 1.9 REQUIRED)

@@ -10,7 +10,7 @@ PACKAGES=(
   build-essential cmake pkg-config git clang-format time
   libeigen3-dev libopencv-dev libpcl-dev libceres-dev libsuitesparse-dev
   mpi-default-dev libpng-dev libjpeg-dev liboctomap-dev octomap-tools libcli11-dev libyaml-cpp-dev libgtest-dev zlib1g-dev
-  libdeflate-dev
+  libdeflate-dev liblzf-dev libflann-dev liblz4-dev libboost-dev
   nlohmann-json3-dev libfmt-dev jq
   librosbag-dev librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libtf2-msgs-dev
   libgeometry-msgs-dev libstd-msgs-dev pluginlib-dev libroscpp-core-dev libclass-loader-dev

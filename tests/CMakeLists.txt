@@ -38,6 +38,7 @@ headway_add_test(io_test
           unit/io/laser_io_test.cpp unit/io/map_server_test.cpp unit/io/feature_io_test.cpp
           unit/io/manifest_test.cpp unit/io/image_io_test.cpp unit/io/text_reader_test.cpp
           unit/io/atomic_file_test.cpp unit/io/survey_io_test.cpp unit/io/png_direct_test.cpp
+          unit/io/pcd_direct_test.cpp
   DEPENDS headway::io ${OpenCV_LIBS} ZLIB::ZLIB PNG::PNG)
 # The tokenizer's test reads the library's private header.
 target_include_directories(io_test PRIVATE ${PROJECT_SOURCE_DIR}/lib/io/src)
@@ -75,7 +76,7 @@ headway_add_test(loopclose_test
 headway_add_test(octree_test
   SOURCES unit/octree/octree_test.cpp unit/octree/voxel_accumulator_test.cpp
           unit/octree/log_odds_map_test.cpp
-          unit/pointcloud/outlier_test.cpp
+          unit/pointcloud/filters_test.cpp
   DEPENDS headway::octree headway_map_truth headway_sim_frames headway::io)
 
 headway_add_test(laser_test

@@ -5,9 +5,12 @@
 
 #include <cstdio>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
+#include "pcd_direct.hpp"
 
 namespace headway::io {
 
@@ -20,8 +23,12 @@ void WritePointCloudPcd(const std::filesystem::path& file, const ColorCloud& clo
          "SIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 0\nHEIGHT 1\n"
          "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n";
     if (!o) throw std::runtime_error(file.string() + ": cannot write");
-  } else if (!pointcloud::SavePcdBinaryCompressed(out.temp_path().string(), cloud)) {
-    throw std::runtime_error(file.string() + ": cannot write the point cloud");
+  } else {
+    const std::string bytes = internal::EncodePcdBinaryCompressed(cloud);
+    std::ofstream o(out.temp_path(), std::ios::binary);
+    o.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    o.close();
+    if (!o) throw std::runtime_error(file.string() + ": cannot write the point cloud");
   }
   out.Commit();
 }
@@ -36,6 +43,13 @@ void WritePointCloudPly(const std::filesystem::path& file, const ColorCloud& clo
 
 ColorCloud ReadPointCloudPcd(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw DataError(file, "", "missing");
+  {
+    // The layout Headway writes is read here; any other PCD by PCL's reader.
+    std::ifstream in(file, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad()) throw DataError(file, "", "cannot read");
+    if (auto own = internal::DecodeOwnPcd(bytes)) return std::move(*own);
+  }
   auto read = pointcloud::ReadPcd(file.string());
   switch (read.status) {
     case pointcloud::PcdStatus::kOk:

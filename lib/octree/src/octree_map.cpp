@@ -16,7 +16,7 @@
 
 #include "headway/core/error.hpp"
 #include "headway/core/options.hpp"
-#include "headway/pointcloud/pcl_ops.hpp"
+#include "headway/pointcloud/filters.hpp"
 #include "log_odds_map.hpp"
 #include "voxel_accumulator.hpp"
 
@@ -66,12 +66,11 @@ struct FramePoints {
 
 // Voxel-grid filter that never overflows PCL's 32-bit voxel index: a cloud too large for one
 // grid is split into slabs on voxel boundaries, so the result equals one big grid's.
-void VoxelFilter(const pointcloud::ColorCloud::ConstPtr& in, double leaf,
-                 pointcloud::ColorCloud& out) {
+void VoxelFilter(const pointcloud::ColorCloud& in, double leaf, pointcloud::ColorCloud& out) {
   out.clear();
-  if (in->empty()) return;
+  if (in.empty()) return;
   Eigen::Vector4f lo, hi;
-  pcl::getMinMax3D(*in, lo, hi);
+  pcl::getMinMax3D(in, lo, hi);
   const Eigen::Array3d cells = ((hi - lo).head<3>().cast<double>().array() / leaf).floor() + 1.0;
   if (cells.prod() < 1.0e9) {
     out = pointcloud::VoxelGrid(in, static_cast<float>(leaf));
@@ -80,9 +79,8 @@ void VoxelFilter(const pointcloud::ColorCloud::ConstPtr& in, double leaf,
   int axis = 0;
   cells.maxCoeff(&axis);
   const double split = std::floor(0.5 * (lo[axis] + hi[axis]) / leaf) * leaf;
-  auto low = std::make_shared<pointcloud::ColorCloud>(),
-       high = std::make_shared<pointcloud::ColorCloud>();
-  for (const auto& p : in->points) (p.getVector3fMap()[axis] < split ? low : high)->push_back(p);
+  pointcloud::ColorCloud low, high;
+  for (const auto& p : in.points) (p.getVector3fMap()[axis] < split ? low : high).push_back(p);
   pointcloud::ColorCloud a, b;
   VoxelFilter(low, leaf, a);
   VoxelFilter(high, leaf, b);
@@ -197,9 +195,9 @@ FramePoints LoadFrame(const core::RgbdFrames& source, const MapFrame& f,
   const Eigen::Vector3d c = T.translation();
   FramePoints out;
   out.origin = octomap::point3d(c.x(), c.y(), c.z());
-  auto cloud = std::make_shared<pointcloud::ColorCloud>();
+  pointcloud::ColorCloud cloud;
   const std::size_t samples = static_cast<std::size_t>(rays.rows) * rays.cols;
-  cloud->reserve(samples);
+  cloud.reserve(samples);
   out.scan.reserve(samples);
   const double scale = 1.0 / k.depth_scale;
   const double cloud_range = o.cloud_max_range > 0.0 ? o.cloud_max_range : o.max_range;
@@ -237,7 +235,7 @@ FramePoints LoadFrame(const core::RgbdFrames& source, const MapFrame& f,
       q.b = colour[0];
       q.g = colour[1];
       q.r = colour[2];
-      cloud->push_back(q);
+      cloud.push_back(q);
     }
   }
   VoxelFilter(cloud, o.cloud_voxel, out.cloud);
@@ -415,16 +413,16 @@ OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFram
   }
 
   const auto t_cloud = Clock::now();
-  auto filtered = std::make_shared<pointcloud::ColorCloud>(voxels.Centroids());
+  pointcloud::ColorCloud filtered = voxels.Centroids();
   s.cloud_points_voxel_input = voxels.points();
   voxels = internal::VoxelAccumulator(o.cloud_voxel);  // its memory, before the outlier filter's
   s.seconds_cloud_voxel = Seconds(t_cloud);
   if (o.outlier_neighbours > 0 &&
-      filtered->size() > static_cast<std::size_t>(o.outlier_neighbours)) {
+      filtered.size() > static_cast<std::size_t>(o.outlier_neighbours)) {
     result.cloud =
         pointcloud::RemoveStatisticalOutliers(filtered, o.outlier_neighbours, o.outlier_stddev);
   } else {
-    result.cloud = *filtered;
+    result.cloud = std::move(filtered);
   }
   result.cloud.width = static_cast<std::uint32_t>(result.cloud.size());
   result.cloud.height = 1;

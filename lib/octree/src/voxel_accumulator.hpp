@@ -15,7 +15,7 @@
 #include <cstdint>
 
 #include "headway/core/flat_map.hpp"
-#include "headway/pointcloud/pcl_ops.hpp"
+#include "headway/pointcloud/filters.hpp"
 
 namespace headway::octree::internal {
 

@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
-#include <thread>
 
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/config.hpp"
@@ -23,7 +22,6 @@
 #include "headway/pipeline/report.hpp"
 #include "headway/pipeline/survey.hpp"
 #include "headway/pipeline/workspace.hpp"
-#include "headway/pointcloud/pcl_ops.hpp"
 
 namespace headway::pipeline {
 namespace fs = std::filesystem;
@@ -223,16 +221,6 @@ RunReport Run(const RunRequest& request, RunObserver& observer) {
 
   const auto t_start = std::chrono::steady_clock::now();
   const std::size_t n = static_cast<std::size_t>(to - from) + 1;
-  // The octree's PCL plugin (some 70 libraries, 50 ms) loads while the first stages run.
-  std::thread load_plugin;
-  const auto octree = std::find(stages.begin(), stages.end(), "octree");
-  if (from <= octree && octree <= to) load_plugin = std::thread(pointcloud::LoadPlugin);
-  struct Joined {
-    std::thread& t;
-    ~Joined() {
-      if (t.joinable()) t.join();
-    }
-  } joined{load_plugin};
   io::RunCache cache(request.depth_cache_mb << 20);
   for (auto it = from; it <= to; ++it) {
     const std::string& stage = *it;

@@ -77,10 +77,6 @@ const PluginApi& Plugin() {
 
 }  // namespace
 
-bool SavePcdBinaryCompressed(const std::string& file, const ColorCloud& cloud) {
-  return Plugin().save_pcd(file.c_str(), cloud) == 0;
-}
-
 bool SavePlyBinary(const std::string& file, const ColorCloud& cloud) {
   return Plugin().save_ply(file.c_str(), cloud) == 0;
 }
@@ -98,7 +94,7 @@ PcdRead ReadPcd(const std::string& file) {
   return r;
 }
 
-ColorCloud VoxelGrid(const ColorCloud::ConstPtr& in, float leaf) {
+ColorCloud VoxelGridWithPcl(const ColorCloud::ConstPtr& in, float leaf) {
   ColorCloud out;
   if (Plugin().voxel_grid(in, leaf, out) != 0) {
     throw std::runtime_error("PCL's voxel-grid filter failed");
@@ -106,27 +102,13 @@ ColorCloud VoxelGrid(const ColorCloud::ConstPtr& in, float leaf) {
   return out;
 }
 
-namespace {
-// One of the plugin's two outlier filters (the parallel one or PCL's own), as a cloud or an error.
-using OutlierFn = int (*)(const ColorCloud::ConstPtr&, int, double, ColorCloud&);
-ColorCloud Outliers(OutlierFn PluginApi::*fn, const ColorCloud::ConstPtr& in, int mean_k,
-                    double stddev_mul) {
+ColorCloud RemoveStatisticalOutliersWithPcl(const ColorCloud::ConstPtr& in, int mean_k,
+                                            double stddev_mul) {
   ColorCloud out;
-  if ((Plugin().*fn)(in, mean_k, stddev_mul, out) != 0) {
+  if (Plugin().outlier_removal_pcl(in, mean_k, stddev_mul, out) != 0) {
     throw std::runtime_error("PCL's statistical outlier removal failed");
   }
   return out;
-}
-}  // namespace
-
-ColorCloud RemoveStatisticalOutliers(const ColorCloud::ConstPtr& in, int mean_k,
-                                     double stddev_mul) {
-  return Outliers(&PluginApi::outlier_removal, in, mean_k, stddev_mul);
-}
-
-ColorCloud RemoveStatisticalOutliersWithPcl(const ColorCloud::ConstPtr& in, int mean_k,
-                                            double stddev_mul) {
-  return Outliers(&PluginApi::outlier_removal_pcl, in, mean_k, stddev_mul);
 }
 
 void LoadPlugin() {

@@ -6,18 +6,15 @@
 
 namespace headway::pointcloud {
 
-inline constexpr int kPluginAbi = 2;
+inline constexpr int kPluginAbi = 3;
 
 struct PluginApi {
   int abi;
   // 0 on success; non-zero when PCL failed or threw.
-  int (*save_pcd)(const char* file, const ColorCloud& cloud);
   int (*save_ply)(const char* file, const ColorCloud& cloud);
   // 0 read, 1 unreadable, 2 a field x, y or z missing (*missing names it).
   int (*read_pcd)(const char* file, ColorCloud& cloud, const char** missing);
   int (*voxel_grid)(const ColorCloud::ConstPtr& in, float leaf, ColorCloud& out);
-  int (*outlier_removal)(const ColorCloud::ConstPtr& in, int mean_k, double stddev_mul,
-                         ColorCloud& out);
   int (*outlier_removal_pcl)(const ColorCloud::ConstPtr& in, int mean_k, double stddev_mul,
                              ColorCloud& out);
 };

@@ -1,4 +1,5 @@
 #include "../../../lib/octree/src/voxel_accumulator.hpp"
+#include "headway/pointcloud/pcl_ops.hpp"
 
 #include <gtest/gtest.h>
 
@@ -37,7 +38,7 @@ TEST(VoxelAccumulator, IsPclsVoxelGridOfTheConcatenation) {
       *all += cloud;
     }
     const pointcloud::ColorCloud ours = acc.Centroids();
-    const pointcloud::ColorCloud pcl = pointcloud::VoxelGrid(all, 0.02f);
+    const pointcloud::ColorCloud pcl = pointcloud::VoxelGridWithPcl(all, 0.02f);
     EXPECT_EQ(acc.points(), all->size());
     ASSERT_EQ(ours.size(), pcl.size()) << "seed " << seed;
     ASSERT_EQ(acc.voxels(), pcl.size());

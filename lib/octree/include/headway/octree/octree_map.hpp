@@ -17,7 +17,7 @@
 #include "headway/core/progress.hpp"
 #include "headway/core/rgbd_frames.hpp"
 #include "headway/core/trajectory.hpp"
-#include "headway/pointcloud/pcl_ops.hpp"
+#include "headway/pointcloud/filters.hpp"
 
 namespace headway::octree {
 

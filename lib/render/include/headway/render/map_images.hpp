@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "headway/core/grid.hpp"
-#include "headway/pointcloud/pcl_ops.hpp"
+#include "headway/pointcloud/filters.hpp"
 
 namespace headway::render {
 

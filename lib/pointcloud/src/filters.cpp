@@ -1,0 +1,190 @@
+#include "headway/pointcloud/filters.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <boost/sort/spreadsort/integer_sort.hpp>
+#include <cmath>
+#include <cstdint>
+#include <flann/flann.hpp>
+#include <limits>
+#include <stdexcept>
+#include <thread>
+#include <utility>
+#include <vector>
+
+namespace headway::pointcloud {
+namespace {
+
+bool Finite(const pcl::PointXYZRGB& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+// A point's voxel and its index in the cloud, as PCL's cloud_point_index_idx (the same layout,
+// so that boost's spreadsort, which is not stable, leaves points of one voxel in PCL's order).
+struct VoxelOfPoint {
+  unsigned int idx;
+  unsigned int point;
+  bool operator<(const VoxelOfPoint& o) const { return idx < o.idx; }
+};
+
+}  // namespace
+
+// The arithmetic of PCL 1.13's filters/impl/voxel_grid.hpp, step for step in float (this file is
+// compiled without contracting a*b+c into one rounding, as PCL's library was built, so that a
+// point on a voxel face falls on the same side).
+ColorCloud VoxelGrid(const ColorCloud& in, float leaf) {
+  ColorCloud out;
+  out.header = in.header;
+  out.sensor_origin_ = in.sensor_origin_;
+  out.sensor_orientation_ = in.sensor_orientation_;
+  out.height = 1;
+  out.is_dense = true;
+  if (in.empty()) return out;
+  const float inverse = 1.0f / leaf;
+  Eigen::Vector4f lo = Eigen::Vector4f::Constant(std::numeric_limits<float>::max());
+  Eigen::Vector4f hi = Eigen::Vector4f::Constant(std::numeric_limits<float>::lowest());
+  for (const auto& p : in.points) {
+    if (!in.is_dense && !Finite(p)) continue;
+    lo = lo.cwiseMin(p.getVector4fMap());
+    hi = hi.cwiseMax(p.getVector4fMap());
+  }
+  if (!(lo[0] <= hi[0])) return out;  // no finite point
+  std::int64_t span = 1;
+  for (int a = 0; a < 3; ++a) span *= static_cast<std::int64_t>((hi[a] - lo[a]) * inverse) + 1;
+  if (span > std::numeric_limits<std::int32_t>::max()) {
+    throw std::length_error("VoxelGrid: the cloud spans 2^31 voxels or more");
+  }
+  int min_b[3], div[3];
+  for (int a = 0; a < 3; ++a) {
+    min_b[a] = static_cast<int>(std::floor(lo[a] * inverse));
+    div[a] = static_cast<int>(std::floor(hi[a] * inverse)) - min_b[a] + 1;
+  }
+  const int mul[3] = {1, div[0], div[0] * div[1]};
+  std::vector<VoxelOfPoint> order;
+  order.reserve(in.size());
+  for (std::size_t n = 0; n < in.size(); ++n) {
+    const auto& p = in.points[n];
+    if (!in.is_dense && !Finite(p)) continue;
+    const int i = static_cast<int>(std::floor(p.x * inverse) - static_cast<float>(min_b[0]));
+    const int j = static_cast<int>(std::floor(p.y * inverse) - static_cast<float>(min_b[1]));
+    const int k = static_cast<int>(std::floor(p.z * inverse) - static_cast<float>(min_b[2]));
+    order.push_back({static_cast<unsigned int>(i * mul[0] + j * mul[1] + k * mul[2]),
+                     static_cast<unsigned int>(n)});
+  }
+  boost::sort::spreadsort::integer_sort(
+      order.begin(), order.end(),
+      [](const VoxelOfPoint& v, const unsigned offset) { return v.idx >> offset; });
+  for (std::size_t first = 0; first < order.size();) {
+    std::size_t last = first + 1;
+    while (last < order.size() && order[last].idx == order[first].idx) ++last;
+    // pcl::CentroidPoint's accumulators: x y z as an Eigen float vector, colours as floats.
+    Eigen::Vector3f xyz = Eigen::Vector3f::Zero();
+    float r = 0, g = 0, b = 0, alpha = 0;
+    for (std::size_t m = first; m < last; ++m) {
+      const auto& p = in.points[order[m].point];
+      xyz += p.getVector3fMap();
+      r += static_cast<float>(p.r);
+      g += static_cast<float>(p.g);
+      b += static_cast<float>(p.b);
+      alpha += static_cast<float>(p.a);
+    }
+    const float count = static_cast<float>(last - first);
+    pcl::PointXYZRGB q;
+    q.getVector3fMap() = xyz / count;
+    q.rgba = static_cast<std::uint32_t>(alpha / count) << 24 |
+             static_cast<std::uint32_t>(r / count) << 16 |
+             static_cast<std::uint32_t>(g / count) << 8 | static_cast<std::uint32_t>(b / count);
+    out.push_back(q);
+    first = last;
+  }
+  out.height = 1;
+  out.is_dense = true;
+  return out;
+}
+
+// pcl::StatisticalOutlierRemoval's rule (PCL 1.13, filters/impl/statistical_outlier_removal.hpp)
+// with its neighbour searches spread over the cores: the k-d tree pcl::search::KdTree builds
+// (FLANN's single index with leaves of 15 over the finite points' x y z, exact unsorted
+// searches), searched in blocks of points, one FLANN call a block instead of one a point (each
+// call enters an OpenMP region: on a simulated roadway's 1.1 M points that was most of the
+// step), and the same sums in the same order, so the same points are kept. A point's distance
+// is the mean distance to its mean_k nearest neighbours; a point is an outlier when its
+// distance exceeds the mean of all distances plus stddev_mul of their standard deviation.
+// PCL's own filter searches on one thread (5.9 s of a 9 s cloud step on 1.1 M points).
+ColorCloud RemoveStatisticalOutliers(const ColorCloud& in, int mean_k, double stddev_mul) {
+  const std::size_t n = in.size();
+  ColorCloud out;
+  out.header = in.header;
+  out.sensor_origin_ = in.sensor_origin_;
+  out.sensor_orientation_ = in.sensor_orientation_;
+  if (n == 0) return out;
+  // The finite points, in order, as PCL's KdTreeFLANN copies them into its index.
+  std::vector<float> xyz;
+  std::vector<std::size_t> original;
+  xyz.reserve(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& p = in[i];
+    if (!Finite(p)) continue;
+    xyz.insert(xyz.end(), {p.x, p.y, p.z});
+    original.push_back(i);
+  }
+  const std::size_t m = original.size();
+  const int searcher_k = mean_k + 1;  // the results include the query point
+  std::vector<float> distances(n, 0.0f);
+  std::vector<char> valid(n, 0);
+  if (m >= static_cast<std::size_t>(searcher_k)) {
+    ::flann::Index<::flann::L2_Simple<float>> index(::flann::Matrix<float>(xyz.data(), m, 3),
+                                                    ::flann::KDTreeSingleIndexParams(15));
+    index.buildIndex();
+    ::flann::SearchParams params(-1, 0.0f, false);  // as KdTreeFLANN's: exact, unsorted
+    params.cores = 1;
+    const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
+    std::atomic<std::size_t> next{0};
+    constexpr std::size_t kBlock = 4096;
+    auto work = [&]() {
+      std::vector<int> nn_indices(kBlock * static_cast<std::size_t>(searcher_k));
+      std::vector<float> nn_dists(kBlock * static_cast<std::size_t>(searcher_k));
+      for (std::size_t begin = next.fetch_add(kBlock); begin < m;
+           begin = next.fetch_add(kBlock)) {
+        const std::size_t count = std::min(m, begin + kBlock) - begin;
+        ::flann::Matrix<float> queries(xyz.data() + 3 * begin, count, 3);
+        ::flann::Matrix<int> found(nn_indices.data(), count, static_cast<std::size_t>(searcher_k));
+        ::flann::Matrix<float> dists(nn_dists.data(), count, static_cast<std::size_t>(searcher_k));
+        index.knnSearch(queries, found, dists, static_cast<std::size_t>(searcher_k), params);
+        for (std::size_t q = 0; q < count; ++q) {
+          const float* d = dists[q];
+          double dist_sum = 0.0;
+          for (int k = 1; k < searcher_k; ++k) dist_sum += std::sqrt(static_cast<double>(d[k]));
+          const std::size_t i = original[begin + q];
+          distances[i] = static_cast<float>(dist_sum / mean_k);
+          valid[i] = 1;
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+  }
+  double sum = 0, sq_sum = 0;
+  int valid_distances = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sum += distances[i];
+    sq_sum += distances[i] * distances[i];
+    valid_distances += valid[i];
+  }
+  const double mean = sum / static_cast<double>(valid_distances);
+  const double variance = (sq_sum - sum * sum / static_cast<double>(valid_distances)) /
+                          (static_cast<double>(valid_distances) - 1);
+  const double threshold = mean + stddev_mul * std::sqrt(variance);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (distances[i] > threshold) continue;
+    out.push_back(in[i]);
+  }
+  out.width = static_cast<std::uint32_t>(out.size());
+  out.height = 1;
+  out.is_dense = in.is_dense;
+  return out;
+}
+
+}  // namespace headway::pointcloud
