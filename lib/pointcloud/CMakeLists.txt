@@ -13,7 +13,7 @@ set_target_properties(headway_pcl PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BI
 headway_add_library(pointcloud
   SOURCES src/pcl_ops.cpp src/filters.cpp
   DEPENDS Eigen3::Eigen Threads::Threads
-  PRIVATE_DEPENDS ${CMAKE_DL_LIBS} PkgConfig::LIBLZ4)
+  PRIVATE_DEPENDS headway::core PkgConfig::LIBLZ4)
 # FLANN's k-d tree is header-only (no libflann linked; its index code calls liblz4). PCL's filters, which filters.cpp
 # reproduces to the bit, were compiled without fused multiply-adds.
 set_source_files_properties(src/filters.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

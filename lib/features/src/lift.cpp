@@ -12,20 +12,24 @@ KeypointLifter::KeypointLifter(const core::CameraIntrinsics& camera, const Extra
       window_(options.depth_window),
       min_depth_(options.min_depth),
       max_depth_(options.max_depth) {
-  if (k_.HasDistortion()) {
-    const cv::Matx33d K(k_.fx, 0, k_.cx, 0, k_.fy, k_.cy, 0, 0, 1);
-    const std::vector<double> dist(k_.distortion.begin(), k_.distortion.end());
-    auto mx = std::make_shared<cv::Mat>(), my = std::make_shared<cv::Mat>();
-    cv::initUndistortRectifyMap(K, dist, cv::noArray(), K, cv::Size(k_.width, k_.height), CV_32FC1,
-                                *mx, *my);
-    map_x_ = mx;
-    map_y_ = my;
-  }
+  if (k_.color) MakeDistortionMap();
+}
+
+void KeypointLifter::MakeDistortionMap() {
+  if (!k_.HasDistortion() || map_x_) return;
+  const cv::Matx33d K(k_.fx, 0, k_.cx, 0, k_.fy, k_.cy, 0, 0, 1);
+  const std::vector<double> dist(k_.distortion.begin(), k_.distortion.end());
+  auto mx = std::make_shared<cv::Mat>(), my = std::make_shared<cv::Mat>();
+  cv::initUndistortRectifyMap(K, dist, cv::noArray(), K, cv::Size(k_.width, k_.height), CV_32FC1,
+                              *mx, *my);
+  map_x_ = mx;
+  map_y_ = my;
 }
 
 KeypointLifter KeypointLifter::WithColor(const core::Pinhole& color) const {
   KeypointLifter out(*this);
   out.k_.color = color;
+  out.MakeDistortionMap();
   return out;
 }
 

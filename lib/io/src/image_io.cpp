@@ -297,7 +297,9 @@ std::vector<std::uint8_t> EncodePng(const cv::Mat& image, int compression, PngSt
   }
   png_set_write_fn(png, out.get(), PngWrite, PngFlush);
   png_set_compression_level(png, compression);
-  if (strategy != PngStrategy::kDefault) {
+  if (strategy == PngStrategy::kUpRows) {
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+  } else if (strategy != PngStrategy::kDefault) {
     png_set_compression_strategy(png, strategy == PngStrategy::kRle ? Z_RLE : Z_HUFFMAN_ONLY);
     png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
   }
@@ -329,7 +331,9 @@ std::vector<std::uint8_t> EncodePgm(const cv::Mat& image) {
   return out;
 }
 
-std::vector<std::uint8_t> EncodePicture(const cv::Mat& image) { return EncodePng(image, 6); }
+std::vector<std::uint8_t> EncodePicture(const cv::Mat& image) {
+  return EncodePng(image, 6, PngStrategy::kUpRows);
+}
 
 namespace {
 

@@ -28,7 +28,7 @@ void RejectDuplicateKeys(const std::filesystem::path& file, const YAML::Node& no
 
 }  // namespace
 
-YAML::Node LoadYamlFile(const std::filesystem::path& file) {
+std::string ReadYamlText(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw DataError(file, "", "cannot open");
   // Read in chunks, stopping at a NUL byte or past 64 MiB (no YAML input of Headway's is near
@@ -44,6 +44,10 @@ YAML::Node LoadYamlFile(const std::filesystem::path& file) {
   }
   if (text.find('\0') != std::string::npos) throw DataError(file, "", "binary data in a YAML file");
   if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // a UTF-8 byte order mark
+  return text;
+}
+
+YAML::Node LoadYamlText(const std::filesystem::path& file, const std::string& text) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -52,6 +56,10 @@ YAML::Node LoadYamlFile(const std::filesystem::path& file) {
   }
   RejectDuplicateKeys(file, root);
   return root;
+}
+
+YAML::Node LoadYamlFile(const std::filesystem::path& file) {
+  return LoadYamlText(file, ReadYamlText(file));
 }
 
 std::size_t LineOf(const YAML::Node& node) {

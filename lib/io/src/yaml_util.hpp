@@ -14,6 +14,13 @@
 
 namespace headway::io::internal {
 
+// A YAML file's text (a UTF-8 byte order mark dropped); throws DataError naming the file when it
+// cannot be opened, holds a NUL byte or passes 64 MiB.
+std::string ReadYamlText(const std::filesystem::path& file);
+// `text` (read from `file`) parsed; throws DataError with the file and line on a syntax error or
+// a key repeated within a map.
+YAML::Node LoadYamlText(const std::filesystem::path& file, const std::string& text);
+// Both.
 YAML::Node LoadYamlFile(const std::filesystem::path& file);
 
 // Line (1-based) of a node in its file, for messages.

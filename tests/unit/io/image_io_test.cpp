@@ -65,7 +65,7 @@ TEST(ImageIo, PngRoundTripsEveryWrittenType) {
     cv::Mat image(37, 53, type);
     rng.fill(image, cv::RNG::UNIFORM, 0, type == CV_16UC1 ? 65536 : 256);
     for (const auto strategy :
-         {PngStrategy::kDefault, PngStrategy::kHuffmanOnly, PngStrategy::kRle}) {
+         {PngStrategy::kDefault, PngStrategy::kUpRows, PngStrategy::kHuffmanOnly, PngStrategy::kRle}) {
       const auto file = dir / "image.png";
       WriteBytes(file, EncodePng(image, 1, strategy));
       ExpectSameImage(ReadImage(file, ImageMode::kUnchanged), image, "own reader");

@@ -32,8 +32,12 @@ class KeypointLifter {
   // reading nearest to `pt` within the window; 0 when none.
   double DepthAt(const cv::Mat& depth, const cv::Point2f& pt) const;
 
+  // Makes the map below when the camera has distortion (once; copies share it).
+  void MakeDistortionMap();
+
   core::CameraIntrinsics k_;
-  // Unregistered depth with distortion: the distorted depth pixel of each undistorted one.
+  // Unregistered depth with distortion: the distorted depth pixel of each undistorted one (only
+  // with a colour pinhole: registered depth is looked up at the detected pixel).
   std::shared_ptr<const cv::Mat> map_x_, map_y_;
   int window_;
   double min_depth_, max_depth_;

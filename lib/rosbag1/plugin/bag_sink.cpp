@@ -1,4 +1,5 @@
-#include "headway/rosbag1/bag_writer.hpp"
+// libheadway_rosbag.so, its writing side (BagSink over rosbag::Bag) and the exported table.
+#include "plugin_api.hpp"
 
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
@@ -14,6 +15,9 @@
 #include "ros_time.hpp"
 
 namespace headway::rosbag1 {
+
+std::unique_ptr<io::RecordingReader> OpenRosBag(const std::filesystem::path& bag);
+
 namespace {
 
 using internal::ToTime;
@@ -25,32 +29,39 @@ std_msgs::Header Header(double stamp, const std::string& frame) {
   return h;
 }
 
-}  // namespace
+class RosBagSink : public BagSink {
+ public:
+  explicit RosBagSink(const std::filesystem::path& bag) {
+    try {
+      bag_.open(bag.string(), rosbag::bagmode::Write);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(bag.string() + ": cannot create the bag: " + e.what());
+    }
+  }
+  void Write(const std::string& topic, const io::RecordedImage& image,
+             const std::string& frame) override;
+  void Write(const std::string& topic, const io::RecordedCameraInfo& info,
+             const std::string& frame) override;
+  void Write(const std::string& topic, const core::LaserScan& scan,
+             const std::string& frame) override;
+  void Write(const std::string& topic, const io::RecordedOdometry& odometry,
+             const std::string& frame, const std::string& child) override;
+  void Write(const std::string& topic,
+             const std::vector<io::RecordedTransform>& transforms) override;
+  void Close() override { bag_.close(); }
 
-struct BagWriter::Impl {
-  rosbag::Bag bag;
+ private:
+  rosbag::Bag bag_;
 };
 
-BagWriter::BagWriter(const std::filesystem::path& bag) : impl_(std::make_unique<Impl>()) {
-  try {
-    impl_->bag.open(bag.string(), rosbag::bagmode::Write);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(bag.string() + ": cannot create the bag: " + e.what());
-  }
-}
-
-BagWriter::~BagWriter() = default;
-
-void BagWriter::Close() { impl_->bag.close(); }
-
-void BagWriter::Write(const std::string& topic, const io::RecordedImage& image,
+void RosBagSink::Write(const std::string& topic, const io::RecordedImage& image,
                       const std::string& frame) {
   if (image.compressed) {
     sensor_msgs::CompressedImage m;
     m.header = Header(image.stamp, frame);
     m.format = image.format;
     m.data = image.data;
-    impl_->bag.write(topic, m.header.stamp, m);
+    bag_.write(topic, m.header.stamp, m);
     return;
   }
   sensor_msgs::Image m;
@@ -61,10 +72,10 @@ void BagWriter::Write(const std::string& topic, const io::RecordedImage& image,
   m.encoding = image.encoding;
   m.is_bigendian = image.big_endian;
   m.data = image.data;
-  impl_->bag.write(topic, m.header.stamp, m);
+  bag_.write(topic, m.header.stamp, m);
 }
 
-void BagWriter::Write(const std::string& topic, const io::RecordedCameraInfo& info,
+void RosBagSink::Write(const std::string& topic, const io::RecordedCameraInfo& info,
                       const std::string& frame) {
   sensor_msgs::CameraInfo m;
   m.header = Header(info.stamp, frame);
@@ -76,10 +87,10 @@ void BagWriter::Write(const std::string& topic, const io::RecordedCameraInfo& in
   // P = [K | 0] and R = I, as for a monocular camera.
   m.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   m.P = {info.K[0], info.K[1], info.K[2], 0, info.K[3], info.K[4], info.K[5], 0, 0, 0, 1, 0};
-  impl_->bag.write(topic, m.header.stamp, m);
+  bag_.write(topic, m.header.stamp, m);
 }
 
-void BagWriter::Write(const std::string& topic, const core::LaserScan& scan,
+void RosBagSink::Write(const std::string& topic, const core::LaserScan& scan,
                       const std::string& frame) {
   sensor_msgs::LaserScan m;
   m.header = Header(scan.stamp, frame);
@@ -90,10 +101,10 @@ void BagWriter::Write(const std::string& topic, const core::LaserScan& scan,
   m.range_min = static_cast<float>(scan.range_min);
   m.range_max = static_cast<float>(scan.range_max);
   m.ranges = scan.ranges;
-  impl_->bag.write(topic, m.header.stamp, m);
+  bag_.write(topic, m.header.stamp, m);
 }
 
-void BagWriter::Write(const std::string& topic, const io::RecordedOdometry& o,
+void RosBagSink::Write(const std::string& topic, const io::RecordedOdometry& o,
                       const std::string& frame, const std::string& child) {
   nav_msgs::Odometry m;
   m.header = Header(o.stamp, frame);
@@ -103,10 +114,10 @@ void BagWriter::Write(const std::string& topic, const io::RecordedOdometry& o,
   m.pose.pose.position.x = t.x(), m.pose.pose.position.y = t.y(), m.pose.pose.position.z = t.z();
   m.pose.pose.orientation.x = q.x(), m.pose.pose.orientation.y = q.y();
   m.pose.pose.orientation.z = q.z(), m.pose.pose.orientation.w = q.w();
-  impl_->bag.write(topic, m.header.stamp, m);
+  bag_.write(topic, m.header.stamp, m);
 }
 
-void BagWriter::Write(const std::string& topic,
+void RosBagSink::Write(const std::string& topic,
                       const std::vector<io::RecordedTransform>& transforms) {
   if (transforms.empty()) return;
   tf2_msgs::TFMessage m;
@@ -122,7 +133,19 @@ void BagWriter::Write(const std::string& topic,
     t.transform.rotation.z = q.z(), t.transform.rotation.w = q.w();
     m.transforms.push_back(t);
   }
-  impl_->bag.write(topic, m.transforms.front().header.stamp, m);
+  bag_.write(topic, m.transforms.front().header.stamp, m);
 }
 
+std::unique_ptr<BagSink> CreateRosBag(const std::filesystem::path& bag) {
+  return std::make_unique<RosBagSink>(bag);
+}
+
+constexpr BagPluginApi kApi{kBagPluginAbi, OpenRosBag, CreateRosBag};
+
+}  // namespace
 }  // namespace headway::rosbag1
+
+extern "C" __attribute__((visibility("default"))) const headway::rosbag1::BagPluginApi*
+headway_rosbag_plugin_api() {
+  return &headway::rosbag1::kApi;
+}

@@ -1,4 +1,5 @@
-#include "headway/rosbag1/bag_reader.hpp"
+// libheadway_rosbag.so, its reading side: io::RecordingReader over Debian's librosbag-storage.
+#include "plugin_api.hpp"
 
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
@@ -16,6 +17,9 @@
 #include "ros_time.hpp"
 
 namespace headway::rosbag1 {
+
+std::unique_ptr<io::RecordingReader> OpenRosBag(const std::filesystem::path& bag);
+
 namespace {
 
 using internal::Seconds;
@@ -153,7 +157,7 @@ class BagReader : public io::RecordingReader {
 
 }  // namespace
 
-std::unique_ptr<io::RecordingReader> OpenBag(const std::filesystem::path& bag) {
+std::unique_ptr<io::RecordingReader> OpenRosBag(const std::filesystem::path& bag) {
   return std::make_unique<BagReader>(bag);
 }
 
