@@ -4,10 +4,49 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <condition_variable>
 #include <cstdint>
 #include <cstdlib>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 namespace headway::apps {
+namespace {
+
+// glibc gives each thread that allocates an arena of its own (up to 8 a core), whose first heap
+// is a 64 MB region aligned to 64 MB (arena.c, HEAP_MAX_SIZE), mapped as it grows; an arena
+// outlives its thread and goes to the next new thread. Creating them now, all at once, and
+// advising their regions, gives the worker threads of every stage (extract, odometry, octree,
+// OpenCV's and Ceres's pools) huge pages as glibc's own glibc.malloc.hugetlb=1 tunable does,
+// which only the environment can set. Where the layout differs (another libc), the advice
+// lands on a region it does not cover and fails, which changes nothing.
+void AdviseThreadArenas() {
+  constexpr std::uintptr_t kHeapMax = std::uintptr_t{64} << 20;
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned count = std::min(2u * cores, 16u);
+  std::mutex mutex;
+  std::condition_variable all_started;
+  unsigned started = 0;
+  std::vector<std::thread> threads;
+  for (unsigned i = 0; i < count; ++i) {
+    threads.emplace_back([&] {
+      void* volatile block = std::malloc(64);  // this thread's arena, new while all others live
+      const auto heap = reinterpret_cast<std::uintptr_t>(block) & ~(kHeapMax - 1);
+      std::unique_lock<std::mutex> lock(mutex);
+      ++started;
+      all_started.notify_all();
+      all_started.wait(lock, [&] { return started == count; });
+      lock.unlock();
+      madvise(reinterpret_cast<void*>(heap), kHeapMax, MADV_HUGEPAGE);
+      std::free(block);
+    });
+  }
+  for (auto& t : threads) t.join();
+}
+
+}  // namespace
 
 void SetUpHeap() {
   if (const char* off = std::getenv("HEADWAY_NO_HUGEPAGES"); off != nullptr && *off == '1') {
@@ -28,6 +67,7 @@ void SetUpHeap() {
   const std::uintptr_t hi = after & ~(kHugePage - 1);
   // Advice only: where THP is off or the call fails, the heap simply keeps 4 KB pages.
   if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+  AdviseThreadArenas();
 }
 
 }  // namespace headway::apps

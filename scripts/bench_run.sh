@@ -22,10 +22,10 @@ for seq in "$@"; do
   start=$(date +%s.%N)
   # shellcheck disable=SC2086
   "$H" run "$seq" --out "$ws" -q $RUN_FLAGS
-  wall=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
+  wall=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.2f", b - a }')
   frames=$(grep -vc '^#' "$ws/odometry.txt")
   keyframes=$(grep -vc '^#' "$ws/keyframes.txt")
-  span=$(awk '!/^#/ { if (first == "") first = $1; last = $1 } END { printf "%.1f", last - first }' "$seq/rgb.txt")
+  span=$(awk '!/^#/ { if (first == "") first = $1; last = $1 } END { printf "%.2f", last - first }' "$seq/rgb.txt")
   rates=$(jq -r --argjson n "$frames" '
     def r(x): ([.stages[] | select(.name == x and .seconds > 0) | $n / .seconds | round | tostring]
                | first) // "-";

@@ -26,18 +26,29 @@ namespace {
 constexpr std::size_t kMaxPixels = std::size_t{1} << 26;
 constexpr std::size_t kMaxDeflateRatio = 1040;
 
-std::vector<std::uint8_t> ReadFileBytes(const std::filesystem::path& file) {
+using internal::ByteSpan;
+
+// The file's bytes in a buffer kept per thread (valid until the thread's next call): a fresh
+// zero-filled vector for every frame cost its memset and page faults. Empty when the file cannot
+// be read.
+ByteSpan ReadFileBytes(const std::filesystem::path& file) {
+  thread_local std::unique_ptr<std::uint8_t[]> buffer;
+  thread_local std::size_t capacity = 0;
   std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) return {};
   const std::streamoff size = in.tellg();
   if (size <= 0) return {};
-  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  const auto n = static_cast<std::size_t>(size);
+  if (n > capacity) {
+    buffer.reset(new std::uint8_t[n]);
+    capacity = n;
+  }
   in.seekg(0);
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) return {};
-  return bytes;
+  if (!in.read(reinterpret_cast<char*>(buffer.get()), size)) return {};
+  return {buffer.get(), n};
 }
 
-bool StartsWith(const std::vector<std::uint8_t>& bytes, std::initializer_list<std::uint8_t> magic) {
+bool StartsWith(ByteSpan bytes, std::initializer_list<std::uint8_t> magic) {
   return bytes.size() >= magic.size() && std::equal(magic.begin(), magic.end(), bytes.begin());
 }
 
@@ -71,7 +82,7 @@ struct PngState {
   std::vector<png_bytep> rows;
 };
 
-cv::Mat DecodePng(const std::vector<std::uint8_t>& bytes, ImageMode mode) {
+cv::Mat DecodePng(ByteSpan bytes, ImageMode mode) {
   // Depth and RGB colour: the same pixels as libpng's, faster (png_direct.hpp); anything else,
   // libpng.
   cv::Mat direct = internal::DecodePngDirect(bytes, mode, kMaxPixels,
@@ -168,7 +179,7 @@ struct JpegState {
 }
 void JpegMessage(j_common_ptr) {}
 
-cv::Mat DecodeJpeg(const std::vector<std::uint8_t>& bytes, ImageMode mode) {
+cv::Mat DecodeJpeg(ByteSpan bytes, ImageMode mode) {
   const auto state = std::make_unique<JpegState>();
   jpeg_decompress_struct& cinfo = state->cinfo;
   cinfo.err = jpeg_std_error(&state->error);
@@ -208,7 +219,7 @@ cv::Mat DecodeJpeg(const std::vector<std::uint8_t>& bytes, ImageMode mode) {
 // ---- PGM / PPM ----------------------------------------------------------------------------
 
 // Next header integer after whitespace and '#' comments; -1 when there is none.
-long PnmHeaderInt(const std::vector<std::uint8_t>& bytes, std::size_t& pos) {
+long PnmHeaderInt(ByteSpan bytes, std::size_t& pos) {
   while (pos < bytes.size()) {
     if (bytes[pos] == '#') {
       while (pos < bytes.size() && bytes[pos] != '\n') ++pos;
@@ -227,7 +238,7 @@ long PnmHeaderInt(const std::vector<std::uint8_t>& bytes, std::size_t& pos) {
   return digits > 0 ? value : -1;
 }
 
-cv::Mat DecodePnm(const std::vector<std::uint8_t>& bytes, ImageMode mode) {
+cv::Mat DecodePnm(ByteSpan bytes, ImageMode mode) {
   const int channels = bytes[1] == '6' ? 3 : 1;
   std::size_t pos = 2;
   const long width = PnmHeaderInt(bytes, pos);
@@ -266,7 +277,7 @@ cv::Mat DecodePnm(const std::vector<std::uint8_t>& bytes, ImageMode mode) {
 }  // namespace
 
 cv::Mat ReadImage(const std::filesystem::path& file, ImageMode mode) {
-  const std::vector<std::uint8_t> bytes = ReadFileBytes(file);
+  const ByteSpan bytes = ReadFileBytes(file);
   if (StartsWith(bytes, {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'}))
     return DecodePng(bytes, mode);
   if (StartsWith(bytes, {0xff, 0xd8, 0xff})) return DecodeJpeg(bytes, mode);

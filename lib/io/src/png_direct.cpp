@@ -81,7 +81,7 @@ bool Unfilter(std::uint8_t* rows, std::size_t stride, std::size_t height) {
 
 }  // namespace
 
-cv::Mat DecodePngDirect(const std::vector<std::uint8_t>& bytes, ImageMode mode,
+cv::Mat DecodePngDirect(ByteSpan bytes, ImageMode mode,
                         std::size_t max_pixels, std::size_t max_image_bytes) {
   const std::uint8_t* p = bytes.data();
   const std::size_t n = bytes.size();
@@ -140,7 +140,8 @@ cv::Mat DecodePngDirect(const std::vector<std::uint8_t>& bytes, ImageMode mode,
   const std::size_t expected = static_cast<std::size_t>(height) * (stride + 1);
   thread_local const Decompressor inflater;
   if (inflater.d == nullptr) return {};
-  rows.resize(expected);
+  // Grown, never shrunk: alternating depth and colour frames would zero the difference each time.
+  if (rows.size() < expected) rows.resize(expected);
   std::size_t in_used = 0, out_made = 0;
   if (libdeflate_zlib_decompress_ex(inflater.d, stream.data(), stream.size(), rows.data(), expected,
                                     &in_used, &out_made) != LIBDEFLATE_SUCCESS ||

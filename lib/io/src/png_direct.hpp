@@ -13,6 +13,24 @@
 
 namespace headway::io::internal {
 
+// Bytes the decoders read: a file's, held by ReadImage, or a vector's.
+class ByteSpan {
+ public:
+  ByteSpan() = default;
+  ByteSpan(const std::uint8_t* data, std::size_t size) : data_(data), size_(size) {}
+  ByteSpan(const std::vector<std::uint8_t>& v) : data_(v.data()), size_(v.size()) {}  // NOLINT
+  const std::uint8_t* data() const { return data_; }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  std::uint8_t operator[](std::size_t i) const { return data_[i]; }
+  const std::uint8_t* begin() const { return data_; }
+  const std::uint8_t* end() const { return data_ + size_; }
+
+ private:
+  const std::uint8_t* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
 // The image as ReadImage gives it in `mode` when `bytes` is a PNG that this path decodes exactly
 // as libpng does there:
 // - 16-bit greyscale, kUnchanged: CV_16UC1 in host byte order;
@@ -25,7 +43,7 @@ namespace headway::io::internal {
 // chunk besides IHDR, IDAT and IEND. Anything else gives an empty Mat, and the caller decodes
 // with libpng, which reports its own errors. `max_pixels` and `max_image_bytes` bound what a
 // header may make it allocate.
-cv::Mat DecodePngDirect(const std::vector<std::uint8_t>& bytes, ImageMode mode,
+cv::Mat DecodePngDirect(ByteSpan bytes, ImageMode mode,
                         std::size_t max_pixels, std::size_t max_image_bytes);
 
 }  // namespace headway::io::internal
