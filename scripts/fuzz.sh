@@ -15,7 +15,7 @@ for p in clang-14 libclang-rt-14-dev; do
 done
 CC=clang-14 CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DHEADWAY_FUZZ=ON -DHEADWAY_BUILD_TESTS=OFF >/dev/null
-readers="tum imagelist g2o carmen lasertxt features matches mapyaml pgm image camera obstacles config"
+readers="tum imagelist g2o carmen lasertxt features matches mapyaml pgm image pcd camera obstacles config"
 targets=""
 for r in $readers; do targets="$targets fuzz_$r"; done
 cmake --build build-fuzz -j "$(nproc)" --target $targets
@@ -43,6 +43,7 @@ seed image "$(ls "$DATA"/tum/*/rgb/*.png 2>/dev/null | head -1)" \
   "$(ls "$DATA"/rgbd/7scenes*/rgb/* 2>/dev/null | head -1)" \
   "$(ls "$DATA"/rgbd/7scenes*/depth/* 2>/dev/null | head -1)"
 printf 'P6\n2 1\n255\n\x00\x7f\xcd\xfe\x10\x20' >build-fuzz/corpus/image/two.ppm
+seed pcd tests/unit/io/data/pcl_written.pcd
 seed camera datasets/*.yaml
 printf 'fx: 517.3\nfy: 516.5\ncx: 318.6\ncy: 255.3\ndepth_scale: 5000\nwidth: 640\nheight: 480\ndistortion: [0.26, -0.95, 0, 0, 1.16]\n' >build-fuzz/corpus/camera/camera.yaml
 seed obstacles

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <string_view>
 
 #include "headway/io/config.hpp"
 #include "headway/io/feature_io.hpp"
@@ -20,6 +21,7 @@
 #include "headway/io/roadway_io.hpp"
 #include "headway/io/sequence.hpp"
 #include "headway/io/trajectory_io.hpp"
+#include "pcd_direct.hpp"
 
 namespace fs = std::filesystem;
 using namespace headway;
@@ -116,6 +118,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
            {io::ImageMode::kGray, io::ImageMode::kColor, io::ImageMode::kUnchanged}) {
         io::ReadImage(Scratch() / "image", mode);
       }
+    } else if (reader == "pcd") {
+      // Headway's own PCD layout (lib/io/src/pcd_direct.hpp), decoded in memory; what it leaves
+      // goes to PCL's reader, which is not Headway's to fuzz.
+      (void)io::internal::DecodeOwnPcd(
+          std::string_view(reinterpret_cast<const char*>(data), size));
     } else if (reader == "camera") {
       Write(Scratch() / "camera.yaml", data, size);
       io::ReadCameraYaml(Scratch() / "camera.yaml");

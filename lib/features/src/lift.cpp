@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <opencv2/calib3d.hpp>
 
 namespace headway::features {
@@ -12,24 +13,22 @@ KeypointLifter::KeypointLifter(const core::CameraIntrinsics& camera, const Extra
       window_(options.depth_window),
       min_depth_(options.min_depth),
       max_depth_(options.max_depth) {
-  if (k_.color) MakeDistortionMap();
+  if (k_.HasDistortion()) map_ = std::make_shared<DistortionMap>();
 }
 
-void KeypointLifter::MakeDistortionMap() {
-  if (!k_.HasDistortion() || map_x_) return;
-  const cv::Matx33d K(k_.fx, 0, k_.cx, 0, k_.fy, k_.cy, 0, 0, 1);
-  const std::vector<double> dist(k_.distortion.begin(), k_.distortion.end());
-  auto mx = std::make_shared<cv::Mat>(), my = std::make_shared<cv::Mat>();
-  cv::initUndistortRectifyMap(K, dist, cv::noArray(), K, cv::Size(k_.width, k_.height), CV_32FC1,
-                              *mx, *my);
-  map_x_ = mx;
-  map_y_ = my;
+const KeypointLifter::DistortionMap& KeypointLifter::Map() const {
+  std::call_once(map_->made, [this] {
+    const cv::Matx33d K(k_.fx, 0, k_.cx, 0, k_.fy, k_.cy, 0, 0, 1);
+    const std::vector<double> dist(k_.distortion.begin(), k_.distortion.end());
+    cv::initUndistortRectifyMap(K, dist, cv::noArray(), K, cv::Size(k_.width, k_.height),
+                                CV_32FC1, map_->x, map_->y);
+  });
+  return *map_;
 }
 
 KeypointLifter KeypointLifter::WithColor(const core::Pinhole& color) const {
   KeypointLifter out(*this);
   out.k_.color = color;
-  out.MakeDistortionMap();
   return out;
 }
 
@@ -41,14 +40,15 @@ Eigen::Vector3f KeypointLifter::Lift(const cv::Mat& depth, float u, float v,
     ray = *k_.color;
     at.x = static_cast<float>(k_.cx + (u - ray.cx) * k_.fx / ray.fx);
     at.y = static_cast<float>(k_.cy + (v - ray.cy) * k_.fy / ray.fy);
-    if (map_x_) {
+    if (map_) {
       // The map is smooth: its value at the nearest pixel, moved by the remainder.
+      const DistortionMap& map = Map();
       const int iu = static_cast<int>(std::lround(at.x)), iv = static_cast<int>(std::lround(at.y));
-      if (iu < 0 || iv < 0 || iu >= map_x_->cols || iv >= map_x_->rows) {
+      if (iu < 0 || iv < 0 || iu >= map.x.cols || iv >= map.x.rows) {
         return Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
       }
-      at = cv::Point2f(map_x_->at<float>(iv, iu) + (at.x - static_cast<float>(iu)),
-                       map_y_->at<float>(iv, iu) + (at.y - static_cast<float>(iv)));
+      at = cv::Point2f(map.x.at<float>(iv, iu) + (at.x - static_cast<float>(iu)),
+                       map.y.at<float>(iv, iu) + (at.y - static_cast<float>(iv)));
     }
   }
   const double z = DepthAt(depth, at);

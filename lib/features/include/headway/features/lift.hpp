@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <mutex>
 #include <opencv2/core.hpp>
 
 #include "headway/core/camera.hpp"
@@ -32,13 +33,17 @@ class KeypointLifter {
   // reading nearest to `pt` within the window; 0 when none.
   double DepthAt(const cv::Mat& depth, const cv::Point2f& pt) const;
 
-  // Makes the map below when the camera has distortion (once; copies share it).
-  void MakeDistortionMap();
+  // With distortion: the distorted depth pixel of each undistorted one, for unregistered depth
+  // (registered depth is looked up at the detected pixel). Made on first use (thread-safe; 4-7 ms
+  // at 640 x 480) and shared by copies: WithColor's lifters of the colour-focal search use one.
+  struct DistortionMap {
+    std::once_flag made;
+    cv::Mat x, y;
+  };
+  const DistortionMap& Map() const;
 
   core::CameraIntrinsics k_;
-  // Unregistered depth with distortion: the distorted depth pixel of each undistorted one (only
-  // with a colour pinhole: registered depth is looked up at the detected pixel).
-  std::shared_ptr<const cv::Mat> map_x_, map_y_;
+  std::shared_ptr<DistortionMap> map_;  // null without distortion
   int window_;
   double min_depth_, max_depth_;
 };
