@@ -15,10 +15,11 @@ for f in cloud.pcd map.bt octree_grid.pgm octree_grid.yaml octree_summary.txt; d
 done
 head -c 200 "$WS/cloud.pcd" | grep -q "DATA binary_compressed" || fail "cloud.pcd not binary compressed"
 grep -q "FIELDS x y z rgb" "$WS/cloud.pcd" || fail "cloud.pcd has no colour"
-# Every frame is considered: inserted, or left out as repeating the last one's rays (min_shift).
+# Every frame is considered: inserted, or left out as repeating the last one's rays (min_shift,
+# one voxel: 306 of the 600 hand-held frames at 30 Hz move the readings less; 126 at half a voxel).
 awk '$1 == "frames:" { n += $2 } $1 == "frames_repeating:" { n += $2; r = $2 }
-     END { exit !(n == 600 && r < 300) }' "$WS/octree_summary.txt" ||
-  fail "not 600 frames inserted or repeating, or half of them repeating"
+     END { exit !(n == 600 && r < 400) }' "$WS/octree_summary.txt" ||
+  fail "not 600 frames inserted or repeating, or two thirds of them repeating"
 awk '$1 == "occupied_leaves:" { exit !($2 > 5000) }' "$WS/octree_summary.txt" ||
   fail "too few occupied leaves"
 if command -v bt2vrml >/dev/null; then

@@ -20,8 +20,8 @@ const KeypointLifter::DistortionMap& KeypointLifter::Map() const {
   std::call_once(map_->made, [this] {
     const cv::Matx33d K(k_.fx, 0, k_.cx, 0, k_.fy, k_.cy, 0, 0, 1);
     const std::vector<double> dist(k_.distortion.begin(), k_.distortion.end());
-    cv::initUndistortRectifyMap(K, dist, cv::noArray(), K, cv::Size(k_.width, k_.height),
-                                CV_32FC1, map_->x, map_->y);
+    cv::initUndistortRectifyMap(K, dist, cv::noArray(), K, cv::Size(k_.width, k_.height), CV_32FC1,
+                                map_->x, map_->y);
   });
   return *map_;
 }

@@ -64,7 +64,8 @@ std::string EncodePcdBinaryCompressed(const pointcloud::ColorCloud& cloud) {
   const std::size_t n = cloud.size();
   if (n > kMaxPoints) throw std::length_error("PCD: a cloud of more than 2^28 points");
   std::uint32_t width = cloud.width, height = cloud.height;
-  if (static_cast<std::size_t>(width) * height != n) width = static_cast<std::uint32_t>(n), height = 1;
+  if (static_cast<std::size_t>(width) * height != n)
+    width = static_cast<std::uint32_t>(n), height = 1;
   const auto& o = cloud.sensor_origin_;
   const auto& q = cloud.sensor_orientation_;
   std::string file = fmt::format(

@@ -81,8 +81,8 @@ bool Unfilter(std::uint8_t* rows, std::size_t stride, std::size_t height) {
 
 }  // namespace
 
-cv::Mat DecodePngDirect(ByteSpan bytes, ImageMode mode,
-                        std::size_t max_pixels, std::size_t max_image_bytes) {
+cv::Mat DecodePngDirect(ByteSpan bytes, ImageMode mode, std::size_t max_pixels,
+                        std::size_t max_image_bytes) {
   const std::uint8_t* p = bytes.data();
   const std::size_t n = bytes.size();
   if (n < 8 + 25 || std::memcmp(p, kSignature, 8) != 0) return {};

@@ -43,7 +43,7 @@ class ByteSpan {
 // chunk besides IHDR, IDAT and IEND. Anything else gives an empty Mat, and the caller decodes
 // with libpng, which reports its own errors. `max_pixels` and `max_image_bytes` bound what a
 // header may make it allocate.
-cv::Mat DecodePngDirect(ByteSpan bytes, ImageMode mode,
-                        std::size_t max_pixels, std::size_t max_image_bytes);
+cv::Mat DecodePngDirect(ByteSpan bytes, ImageMode mode, std::size_t max_pixels,
+                        std::size_t max_image_bytes);
 
 }  // namespace headway::io::internal

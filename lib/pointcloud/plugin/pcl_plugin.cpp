@@ -38,7 +38,8 @@ int ReadPcd(const char* file, ColorCloud& cloud, const char** missing) {
       }
     }
     cloud.clear();
-    if (static_cast<std::size_t>(blob.width) * blob.height != 0) pcl::fromPCLPointCloud2(blob, cloud);
+    if (static_cast<std::size_t>(blob.width) * blob.height != 0)
+      pcl::fromPCLPointCloud2(blob, cloud);
     // As pcl::io::loadPCDFile gives a typed cloud: with the header's VIEWPOINT.
     cloud.sensor_origin_ = origin;
     cloud.sensor_orientation_ = orientation;

@@ -144,8 +144,7 @@ ColorCloud RemoveStatisticalOutliers(const ColorCloud& in, int mean_k, double st
     auto work = [&]() {
       std::vector<int> nn_indices(kBlock * static_cast<std::size_t>(searcher_k));
       std::vector<float> nn_dists(kBlock * static_cast<std::size_t>(searcher_k));
-      for (std::size_t begin = next.fetch_add(kBlock); begin < m;
-           begin = next.fetch_add(kBlock)) {
+      for (std::size_t begin = next.fetch_add(kBlock); begin < m; begin = next.fetch_add(kBlock)) {
         const std::size_t count = std::min(m, begin + kBlock) - begin;
         ::flann::Matrix<float> queries(xyz.data() + 3 * begin, count, 3);
         ::flann::Matrix<int> found(nn_indices.data(), count, static_cast<std::size_t>(searcher_k));

@@ -3,7 +3,6 @@
 #include <stdexcept>
 
 #include "headway/core/plugin.hpp"
-
 #include "plugin_api.hpp"
 
 namespace headway::pointcloud {

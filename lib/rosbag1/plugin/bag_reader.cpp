@@ -1,6 +1,4 @@
 // libheadway_rosbag.so, its reading side: io::RecordingReader over Debian's librosbag-storage.
-#include "plugin_api.hpp"
-
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -14,6 +12,7 @@
 #include <map>
 
 #include "headway/io/error.hpp"
+#include "plugin_api.hpp"
 #include "ros_time.hpp"
 
 namespace headway::rosbag1 {

@@ -1,6 +1,4 @@
 // libheadway_rosbag.so, its writing side (BagSink over rosbag::Bag) and the exported table.
-#include "plugin_api.hpp"
-
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -12,6 +10,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "plugin_api.hpp"
 #include "ros_time.hpp"
 
 namespace headway::rosbag1 {
@@ -55,7 +54,7 @@ class RosBagSink : public BagSink {
 };
 
 void RosBagSink::Write(const std::string& topic, const io::RecordedImage& image,
-                      const std::string& frame) {
+                       const std::string& frame) {
   if (image.compressed) {
     sensor_msgs::CompressedImage m;
     m.header = Header(image.stamp, frame);
@@ -76,7 +75,7 @@ void RosBagSink::Write(const std::string& topic, const io::RecordedImage& image,
 }
 
 void RosBagSink::Write(const std::string& topic, const io::RecordedCameraInfo& info,
-                      const std::string& frame) {
+                       const std::string& frame) {
   sensor_msgs::CameraInfo m;
   m.header = Header(info.stamp, frame);
   m.width = info.width;
@@ -91,7 +90,7 @@ void RosBagSink::Write(const std::string& topic, const io::RecordedCameraInfo& i
 }
 
 void RosBagSink::Write(const std::string& topic, const core::LaserScan& scan,
-                      const std::string& frame) {
+                       const std::string& frame) {
   sensor_msgs::LaserScan m;
   m.header = Header(scan.stamp, frame);
   m.angle_min = static_cast<float>(scan.angle_min);
@@ -105,7 +104,7 @@ void RosBagSink::Write(const std::string& topic, const core::LaserScan& scan,
 }
 
 void RosBagSink::Write(const std::string& topic, const io::RecordedOdometry& o,
-                      const std::string& frame, const std::string& child) {
+                       const std::string& frame, const std::string& child) {
   nav_msgs::Odometry m;
   m.header = Header(o.stamp, frame);
   m.child_frame_id = child;
@@ -118,7 +117,7 @@ void RosBagSink::Write(const std::string& topic, const io::RecordedOdometry& o,
 }
 
 void RosBagSink::Write(const std::string& topic,
-                      const std::vector<io::RecordedTransform>& transforms) {
+                       const std::vector<io::RecordedTransform>& transforms) {
   if (transforms.empty()) return;
   tf2_msgs::TFMessage m;
   for (const auto& tr : transforms) {

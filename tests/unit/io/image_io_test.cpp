@@ -64,8 +64,8 @@ TEST(ImageIo, PngRoundTripsEveryWrittenType) {
   for (const int type : {CV_8UC1, CV_8UC3, CV_8UC4, CV_16UC1}) {
     cv::Mat image(37, 53, type);
     rng.fill(image, cv::RNG::UNIFORM, 0, type == CV_16UC1 ? 65536 : 256);
-    for (const auto strategy :
-         {PngStrategy::kDefault, PngStrategy::kUpRows, PngStrategy::kHuffmanOnly, PngStrategy::kRle}) {
+    for (const auto strategy : {PngStrategy::kDefault, PngStrategy::kUpRows,
+                                PngStrategy::kHuffmanOnly, PngStrategy::kRle}) {
       const auto file = dir / "image.png";
       WriteBytes(file, EncodePng(image, 1, strategy));
       ExpectSameImage(ReadImage(file, ImageMode::kUnchanged), image, "own reader");

@@ -115,7 +115,10 @@ TEST(BuildMaps, SimulatedRoadwayAgainstTrueSurfaces) {
   const core::CameraIntrinsics& camera = sim.recording.camera.intrinsics;
   OctreeOptions o;
   const auto frames = SelectMapFrames(sim.frames, sim.recording.groundtruth, nullptr, o);
-  ASSERT_EQ(frames.size(), sim.frames.size());
+  // At 3 Hz the machine moves its readings a voxel or more between frames, except where it
+  // stands or turns slowly (min_shift: 101 of 104 inserted; every frame at half a voxel).
+  ASSERT_LT(frames.size(), sim.frames.size());
+  ASSERT_GT(frames.size(), sim.frames.size() * 9 / 10);
   o.threads = 2;
   const OctreeResult r = BuildMaps(sim.frames, frames, camera, o);
   const auto f =

@@ -1,11 +1,12 @@
 #include "../../../lib/octree/src/voxel_accumulator.hpp"
-#include "headway/pointcloud/pcl_ops.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 #include <tuple>
+
+#include "headway/pointcloud/pcl_ops.hpp"
 
 namespace headway::octree::internal {
 namespace {

@@ -71,7 +71,9 @@ TEST(VoxelGrid, IsPclsVoxelGridToTheBit) {
       // A third on the plane x = 0.3 (a face of 5 cm voxels), a third on a 1 cm lattice, the
       // rest anywhere in a 4 x 3 x 2.5 m box.
       const int kind = k % 3;
-      p.x = offset + (kind == 0 ? 0.3f : kind == 1 ? 0.01f * static_cast<float>(k % 400) : 4.0f * u(rng) - 2.0f);
+      p.x = offset + (kind == 0   ? 0.3f
+                      : kind == 1 ? 0.01f * static_cast<float>(k % 400)
+                                  : 4.0f * u(rng) - 2.0f);
       p.y = offset + 3.0f * u(rng) - 1.5f;
       p.z = kind == 1 ? 0.05f * static_cast<float>(k % 50) : 2.5f * u(rng);
       p.r = static_cast<std::uint8_t>(colour(rng));

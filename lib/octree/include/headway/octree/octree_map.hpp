@@ -43,9 +43,10 @@ struct OctreeOptions {
   bool keyframes_only = false;
   // Voxels (0 = every frame): a frame is inserted only when some reading within max_range could
   // land this many voxels from where it would from the last inserted frame's pose, bounded by
-  // |t| + angle * max_range. Nearer than half a voxel, its rays cross the same voxels as the last
-  // inserted frame's and add only the same hits and misses again.
-  double min_shift = 0.5;
+  // |t| + angle * max_range. Nearer than one voxel, its readings fall in the voxels the last
+  // inserted frame's hit or their neighbours, and add the same hits and misses again (measured
+  // against 0.5 on every simulated sequence with its true surfaces and on 7-Scenes: docs/maps.md).
+  double min_shift = 1.0;
   // OctoMap's sensor model (its defaults): log-odds update with these hit/miss probabilities,
   // clamped to [clamp_min, clamp_max].
   double prob_hit = 0.7;
