@@ -119,9 +119,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         io::ReadImage(Scratch() / "image", mode);
       }
     } else if (reader == "pcd") {
-      // Headway's own PCD layout (lib/io/src/pcd_direct.hpp), decoded in memory; what it leaves
-      // goes to PCL's reader, which is not Headway's to fuzz.
-      (void)io::internal::DecodeOwnPcd(std::string_view(reinterpret_cast<const char*>(data), size));
+      // Headway's own PCD layout (lib/io/src/pcd_direct.hpp), decoded in memory, and the check
+      // of what may go to PCL's reader (which is not Headway's to fuzz).
+      const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+      (void)io::internal::DecodeOwnPcd(bytes);
+      (void)io::internal::PlausiblePcd(bytes);
     } else if (reader == "camera") {
       Write(Scratch() / "camera.yaml", data, size);
       io::ReadCameraYaml(Scratch() / "camera.yaml");

@@ -49,6 +49,9 @@ ColorCloud ReadPointCloudPcd(const std::filesystem::path& file) {
     std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (in.bad()) throw DataError(file, "", "cannot read");
     if (auto own = internal::DecodeOwnPcd(bytes)) return std::move(*own);
+    if (!internal::PlausiblePcd(bytes)) {
+      throw DataError(file, "", "not a readable PCD point cloud with x y z rgb");
+    }
   }
   auto read = pointcloud::ReadPcd(file.string());
   switch (read.status) {

@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <stdexcept>
 #include <vector>
 
@@ -49,15 +51,6 @@ bool Parse(std::string_view word, T& value) {
   return ec == std::errc() && end == word.data() + word.size();
 }
 
-bool WordsAre(const std::vector<std::string_view>& words, std::initializer_list<const char*> want) {
-  if (words.size() != want.size() + 1) return false;
-  std::size_t i = 1;
-  for (const char* w : want) {
-    if (words[i++] != w) return false;
-  }
-  return true;
-}
-
 }  // namespace
 
 std::string EncodePcdBinaryCompressed(const pointcloud::ColorCloud& cloud) {
@@ -95,61 +88,141 @@ std::string EncodePcdBinaryCompressed(const pointcloud::ColorCloud& cloud) {
   return file;
 }
 
-std::optional<pointcloud::ColorCloud> DecodeOwnPcd(std::string_view bytes) {
-  pointcloud::ColorCloud cloud;
+namespace {
+
+// A PCD header as written (v0.7, and v0.5/0.6 files that say COLUMNS): the words after each key,
+// up to and including the DATA line. Keys other than these are kept out (PCL skips them too).
+struct PcdHeader {
+  std::vector<std::string_view> version, fields, size, type, count, data;
+  std::optional<std::uint64_t> width, height, points;
+  std::optional<std::array<float, 7>> viewpoint;
+  std::size_t data_offset = 0;  // the first byte after the DATA line
+};
+
+// nullopt when there is no DATA line, a known key repeats, or WIDTH / HEIGHT / POINTS /
+// VIEWPOINT do not hold their numbers.
+std::optional<PcdHeader> ParseHeader(std::string_view bytes) {
+  PcdHeader h;
   std::size_t pos = 0;
-  std::uint32_t width = 0, height = 0;
-  std::uint64_t points = 0;
-  bool have_fields = false, have_size = false, have_type = false, have_count = false;
-  bool have_width = false, have_height = false, have_points = false;
-  while (true) {
+  // At most 64 KB of header: a PCD header is a dozen short lines.
+  while (pos < bytes.size() && pos < (std::size_t{1} << 16)) {
     const std::size_t end = bytes.find('\n', pos);
     if (end == std::string_view::npos) return std::nullopt;
     const std::string_view line = bytes.substr(pos, end - pos);
     pos = end + 1;
     if (line.empty() || line[0] == '#') continue;
-    const auto w = Words(line);
+    auto w = Words(line);
     if (w.empty()) continue;
     const std::string_view key = w[0];
+    w.erase(w.begin());
+    auto list = [&](std::vector<std::string_view>& into) {
+      if (!into.empty()) return false;
+      into = w;
+      return !into.empty();
+    };
+    auto number = [&](std::optional<std::uint64_t>& into) {
+      std::uint64_t v = 0;
+      if (into || w.size() != 1 || !Parse(w[0], v)) return false;
+      into = v;
+      return true;
+    };
+    bool ok = true;
     if (key == "VERSION") {
-      if (!WordsAre(w, {"0.7"})) return std::nullopt;
-    } else if (key == "FIELDS") {
-      if (!(have_fields = WordsAre(w, {"x", "y", "z", "rgb"}))) return std::nullopt;
+      ok = list(h.version);
+    } else if (key == "FIELDS" || key == "COLUMNS") {
+      ok = list(h.fields);
     } else if (key == "SIZE") {
-      if (!(have_size = WordsAre(w, {"4", "4", "4", "4"}))) return std::nullopt;
+      ok = list(h.size);
     } else if (key == "TYPE") {
-      if (!(have_type = WordsAre(w, {"F", "F", "F", "U"}))) return std::nullopt;
+      ok = list(h.type);
     } else if (key == "COUNT") {
-      if (!(have_count = WordsAre(w, {"1", "1", "1", "1"}))) return std::nullopt;
+      ok = list(h.count);
     } else if (key == "WIDTH") {
-      if (w.size() != 2 || !Parse(w[1], width)) return std::nullopt;
-      have_width = true;
+      ok = number(h.width);
     } else if (key == "HEIGHT") {
-      if (w.size() != 2 || !Parse(w[1], height)) return std::nullopt;
-      have_height = true;
+      ok = number(h.height);
     } else if (key == "POINTS") {
-      if (w.size() != 2 || !Parse(w[1], points)) return std::nullopt;
-      have_points = true;
+      ok = number(h.points);
     } else if (key == "VIEWPOINT") {
-      float v[7];
-      if (w.size() != 8) return std::nullopt;
-      for (int i = 0; i < 7; ++i) {
-        if (!Parse(w[static_cast<std::size_t>(i) + 1], v[i])) return std::nullopt;
-      }
-      cloud.sensor_origin_ = Eigen::Vector4f(v[0], v[1], v[2], 0.0f);
-      cloud.sensor_orientation_ = Eigen::Quaternionf(v[3], v[4], v[5], v[6]);
+      std::array<float, 7> v{};
+      ok = !h.viewpoint && w.size() == 7;
+      for (std::size_t i = 0; ok && i < 7; ++i) ok = Parse(w[i], v[i]);
+      if (ok) h.viewpoint = v;
     } else if (key == "DATA") {
-      if (!WordsAre(w, {"binary_compressed"})) return std::nullopt;
-      break;
-    } else {
-      return std::nullopt;
+      if (!list(h.data)) return std::nullopt;
+      h.data_offset = pos;
+      return h;
     }
+    if (!ok) return std::nullopt;
   }
-  if (!(have_fields && have_size && have_type && have_count && have_width && have_height &&
-        have_points) ||
-      static_cast<std::uint64_t>(width) * height != points || points == 0 || points > kMaxPoints) {
+  return std::nullopt;
+}
+
+bool Is(const std::vector<std::string_view>& words, std::initializer_list<const char*> want) {
+  if (words.size() != want.size()) return false;
+  std::size_t i = 0;
+  for (const char* w : want) {
+    if (words[i++] != w) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool PlausiblePcd(std::string_view bytes) {
+  const auto h = ParseHeader(bytes);
+  if (!h || h->fields.empty() || h->size.size() != h->fields.size() ||
+      h->type.size() != h->fields.size() ||
+      !(h->count.empty() || h->count.size() == h->fields.size()) || !h->width || !h->points ||
+      h->data.size() != 1) {
+    return false;
+  }
+  const std::uint64_t height = h->height.value_or(1);
+  if (*h->width > (std::uint64_t{1} << 32) || height > (std::uint64_t{1} << 32) ||
+      *h->width * height != *h->points) {
+    return false;
+  }
+  std::uint64_t point_bytes = 0;
+  for (std::size_t i = 0; i < h->fields.size(); ++i) {
+    std::uint64_t size = 0, count = 1;
+    if (!Parse(h->size[i], size) || !(size == 1 || size == 2 || size == 4 || size == 8)) {
+      return false;
+    }
+    if (!(h->type[i] == "I" || h->type[i] == "U" || h->type[i] == "F")) return false;
+    if (!h->count.empty() && (!Parse(h->count[i], count) || count == 0 || count > 1u << 20)) {
+      return false;
+    }
+    point_bytes += size * count;
+  }
+  const std::uint64_t left = bytes.size() - h->data_offset;
+  const std::string_view data = h->data[0];
+  if (data == "ascii") return true;
+  if (data == "binary") return *h->points <= left / point_bytes;
+  if (data == "binary_compressed") return left >= 8;
+  return false;
+}
+
+std::optional<pointcloud::ColorCloud> DecodeOwnPcd(std::string_view bytes) {
+  const auto h = ParseHeader(bytes);
+  if (!h || !(h->version.empty() || Is(h->version, {"0.7"})) ||
+      !Is(h->fields, {"x", "y", "z", "rgb"}) || !Is(h->size, {"4", "4", "4", "4"}) ||
+      !Is(h->type, {"F", "F", "F", "U"}) || !Is(h->count, {"1", "1", "1", "1"}) ||
+      !Is(h->data, {"binary_compressed"}) || !h->width || !h->height || !h->points ||
+      !h->viewpoint) {
     return std::nullopt;
   }
+  const std::uint64_t points = *h->points;
+  if (*h->width > 0xffffffffu || *h->height > 0xffffffffu || *h->width * *h->height != points ||
+      points == 0 || points > kMaxPoints) {
+    return std::nullopt;
+  }
+  pointcloud::ColorCloud cloud;
+  const auto& v = *h->viewpoint;
+  cloud.sensor_origin_ = Eigen::Vector4f(v[0], v[1], v[2], 0.0f);
+  cloud.sensor_orientation_ = Eigen::Quaternionf(v[3], v[4], v[5], v[6]);
+  const auto width = static_cast<std::uint32_t>(*h->width);
+  const auto height = static_cast<std::uint32_t>(*h->height);
+  std::size_t pos = h->data_offset;
   const std::size_t n = static_cast<std::size_t>(points);
   if (bytes.size() - pos < 8) return std::nullopt;
   const std::uint32_t packed = GetU32(bytes.data() + pos);

@@ -26,4 +26,10 @@ std::string EncodePcdBinaryCompressed(const pointcloud::ColorCloud& cloud);
 // finite. Anything else gives nullopt, and the caller reads the file with PCL.
 std::optional<pointcloud::ColorCloud> DecodeOwnPcd(std::string_view bytes);
 
+// Whether `bytes` could be a PCD that PCL's reader can be handed: a header with FIELDS, SIZE,
+// TYPE (and COUNT) of one length, sizes 1/2/4/8, types I/U/F, WIDTH x HEIGHT = POINTS and a DATA
+// line of ascii, binary (with the points' bytes after it) or binary_compressed (with its two
+// sizes). PCL 1.13's reader crashes on some files without them (a file of one word, no DATA).
+bool PlausiblePcd(std::string_view bytes);
+
 }  // namespace headway::io::internal

@@ -1,6 +1,7 @@
 // libheadway_pcl.so: the PCL calls behind pointcloud/pcl_ops.hpp, in a plugin loaded on demand.
 // Nothing may throw across the plugin boundary: every entry returns a status.
 
+#include <pcl/console/print.h>
 #include <pcl/conversions.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/filters/voxel_grid.h>
@@ -82,5 +83,8 @@ constexpr PluginApi kApi{kPluginAbi, SavePly, ReadPcd, VoxelGrid, OutlierRemoval
 
 extern "C" __attribute__((visibility("default"))) const headway::pointcloud::PluginApi*
 headway_pcl_plugin_api() {
+  // PCL prints its readers' complaints to stderr; a command reports a bad file in one line of
+  // its own (the status each entry returns).
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   return &headway::pointcloud::kApi;
 }

@@ -13,6 +13,7 @@
 #include <random>
 
 #include "headway/io/cloud_io.hpp"
+#include "headway/io/error.hpp"
 #include "headway/pointcloud/pcl_ops.hpp"
 #include "test_helpers.hpp"
 
@@ -127,6 +128,40 @@ TEST(PcdDirect, LeavesEveryOtherFileToPcl) {
         std::string()}) {
     EXPECT_FALSE(internal::DecodeOwnPcd(bad).has_value()) << bad.substr(0, 300);
   }
+}
+
+// What PCL's reader may be handed: every PCD PCL itself writes (binary compressed, binary,
+// ascii) and Headway's empty cloud; never a file PCL 1.13 crashes on or one whose header does not
+// add up.
+TEST(PcdDirect, HandsPclOnlyPlausibleFiles) {
+  const std::string good = internal::EncodePcdBinaryCompressed(Scatter(4, 100));
+  EXPECT_TRUE(internal::PlausiblePcd(good));
+  const std::string header =
+      "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\n"
+      "TYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\n";
+  EXPECT_TRUE(internal::PlausiblePcd(header + "DATA ascii\n1 2 3\n4 5 6\n"));
+  EXPECT_TRUE(internal::PlausiblePcd(header + "DATA binary\n" + std::string(24, '\0')));
+  EXPECT_FALSE(internal::PlausiblePcd(header + "DATA binary\n" + std::string(23, '\0')));
+  EXPECT_TRUE(internal::PlausiblePcd(  // v0.5: COLUMNS, no COUNT, no HEIGHT
+      "COLUMNS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n"));
+  const testing::TempDir dir;
+  WritePointCloudPcd(dir.path() / "empty.pcd", ColorCloud());
+  EXPECT_TRUE(internal::PlausiblePcd(Bytes(dir.path() / "empty.pcd")));
+  for (const std::string& bad :
+       {std::string("garbage\n"), std::string(), header, header + "DATA\n", header + "DATA lzma\n",
+        header + "DATA binary_compressed\n1234",
+        std::string("FIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n"),
+        std::string("FIELDS x y z\nSIZE 4 4 3\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n"),
+        std::string("FIELDS x y z\nSIZE 4 4 4\nTYPE F F Q\nWIDTH 1\nPOINTS 1\nDATA ascii\n"),
+        std::string("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nPOINTS 1\nDATA ascii\n"),
+        std::string(
+            "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1\nWIDTH 1\nPOINTS 1\nDATA ascii\n")}) {
+    EXPECT_FALSE(internal::PlausiblePcd(bad)) << bad;
+  }
+  // Through the reader: one line naming the file, no crash.
+  std::ofstream(dir.path() / "garbage.pcd") << "garbage\n";
+  testing::ExpectErrorContaining<DataError>([&] { ReadPointCloudPcd(dir.path() / "garbage.pcd"); },
+                                            "not a readable PCD");
 }
 
 }  // namespace
