@@ -15,11 +15,12 @@ for f in cloud.pcd map.bt octree_grid.pgm octree_grid.yaml octree_summary.txt; d
 done
 head -c 200 "$WS/cloud.pcd" | grep -q "DATA binary_compressed" || fail "cloud.pcd not binary compressed"
 grep -q "FIELDS x y z rgb" "$WS/cloud.pcd" || fail "cloud.pcd has no colour"
-# Every frame is considered: inserted, or left out as repeating the last one's rays (min_shift,
-# one voxel: 306 of the 600 hand-held frames at 30 Hz move the readings less; 126 at half a voxel).
-awk '$1 == "frames:" { n += $2 } $1 == "frames_repeating:" { n += $2; r = $2 }
-     END { exit !(n == 600 && r < 400) }' "$WS/octree_summary.txt" ||
-  fail "not 600 frames inserted or repeating, or two thirds of them repeating"
+# Every frame is considered: inserted, or left out as repeating the last one (cloud_min_shift);
+# of the inserted, fewer have their rays in the octree (min_shift).
+awk '$1 == "frames:" { n += $2; f = $2 } $1 == "frames_octree:" { o = $2 }
+     $1 == "frames_repeating:" { n += $2; r = $2 }
+     END { exit !(n == 600 && r < 300 && o > 0 && o < f) }' "$WS/octree_summary.txt" ||
+  fail "not 600 frames inserted or repeating, half of them repeating, or no fewer in the octree"
 awk '$1 == "occupied_leaves:" { exit !($2 > 5000) }' "$WS/octree_summary.txt" ||
   fail "too few occupied leaves"
 if command -v bt2vrml >/dev/null; then

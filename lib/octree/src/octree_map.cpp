@@ -215,7 +215,7 @@ FramePoints LoadFrame(const core::RgbdFrames& source, const MapFrame& f,
       if (range < o.min_range) continue;
       const Eigen::Vector3d p = T * p_cam;
       ++out.raw;
-      if (r % rays.ray_every == 0 && col % rays.ray_every == 0) {
+      if (f.rays && r % rays.ray_every == 0 && col % rays.ray_every == 0) {
         out.scan.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
                            static_cast<float>(p.z()));
       }
@@ -239,7 +239,7 @@ FramePoints LoadFrame(const core::RgbdFrames& source, const MapFrame& f,
     }
   }
   VoxelFilter(cloud, o.cloud_voxel, out.cloud);
-  if (o.discretize) ComputeUpdate(tree, o, out);
+  if (o.discretize && f.rays) ComputeUpdate(tree, o, out);
   return out;
 }
 
@@ -258,6 +258,7 @@ bool OctreeOptions::IsValid(std::string* why) const {
   need(o.pixel_step >= 1, "pixel_step must be >= 1");
   need(o.ray_spacing >= 0.0 && o.ray_spacing <= 100.0, "ray_spacing must be in [0, 100] voxels");
   need(o.min_shift >= 0.0, "min_shift must be >= 0");
+  need(o.cloud_min_shift >= 0.0, "cloud_min_shift must be >= 0");
   need(o.prob_hit > 0.5 && o.prob_hit < 1.0, "prob_hit must be in (0.5, 1)");
   need(o.prob_miss > 0.0 && o.prob_miss < 0.5, "prob_miss must be in (0, 0.5)");
   need(o.clamp_min > 0.0 && o.clamp_min < 0.5 && o.clamp_max > 0.5 && o.clamp_max < 1.0,
@@ -284,6 +285,7 @@ std::vector<MapFrame> SelectMapFrames(const core::RgbdFrames& source,
     }
   }
   std::vector<MapFrame> out;
+  std::optional<std::size_t> last_rays;  // in `out`
   for (std::size_t i = 0; i < source.size(); ++i) {
     if (!wanted[i]) continue;
     const double stamp = source.Stamp(i);
@@ -298,15 +300,20 @@ std::vector<MapFrame> SelectMapFrames(const core::RgbdFrames& source,
     if (std::abs(sp.stamp - stamp) > 1e-6) {
       if (auto p = T_map_camera.At(stamp)) m.T_map_camera = *p;
     }
-    if (!out.empty() && options.min_shift > 0) {
-      const core::Pose3 d = out.back().T_map_camera.Inverse() * m.T_map_camera;
-      const double shift = d.translation().norm() + d.Angle() * options.max_range;
-      if (shift < options.min_shift * options.resolution) {
+    // How far a reading within max_range could land from where it would from `from` (metres).
+    auto shift = [&](const MapFrame& from) {
+      const core::Pose3 d = from.T_map_camera.Inverse() * m.T_map_camera;
+      return d.translation().norm() + d.Angle() * options.max_range;
+    };
+    if (!out.empty()) {
+      m.rays = !last_rays || shift(out[*last_rays]) >= options.min_shift * options.resolution;
+      if (!m.rays && shift(out.back()) < options.cloud_min_shift * options.resolution) {
         if (repeating) ++*repeating;
         continue;
       }
     }
     out.push_back(m);
+    if (m.rays) last_rays = out.size() - 1;
   }
   return out;
 }
@@ -338,6 +345,8 @@ OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFram
   internal::VoxelAccumulator voxels(o.cloud_voxel);
   OctreeStats& s = result.stats;
   s.frames = frames.size();
+  s.frames_octree = static_cast<std::size_t>(
+      std::count_if(frames.begin(), frames.end(), [](const MapFrame& f) { return f.rays; }));
 
   // Chunks of frames loaded in parallel; each chunk is inserted in frame order on its own
   // thread while the next chunk loads (loading only reads the tree's key arithmetic, which

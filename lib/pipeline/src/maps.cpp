@@ -30,16 +30,17 @@ std::string OctreeSummary(const octree::OctreeStats& s, const fs::path& poses,
                           std::size_t repeating) {
   std::string buf;
   buf = fmt::sprintf(
-      "poses: %s\nframes: %zu\nframes_repeating: %zu\npoints_inserted: %zu\ncloud_points_raw: %zu\n"
+      "poses: %s\nframes: %zu\nframes_octree: %zu\nframes_repeating: %zu\npoints_inserted: %zu\n"
+      "cloud_points_raw: %zu\n"
       "cloud_points: %zu\noccupied_leaves: %zu\nfree_leaves: %zu\n"
       "cloud_points_voxel_input: %zu\nray_every: %d\nseconds_loading: %.3f\n"
       "seconds_octree: %.3f\n"
       "seconds_cloud: %.3f\nseconds_cloud_voxel: %.3f\nseconds_total: %.3f\n"
       "frames_per_second: %.2f\n",
-      poses.string().c_str(), s.frames, repeating, s.points_inserted, s.cloud_points_raw,
-      s.cloud_points, s.occupied_leaves, s.free_leaves, s.cloud_points_voxel_input, s.ray_every,
-      s.seconds_loading, s.seconds_octree, s.seconds_cloud, s.seconds_cloud_voxel, s.seconds_total,
-      s.frames / std::max(1e-9, s.seconds_total));
+      poses.string().c_str(), s.frames, s.frames_octree, repeating, s.points_inserted,
+      s.cloud_points_raw, s.cloud_points, s.occupied_leaves, s.free_leaves,
+      s.cloud_points_voxel_input, s.ray_every, s.seconds_loading, s.seconds_octree, s.seconds_cloud,
+      s.seconds_cloud_voxel, s.seconds_total, s.frames / std::max(1e-9, s.seconds_total));
   return buf;
 }
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -115,10 +116,14 @@ TEST(BuildMaps, SimulatedRoadwayAgainstTrueSurfaces) {
   const core::CameraIntrinsics& camera = sim.recording.camera.intrinsics;
   OctreeOptions o;
   const auto frames = SelectMapFrames(sim.frames, sim.recording.groundtruth, nullptr, o);
-  // At 3 Hz the machine moves its readings a voxel or more between frames, except where it
-  // stands or turns slowly (min_shift: 101 of 104 inserted; every frame at half a voxel).
-  ASSERT_LT(frames.size(), sim.frames.size());
-  ASSERT_GT(frames.size(), sim.frames.size() * 9 / 10);
+  // At 3 Hz the machine moves its readings half a voxel or more between frames: every frame goes
+  // into the cloud (cloud_min_shift); a voxel or more except where it stands or turns slowly:
+  // most go into the octree too (min_shift; 101 of 104).
+  ASSERT_EQ(frames.size(), sim.frames.size());
+  const auto with_rays =
+      std::count_if(frames.begin(), frames.end(), [](const MapFrame& m) { return m.rays; });
+  EXPECT_LT(with_rays, static_cast<long>(frames.size()));
+  EXPECT_GT(with_rays, static_cast<long>(frames.size() * 9 / 10));
   o.threads = 2;
   const OctreeResult r = BuildMaps(sim.frames, frames, camera, o);
   const auto f =

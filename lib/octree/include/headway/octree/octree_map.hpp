@@ -41,12 +41,17 @@ struct OctreeOptions {
   // rays hit the same voxels and add the same hits and misses again.
   double ray_spacing = 0.0;
   bool keyframes_only = false;
-  // Voxels (0 = every frame): a frame is inserted only when some reading within max_range could
-  // land this many voxels from where it would from the last inserted frame's pose, bounded by
-  // |t| + angle * max_range. Nearer than one voxel, its readings fall in the voxels the last
-  // inserted frame's hit or their neighbours, and add the same hits and misses again (measured
-  // against 0.5 on every simulated sequence with its true surfaces and on 7-Scenes: docs/maps.md).
+  // Voxels (0 = every frame): a frame's rays go into the octree only when some reading within
+  // max_range could land this many voxels from where it would from the pose of the last frame
+  // whose rays did, bounded by |t| + angle * max_range. Nearer than one voxel, its readings fall
+  // in the voxels that frame's hit or their neighbours, and add the same hits and misses again
+  // (measured against 0.5 on every simulated sequence with its true surfaces and on 7-Scenes:
+  // docs/maps.md).
   double min_shift = 1.0;
+  // The same rule for cloud.pcd, against the last frame in the cloud: half a voxel, so that the
+  // cloud the survey measures keeps the surface a frame a voxel away would add (one voxel lost
+  // 1.8-2.6 % of the observed true surface voxels on the simulated roadways).
+  double cloud_min_shift = 0.5;
   // OctoMap's sensor model (its defaults): log-odds update with these hit/miss probabilities,
   // clamped to [clamp_min, clamp_max].
   double prob_hit = 0.7;
@@ -84,6 +89,7 @@ void Fields(Io& io, OctreeOptions& o) {
   io.Field("ray_spacing", o.ray_spacing);
   io.Field("keyframes_only", o.keyframes_only);
   io.Field("min_shift", o.min_shift);
+  io.Field("cloud_min_shift", o.cloud_min_shift);
   io.Field("prob_hit", o.prob_hit);
   io.Field("prob_miss", o.prob_miss);
   io.Field("clamp_min", o.clamp_min);
@@ -105,11 +111,13 @@ struct MapFrame {
   std::size_t index = 0;  // in the source's frames
   double stamp = 0.0;     // seconds
   core::Pose3 T_map_camera;
+  bool rays = true;  // its rays go into the octree too; false: into the cloud only
 };
 
 // The sequence's frames that have a pose within max_pose_gap (interpolated), optionally only the
-// listed keyframe indices, less those that would repeat the last one's rays (min_shift; counted
-// in `repeating` when given). `T_map_camera` must be sorted by stamp.
+// listed keyframe indices, less those that would repeat the last ones (cloud_min_shift against
+// the last frame kept, counted in `repeating` when given); of those, `rays` where min_shift holds
+// against the last frame with rays. `T_map_camera` must be sorted by stamp.
 std::vector<MapFrame> SelectMapFrames(const core::RgbdFrames& source,
                                       const core::Trajectory& T_map_camera,
                                       const std::vector<std::size_t>* keyframes,
@@ -117,7 +125,8 @@ std::vector<MapFrame> SelectMapFrames(const core::RgbdFrames& source,
                                       std::size_t* repeating = nullptr);
 
 struct OctreeStats {
-  std::size_t frames = 0;
+  std::size_t frames = 0;                            // into the cloud
+  std::size_t frames_octree = 0;                     // of which their rays into the octree too
   std::size_t points_inserted = 0;                   // into the octree (after discretisation)
   std::size_t cloud_points_raw = 0;                  // back-projected, before any filter
   std::size_t cloud_points = 0;                      // in cloud.pcd
