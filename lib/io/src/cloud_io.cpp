@@ -11,6 +11,7 @@
 #include "headway/io/atomic_file.hpp"
 #include "headway/io/error.hpp"
 #include "pcd_direct.hpp"
+#include "text_reader.hpp"
 
 namespace headway::io {
 
@@ -45,9 +46,7 @@ ColorCloud ReadPointCloudPcd(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw DataError(file, "", "missing");
   {
     // The layout Headway writes is read here; any other PCD by PCL's reader.
-    std::ifstream in(file, std::ios::binary);
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) throw DataError(file, "", "cannot read");
+    const std::string bytes = internal::ReadWholeFile(file);
     if (auto own = internal::DecodeOwnPcd(bytes)) return std::move(*own);
     if (!internal::PlausiblePcd(bytes)) {
       throw DataError(file, "", "not a readable PCD point cloud with x y z rgb");

@@ -39,6 +39,8 @@ std::optional<std::string> ReadPlainFile(const std::filesystem::path& file) {
   return data;
 }
 
+}  // namespace
+
 std::string ReadWholeFile(const std::filesystem::path& file) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec)) throw DataError(file, "", "is a folder, not a file");
@@ -82,8 +84,6 @@ std::string ReadWholeFile(const std::filesystem::path& file) {
   if (close_status != Z_OK) throw DataError(file, "", "corrupt gzip stream");
   return data;
 }
-
-}  // namespace
 
 namespace {
 

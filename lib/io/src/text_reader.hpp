@@ -34,6 +34,11 @@ class TextFile {
   std::vector<TextLine> lines_;
 };
 
+// A file's bytes, plain or gunzipped (gzip detected by content): a regular file in one read of
+// its size; a stream checked as it is read (no NUL byte, under 4 GiB). Throws DataError naming
+// the file when it cannot be read or is a folder.
+std::string ReadWholeFile(const std::filesystem::path& file);
+
 // Reads a text file (plain or gzip-compressed; gzip is detected by content) and splits each line
 // on spaces, tabs and commas. Blank lines and lines whose first non-blank character is '#' are
 // dropped. Throws DataError when the file cannot be read or holds NUL bytes (binary garbage).
