@@ -298,7 +298,11 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
             bool dropped = false;
             info = Truncate(info, evidence_floor, dropped);
           }
-          found[a].push_back({ids[a], ids[b], icp.pose, info});
+          // ICP's information is about the source pose's parameters in the target's frame; the
+          // pose graph's residual is in the frame of the measured pose itself (T_ij^-1 T_i^-1 T_j):
+          // turned by the pair's relative heading, so that a pair seen at a right angle does not
+          // lend its across-corridor certainty to the other's along-corridor direction.
+          found[a].push_back({ids[a], ids[b], icp.pose, InFrameOf(icp.pose, info)});
         }
       }
     };

@@ -303,6 +303,51 @@ TEST(PairRefinement, PairsDoNotShrinkAFeaturelessCorridor) {
   EXPECT_NEAR(length(grown.graph), odometry_length, 0.05);
 }
 
+// The same corridor with the scanner turned 0.7 rad to the left at every other scan: a pair
+// between a straight and a turned scan pins the corridor's width and heading, which in the turned
+// scan's own frame (where the pose graph's residual lies) is neither its x nor its y. ICP's
+// information is about the pose in the straight scan's frame: taken as it is into the turned
+// one's, or its square root taken from its diagonal, it pinned part of the corridor's length at
+// the pairs' slide toward standing still, and the refined corridor came out shorter.
+TEST(PairRefinement, PairsAtAnAngleDoNotShrinkAFeaturelessCorridor) {
+  std::mt19937 rng(8);
+  const auto world = synthetic::Corridor(200.0, 3.0);
+  std::vector<core::Pose2> path;
+  for (int k = 0; k <= 80; ++k) path.emplace_back(60.0 + 0.25 * k, 0.2, k % 2 == 0 ? 0.0 : 0.7);
+  OdometryNoise noise;
+  noise.heading_drift = 0.0;
+  noise.seed = 4;
+  const auto odom = NoisyOdometry(path, noise);
+  core::PoseGraph2 graph;
+  std::vector<std::vector<Eigen::Vector2d>> points(path.size());
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const int id = static_cast<int>(k);
+    for (const auto& p : CastScan(world, path[k], 0.01, rng, 0.25 * k).Points()) {
+      points[k].push_back(p);
+    }
+    graph.vertices[id] = odom[k];
+    if (k > 0) {
+      // The motion model's uncertainty of a 0.25 m step, 10 % + 1 cm, in either direction (the
+      // steps are not along either scan's x).
+      graph.edges.push_back({id - 1, id, odom[k - 1].Inverse() * odom[k],
+                             Eigen::Vector3d(816, 816, 40000).asDiagonal()});
+    }
+  }
+  graph.fixed = {0};
+  auto length = [&](const core::PoseGraph2& g) {
+    return g.vertices.at(static_cast<int>(path.size()) - 1).x() - g.vertices.at(0).x();
+  };
+  const double odometry_length = length(graph);
+  const internal::PairRefineResult refined =
+      internal::RefineByScanPairs(graph, points, nullptr, nullptr, {}, {}, 2);
+  EXPECT_GT(refined.pairs, path.size() * 5);
+  EXPECT_NEAR(length(refined.graph), odometry_length, 0.05) << "odometry " << odometry_length;
+  for (const auto& [id, pose] : refined.graph.vertices) {
+    EXPECT_NEAR(pose.y(), 0.2, 0.05) << id;
+    EXPECT_NEAR(pose.theta(), path[static_cast<std::size_t>(id)].theta(), 0.005) << id;
+  }
+}
+
 // Two laps with drifting odometry: the front end and the loops keep the relative error small,
 // and the pairwise refinement lowers it further.
 TEST(LaserSlam, ClosesLoopsOnASyntheticHall) {
