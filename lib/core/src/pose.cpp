@@ -81,6 +81,21 @@ Vector6d Pose3::Log() const {
   return xi;
 }
 
+Matrix6d Pose3::Adjoint() const {
+  const Eigen::Matrix3d R = RotationMatrix();
+  Matrix6d A = Matrix6d::Zero();
+  A.topLeftCorner<3, 3>() = R;
+  A.topRightCorner<3, 3>() = Hat(t_) * R;
+  A.bottomRightCorner<3, 3>() = R;
+  return A;
+}
+
+Matrix6d RightPerturbationInformation(const Pose3& T, const Matrix6d& left) {
+  const Matrix6d A = T.Adjoint();
+  const Matrix6d right = A.transpose() * left * A;
+  return 0.5 * (right + right.transpose());
+}
+
 Pose3 Pose3::Inverse() const {
   const Eigen::Quaterniond qi = q_.conjugate();
   return Pose3(qi, -(qi * t_));

@@ -130,13 +130,15 @@ OdometryResult RunOdometry(const core::RgbdFrames& source, const core::CameraCon
       e.from = static_cast<int>(kf);
       e.to = static_cast<int>(k);
       e.T_from_to = since;
-      e.information = cov_since_kf[k].inverse();
+      // The registrations' covariance is of exp(d) T (their refinement's perturbation); the
+      // pose graph's residual perturbs T on the right.
+      e.information = core::RightPerturbationInformation(since, cov_since_kf[k].inverse());
       result.graph.edges.push_back(e);
       const std::size_t previous = kf;
       kf = k;
       if (window.enabled()) {
         const auto t0 = Clock::now();
-        const std::vector<std::size_t> dropped = window.Add(e, cov_since_kf[k]);
+        const std::vector<std::size_t> dropped = window.Add(e, e.information.inverse());
         // The partners' registrations, the first here and the others on threads of their own
         // when they use the features alone (PairRegistrar::Register); kept in partner order.
         const std::vector<std::size_t> partners = window.Partners();
@@ -170,8 +172,9 @@ OdometryResult RunOdometry(const core::RgbdFrames& source, const core::CameraCon
           extra.from = static_cast<int>(j);
           extra.to = static_cast<int>(k);
           extra.T_from_to = w.T_ref_cur;
-          extra.information = w.covariance.inverse();
-          if (window.Offer(extra, w.covariance, T_c0)) ++result.window_edges;
+          extra.information =
+              core::RightPerturbationInformation(w.T_ref_cur, w.covariance.inverse());
+          if (window.Offer(extra, extra.information.inverse(), T_c0)) ++result.window_edges;
         }
         window.Refine(&T_c0);
         result.times.window += Since(t0);
@@ -231,8 +234,9 @@ PairRegistration RegisterFramePair(const core::RgbdFrames& source,
   out.ok = true;
   out.inliers = static_cast<int>(ransac.inliers.size());
   out.T_a_b = refined.ok ? refined.T_ref_cur : ransac.T_ref_cur;
-  out.information =
-      refined.ok ? refined.information : internal::FeatureCovariance(out.inliers).inverse();
+  out.information = core::RightPerturbationInformation(
+      out.T_a_b,
+      refined.ok ? refined.information : internal::FeatureCovariance(out.inliers).inverse());
   return out;
 }
 

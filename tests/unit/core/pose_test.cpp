@@ -63,6 +63,27 @@ TEST(Pose3, InterpolateHalfway) {
   ExpectPoseNear(Interpolate(A, B, 1.0), B);
 }
 
+// T exp(xi) = exp(Ad(T) xi) T, and an information about the left perturbation, turned by
+// RightPerturbationInformation, weighs the same perturbation written on the right alike.
+TEST(Pose3, AdjointMovesAPerturbationFromRightToLeft) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 50; ++k) {
+    Vector6d a, xi;
+    for (int i = 0; i < 6; ++i) {
+      a[i] = 2.0 * u(rng);
+      xi[i] = 1e-3 * u(rng);
+    }
+    const Pose3 T = Pose3::Exp(a);
+    const Vector6d left = T.Adjoint() * xi;
+    ExpectPoseNear(T * Pose3::Exp(xi), Pose3::Exp(left) * T, 1e-12, 1e-12);
+    Matrix6d M = Matrix6d::Random();
+    const Matrix6d info = M * M.transpose();
+    const Matrix6d right = RightPerturbationInformation(T, info);
+    EXPECT_NEAR(xi.dot(right * xi), left.dot(info * left), 1e-12 * left.dot(info * left));
+  }
+}
+
 TEST(Pose2, ComposeInverseExpLog) {
   const Pose2 A(1.0, 2.0, 0.5), B(-0.3, 0.4, -2.0);
   const Pose2 I = A * A.Inverse();

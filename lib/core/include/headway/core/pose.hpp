@@ -34,6 +34,8 @@ class Pose3 {
   Eigen::Matrix3d RotationMatrix() const { return q_.toRotationMatrix(); }
   // Rotation angle in [0, pi] radians.
   double Angle() const;
+  // Ad(T) for xi = (rho, phi): T exp(xi) T^-1 = exp(Ad(T) xi); [[R, t^ R], [0, R]].
+  Matrix6d Adjoint() const;
 
   Pose3 operator*(const Pose3& other) const;
   Eigen::Vector3d operator*(const Eigen::Vector3d& p) const { return q_ * p + t_; }
@@ -45,6 +47,12 @@ class Pose3 {
 
 // Interpolates between a (s = 0) and b (s = 1): linear in translation, slerp in rotation.
 Pose3 Interpolate(const Pose3& a, const Pose3& b, double s);
+
+// Information about the perturbation of T on the left, exp(d) T (ICP's and RANSAC's refinement,
+// in the reference frame), as information about its perturbation on the right, T exp(d') (the
+// frame of the pose graph's residual ln(T_ij^-1 T_i^-1 T_j)): d = Ad(T) d', so the information
+// is Ad(T)^T left Ad(T).
+Matrix6d RightPerturbationInformation(const Pose3& T, const Matrix6d& left);
 
 // Planar pose (x, y in metres, theta in radians, normalised to (-pi, pi]).
 class Pose2 {

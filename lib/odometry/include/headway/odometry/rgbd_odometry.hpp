@@ -154,6 +154,7 @@ struct PairRegistration {
   bool ok = false;
   core::Pose3 T_a_b;  // frame b's camera in frame a's camera frame
   int inliers = 0;
+  // About T_a_b exp(d) (the pose graph residual's perturbation), translation first.
   core::Matrix6d information = core::Matrix6d::Zero();
 };
 PairRegistration RegisterFramePair(const core::RgbdFrames& source,
