@@ -246,36 +246,52 @@ TEST(PairRefinement, RecoversPerturbedPoses) {
   }
 }
 
-// A featureless corridor driven 20 m from odometry 5 % long: a scan pair pins nothing along it,
-// so the refined graph keeps the odometry's length there. Kept in full, the pairs' slide to where
-// the two scans' returns line up (where they were taken from the same place) shrank it.
-TEST(PairRefinement, PairsDoNotShrinkAFeaturelessCorridor) {
-  std::mt19937 rng(7);
+// Scans along `path` in a featureless 3 m corridor and the graph of odometry 5 % long (no heading
+// drift, seed 4) between them, each step weighted by `step_information`.
+struct CorridorDrive {
+  core::PoseGraph2 graph;
+  std::vector<std::vector<Eigen::Vector2d>> points;
+  // From the first vertex to the last, along the corridor.
+  double Length(const core::PoseGraph2& g) const {
+    return g.vertices.at(static_cast<int>(points.size()) - 1).x() - g.vertices.at(0).x();
+  }
+};
+CorridorDrive DriveCorridor(const std::vector<core::Pose2>& path, std::uint32_t seed,
+                            const Eigen::Matrix3d& step_information) {
+  std::mt19937 rng(seed);
   const auto world = synthetic::Corridor(200.0, 3.0);
-  std::vector<core::Pose2> path;
-  for (int k = 0; k <= 80; ++k) path.emplace_back(60.0 + 0.25 * k, 0.2, 0.0);
   OdometryNoise noise;
   noise.heading_drift = 0.0;
   noise.seed = 4;
   const auto odom = NoisyOdometry(path, noise);
-  core::PoseGraph2 graph;
-  std::vector<std::vector<Eigen::Vector2d>> points(path.size());
+  CorridorDrive d;
+  d.points.resize(path.size());
   for (std::size_t k = 0; k < path.size(); ++k) {
     const int id = static_cast<int>(k);
     for (const auto& p : CastScan(world, path[k], 0.01, rng, 0.25 * k).Points()) {
-      points[k].push_back(p);
+      d.points[k].push_back(p);
     }
-    graph.vertices[id] = odom[k];
+    d.graph.vertices[id] = odom[k];
     if (k > 0) {
-      // The motion model's along-step uncertainty, 10 % of 0.25 m + 1 cm.
-      graph.edges.push_back({id - 1, id, odom[k - 1].Inverse() * odom[k],
-                             Eigen::Vector3d(816, 2500, 40000).asDiagonal()});
+      d.graph.edges.push_back({id - 1, id, odom[k - 1].Inverse() * odom[k], step_information});
     }
   }
-  graph.fixed = {0};
-  auto length = [&](const core::PoseGraph2& g) {
-    return g.vertices.at(static_cast<int>(path.size()) - 1).x() - g.vertices.at(0).x();
-  };
+  d.graph.fixed = {0};
+  return d;
+}
+
+// A featureless corridor driven 20 m from odometry 5 % long: a scan pair pins nothing along it,
+// so the refined graph keeps the odometry's length there. Kept in full, the pairs' slide to where
+// the two scans' returns line up (where they were taken from the same place) shrank it.
+TEST(PairRefinement, PairsDoNotShrinkAFeaturelessCorridor) {
+  std::vector<core::Pose2> path;
+  for (int k = 0; k <= 80; ++k) path.emplace_back(60.0 + 0.25 * k, 0.2, 0.0);
+  // The motion model's along-step uncertainty, 10 % of 0.25 m + 1 cm.
+  const CorridorDrive drive =
+      DriveCorridor(path, 7, Eigen::Vector3d(816, 2500, 40000).asDiagonal());
+  const core::PoseGraph2& graph = drive.graph;
+  const std::vector<std::vector<Eigen::Vector2d>>& points = drive.points;
+  auto length = [&](const core::PoseGraph2& g) { return drive.Length(g); };
   const double odometry_length = length(graph);  // 21 m for 20 m
   PairRefineOptions options;
   const internal::PairRefineResult kept =
@@ -310,33 +326,14 @@ TEST(PairRefinement, PairsDoNotShrinkAFeaturelessCorridor) {
 // one's, or its square root taken from its diagonal, it pinned part of the corridor's length at
 // the pairs' slide toward standing still, and the refined corridor came out shorter.
 TEST(PairRefinement, PairsAtAnAngleDoNotShrinkAFeaturelessCorridor) {
-  std::mt19937 rng(8);
-  const auto world = synthetic::Corridor(200.0, 3.0);
   std::vector<core::Pose2> path;
   for (int k = 0; k <= 80; ++k) path.emplace_back(60.0 + 0.25 * k, 0.2, k % 2 == 0 ? 0.0 : 0.7);
-  OdometryNoise noise;
-  noise.heading_drift = 0.0;
-  noise.seed = 4;
-  const auto odom = NoisyOdometry(path, noise);
-  core::PoseGraph2 graph;
-  std::vector<std::vector<Eigen::Vector2d>> points(path.size());
-  for (std::size_t k = 0; k < path.size(); ++k) {
-    const int id = static_cast<int>(k);
-    for (const auto& p : CastScan(world, path[k], 0.01, rng, 0.25 * k).Points()) {
-      points[k].push_back(p);
-    }
-    graph.vertices[id] = odom[k];
-    if (k > 0) {
-      // The motion model's uncertainty of a 0.25 m step, 10 % + 1 cm, in either direction (the
-      // steps are not along either scan's x).
-      graph.edges.push_back({id - 1, id, odom[k - 1].Inverse() * odom[k],
-                             Eigen::Vector3d(816, 816, 40000).asDiagonal()});
-    }
-  }
-  graph.fixed = {0};
-  auto length = [&](const core::PoseGraph2& g) {
-    return g.vertices.at(static_cast<int>(path.size()) - 1).x() - g.vertices.at(0).x();
-  };
+  // The motion model's uncertainty of a 0.25 m step, 10 % + 1 cm, in either direction (the steps
+  // are not along either scan's x).
+  const CorridorDrive drive = DriveCorridor(path, 8, Eigen::Vector3d(816, 816, 40000).asDiagonal());
+  const core::PoseGraph2& graph = drive.graph;
+  const std::vector<std::vector<Eigen::Vector2d>>& points = drive.points;
+  auto length = [&](const core::PoseGraph2& g) { return drive.Length(g); };
   const double odometry_length = length(graph);
   const internal::PairRefineResult refined =
       internal::RefineByScanPairs(graph, points, nullptr, nullptr, {}, {}, 2);
