@@ -109,7 +109,14 @@ OdometryResult RunOdometry(const core::RgbdFrames& source, const core::CameraCon
     const std::size_t ref = reg.status.reference;
     T_ref[k] = reg.T_ref_cur;
     T_c0[k] = T_c0[ref] * reg.T_ref_cur;
-    cov_since_kf[k] = (ref == kf ? core::Matrix6d::Zero() : cov_since_kf[ref]) + reg.covariance;
+    // The registration's covariance is of exp(d) T_ref_cur, in the reference frame; chained from
+    // a frame after the keyframe it is carried into the keyframe's frame by Ad(T_kf_ref).
+    if (ref == kf) {
+      cov_since_kf[k] = reg.covariance;
+    } else {
+      const core::Matrix6d A = (T_c0[kf].Inverse() * T_c0[ref]).Adjoint();
+      cov_since_kf[k] = cov_since_kf[ref] + A * reg.covariance * A.transpose();
+    }
     result.status[k] = reg.status;
     if (progress) progress(k + 1, n);
     velocity = T_c0[k - 1].Inverse() * T_c0[k];
