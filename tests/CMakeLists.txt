@@ -75,7 +75,7 @@ headway_add_test(loopclose_test
 
 headway_add_test(octree_test
   SOURCES unit/octree/octree_test.cpp unit/octree/voxel_accumulator_test.cpp
-          unit/octree/log_odds_map_test.cpp
+          unit/octree/log_odds_map_test.cpp unit/octree/key_box_test.cpp
           unit/pointcloud/filters_test.cpp
   DEPENDS headway::octree headway_map_truth headway_sim_frames headway::io)
 

@@ -17,6 +17,7 @@
 #include "headway/core/error.hpp"
 #include "headway/core/options.hpp"
 #include "headway/pointcloud/filters.hpp"
+#include "key_box.hpp"
 #include "log_odds_map.hpp"
 #include "voxel_accumulator.hpp"
 
@@ -88,54 +89,6 @@ void VoxelFilter(const pointcloud::ColorCloud& in, double leaf, pointcloud::Colo
   out += b;
 }
 
-// The voxels a frame's rays traverse, as one bit each in the cube of keys within max_range of
-// the sensor (167^3 bits, 0.6 MB, at 5 cm and 4 m): std::unordered_set's node per key made the
-// hashing and its allocations half of the octree's time. Keys() lists them z, then y, then x.
-class KeyBox {
- public:
-  // nullopt when the cube would exceed kMaxBits (a fine resolution with a long range).
-  static std::optional<KeyBox> Around(const octomap::OcTreeKey& centre, int radius) {
-    const std::uint64_t side = 2 * static_cast<std::uint64_t>(radius) + 1;
-    if (side * side * side > kMaxBits) return std::nullopt;
-    KeyBox box;
-    box.side_ = static_cast<int>(side);
-    for (int a = 0; a < 3; ++a) box.lo_[a] = static_cast<int>(centre[a]) - radius;
-    box.bits_.assign((side * side * side + 63) / 64, 0);
-    return box;
-  }
-  // False when the key lies outside the cube.
-  bool Set(const octomap::OcTreeKey& k, bool value) {
-    std::size_t i = 0;
-    for (int a = 2; a >= 0; --a) {
-      const int d = static_cast<int>(k[a]) - lo_[a];
-      if (d < 0 || d >= side_) return false;
-      i = i * static_cast<std::size_t>(side_) + static_cast<std::size_t>(d);
-    }
-    const std::uint64_t bit = std::uint64_t{1} << (i & 63);
-    bits_[i >> 6] = value ? (bits_[i >> 6] | bit) : (bits_[i >> 6] & ~bit);
-    return true;
-  }
-  std::vector<octomap::OcTreeKey> Keys() const {
-    std::vector<octomap::OcTreeKey> out;
-    const std::size_t s = static_cast<std::size_t>(side_);
-    for (std::size_t w = 0; w < bits_.size(); ++w) {
-      for (std::uint64_t word = bits_[w]; word != 0; word &= word - 1) {
-        const std::size_t i = 64 * w + static_cast<std::size_t>(__builtin_ctzll(word));
-        out.emplace_back(static_cast<octomap::key_type>(lo_[0] + static_cast<int>(i % s)),
-                         static_cast<octomap::key_type>(lo_[1] + static_cast<int>(i / s % s)),
-                         static_cast<octomap::key_type>(lo_[2] + static_cast<int>(i / (s * s))));
-      }
-    }
-    return out;
-  }
-
- private:
-  static constexpr std::uint64_t kMaxBits = std::uint64_t{1} << 27;  // 16 MB
-  int side_ = 0;
-  int lo_[3] = {0, 0, 0};
-  std::vector<std::uint64_t> bits_;
-};
-
 // OctoMap's computeDiscreteUpdate + computeUpdate, on a const tree (only key arithmetic), so
 // frames can be prepared in parallel and applied in order.
 void ComputeUpdate(const octomap::OcTree& tree, const OctreeOptions& o, FramePoints& f) {
@@ -144,7 +97,7 @@ void ComputeUpdate(const octomap::OcTree& tree, const OctreeOptions& o, FramePoi
   f.endpoints = endpoints.size();
   // Every ray ends within max_range (plus a voxel of rounding) of the sensor.
   const int radius = static_cast<int>(std::ceil(o.max_range / tree.getResolution())) + 2;
-  std::optional<KeyBox> box = KeyBox::Around(tree.coordToKey(f.origin), radius);
+  std::optional<internal::KeyBox> box = internal::KeyBox::Around(tree.coordToKey(f.origin), radius);
   octomap::KeySet free;  // without a box, or for a key outside it
   auto mark_free = [&](const octomap::KeyRay& ray) {
     for (const auto& k : ray) {
@@ -152,16 +105,19 @@ void ComputeUpdate(const octomap::OcTree& tree, const OctreeOptions& o, FramePoi
     }
   };
   octomap::KeyRay ray;
+  auto cast = [&](const octomap::point3d& end) {
+    if (box && box->SetRay(tree, f.origin, end)) return;
+    if (tree.computeRayKeys(f.origin, end, ray)) mark_free(ray);
+  };
   for (const octomap::OcTreeKey& key : endpoints) {
     const octomap::point3d p = tree.keyToCoord(key);
     const octomap::point3d d = p - f.origin;
     const double range = d.norm();
     if (range <= o.max_range) {
-      if (tree.computeRayKeys(f.origin, p, ray)) mark_free(ray);
+      cast(p);
       f.occupied_keys.insert(key);
     } else {
-      const octomap::point3d end = f.origin + d * static_cast<float>(o.max_range / range);
-      if (tree.computeRayKeys(f.origin, end, ray)) mark_free(ray);
+      cast(f.origin + d * static_cast<float>(o.max_range / range));
     }
   }
   for (const auto& key : f.occupied_keys) {

@@ -1,0 +1,138 @@
+#pragma once
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <vector>
+
+namespace headway::octree::internal {
+
+// The voxels a frame's rays traverse, as one bit each in the cube of keys within max_range of
+// the sensor (167^3 bits, 0.6 MB, at 5 cm and 4 m): std::unordered_set's node per key made the
+// hashing and its allocations half of the octree's time. Keys() lists them z, then y, then x.
+class KeyBox {
+ public:
+  // nullopt when the cube would exceed kMaxBits (a fine resolution with a long range).
+  static std::optional<KeyBox> Around(const octomap::OcTreeKey& centre, int radius) {
+    const std::uint64_t side = 2 * static_cast<std::uint64_t>(radius) + 1;
+    if (side * side * side > kMaxBits) return std::nullopt;
+    KeyBox box;
+    box.side_ = static_cast<int>(side);
+    for (int a = 0; a < 3; ++a) box.lo_[a] = static_cast<int>(centre[a]) - radius;
+    box.bits_.assign((side * side * side + 63) / 64, 0);
+    return box;
+  }
+  // False when the key lies outside the cube.
+  bool Set(const octomap::OcTreeKey& k, bool value) {
+    std::size_t i = 0;
+    for (int a = 2; a >= 0; --a) {
+      const int d = static_cast<int>(k[a]) - lo_[a];
+      if (d < 0 || d >= side_) return false;
+      i = i * static_cast<std::size_t>(side_) + static_cast<std::size_t>(d);
+    }
+    const std::uint64_t bit = std::uint64_t{1} << (i & 63);
+    bits_[i >> 6] = value ? (bits_[i >> 6] | bit) : (bits_[i >> 6] & ~bit);
+    return true;
+  }
+  // Sets the voxels tree.computeRayKeys(origin, end) lists: Amanatides & Woo's DDA in OctoMap's
+  // own arithmetic (the same floats and doubles, so the same keys), with the bit index stepped by
+  // one stride a voxel instead of a key list and a bounds check per voxel. False when the ray is
+  // out of the tree's bounds or leaves the cube; the caller then casts it with computeRayKeys
+  // (the bits set so far are keys of that ray too).
+  bool SetRay(const octomap::OcTree& tree, const octomap::point3d& origin,
+              const octomap::point3d& end) {
+    octomap::OcTreeKey key_origin, key_end;
+    if (!tree.coordToKeyChecked(origin, key_origin) || !tree.coordToKeyChecked(end, key_end)) {
+      return false;
+    }
+    if (key_origin == key_end) return true;  // an empty ray
+    int key[3], last[3];
+    std::ptrdiff_t index = 0;
+    const std::ptrdiff_t side = side_;
+    const std::ptrdiff_t stride[3] = {1, side, side * side};
+    for (int a = 0; a < 3; ++a) {
+      key[a] = static_cast<int>(key_origin[a]);
+      last[a] = static_cast<int>(key_end[a]);
+      const int d = key[a] - lo_[a];
+      if (d < 0 || d >= side_) return false;
+      index += d * stride[a];
+    }
+    SetIndex(index);
+    octomap::point3d direction = end - origin;
+    const float length = static_cast<float>(direction.norm());
+    direction /= length;
+    int step[3];
+    double t_max[3], t_delta[3];
+    const double resolution = tree.getResolution();
+    for (int a = 0; a < 3; ++a) {
+      step[a] = direction(a) > 0.0 ? 1 : direction(a) < 0.0 ? -1 : 0;
+      if (step[a] != 0) {
+        double border = tree.keyToCoord(key_origin[a]);
+        border += static_cast<float>(step[a] * resolution * 0.5);
+        t_max[a] = (border - origin(a)) / direction(a);
+        t_delta[a] = resolution / std::fabs(direction(a));
+      } else {
+        t_max[a] = std::numeric_limits<double>::max();
+        t_delta[a] = std::numeric_limits<double>::max();
+      }
+    }
+    // computeRayKeys's steps with its choice of axis (the least t_max, ties to the later axis)
+    // made by selects rather than branches, which the CPU cannot predict along a ray.
+    double t0 = t_max[0], t1 = t_max[1], t2 = t_max[2];
+    const double d0 = t_delta[0], d1 = t_delta[1], d2 = t_delta[2];
+    const double length_d = length;  // computeRayKeys compares the double with the float
+    int k0 = key[0], k1 = key[1], k2 = key[2];
+    const int lo0 = lo_[0], lo1 = lo_[1], lo2 = lo_[2];
+    const auto n = static_cast<unsigned>(side_);
+    for (;;) {
+      const bool x = t0 < t1 && t0 < t2;
+      const bool y = !(t0 < t1) && t1 < t2;
+      const bool z = !x && !y;
+      t0 += x ? d0 : 0.0;
+      t1 += y ? d1 : 0.0;
+      t2 += z ? d2 : 0.0;
+      k0 += x ? step[0] : 0;
+      k1 += y ? step[1] : 0;
+      k2 += z ? step[2] : 0;
+      index += x ? step[0] * stride[0] : y ? step[1] * stride[1] : step[2] * stride[2];
+      if (k0 == last[0] && k1 == last[1] && k2 == last[2]) return true;
+      // The least t_max, by value (std::min's references kept them in memory).
+      const double t01 = t1 < t0 ? t1 : t0;
+      if ((t2 < t01 ? t2 : t01) > length_d) return true;
+      if (static_cast<unsigned>(k0 - lo0) >= n || static_cast<unsigned>(k1 - lo1) >= n ||
+          static_cast<unsigned>(k2 - lo2) >= n) {
+        return false;
+      }
+      SetIndex(index);
+    }
+  }
+  std::vector<octomap::OcTreeKey> Keys() const {
+    std::vector<octomap::OcTreeKey> out;
+    const std::size_t s = static_cast<std::size_t>(side_);
+    for (std::size_t w = 0; w < bits_.size(); ++w) {
+      for (std::uint64_t word = bits_[w]; word != 0; word &= word - 1) {
+        const std::size_t i = 64 * w + static_cast<std::size_t>(__builtin_ctzll(word));
+        out.emplace_back(static_cast<octomap::key_type>(lo_[0] + static_cast<int>(i % s)),
+                         static_cast<octomap::key_type>(lo_[1] + static_cast<int>(i / s % s)),
+                         static_cast<octomap::key_type>(lo_[2] + static_cast<int>(i / (s * s))));
+      }
+    }
+    return out;
+  }
+
+ private:
+  void SetIndex(std::ptrdiff_t i) {
+    const auto u = static_cast<std::size_t>(i);
+    bits_[u >> 6] |= std::uint64_t{1} << (u & 63);
+  }
+
+  static constexpr std::uint64_t kMaxBits = std::uint64_t{1} << 27;  // 16 MB
+  int side_ = 0;
+  int lo_[3] = {0, 0, 0};
+  std::vector<std::uint64_t> bits_;
+};
+
+}  // namespace headway::octree::internal
