@@ -38,8 +38,23 @@ void VoxelAccumulator::Add(const pointcloud::ColorCloud& cloud) {
   }
   sums_.Reserve(sums_.size() + order.size());
   for (auto& [rank, key] : order) rank |= static_cast<std::uint64_t>(sums_.Home(key)) << 32;
-  std::sort(order.begin(), order.end(),
-            [](const auto& u, const auto& v) { return u.first < v.first; });
+  // By rank: stably by home slot (the lower half, the point's index, already ascends), as a
+  // radix sort of the slot's bits in two counting passes (std::sort took a tenth of the octree's
+  // CPU on the simulated hand-held sweep).
+  int bits = 0;
+  while ((std::size_t{1} << bits) < sums_.capacity()) ++bits;
+  const int low = (bits + 1) / 2;
+  std::vector<std::pair<std::uint64_t, Key>> sorted(order.size());
+  auto pass = [&](const std::vector<std::pair<std::uint64_t, Key>>& from,
+                  std::vector<std::pair<std::uint64_t, Key>>& to, int shift, int width) {
+    const std::uint64_t digit_mask = (std::uint64_t{1} << width) - 1;
+    std::vector<std::size_t> start((std::size_t{1} << width) + 1, 0);
+    for (const auto& e : from) ++start[((e.first >> 32 >> shift) & digit_mask) + 1];
+    for (std::size_t d = 1; d < start.size(); ++d) start[d] += start[d - 1];
+    for (const auto& e : from) to[start[(e.first >> 32 >> shift) & digit_mask]++] = e;
+  };
+  pass(order, sorted, 0, low);
+  pass(sorted, order, low, std::max(bits - low, 0));
   for (const auto& [rank, key] : order) {
     const auto& p = cloud.points[rank & 0xffffffffu];
     Sum& s = sums_[key];

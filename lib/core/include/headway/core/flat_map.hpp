@@ -47,6 +47,7 @@ class FlatMap {
   void Reserve(std::size_t n) {
     if (4 * n > 3 * slots_.size()) Rehash(CapacityFor(n));
   }
+  std::size_t capacity() const { return slots_.size(); }  // slots, a power of two
   // The slot a key's probe starts at: keys visited in this order walk the table forwards.
   std::size_t Home(const Key& key) const { return hash_(key) & mask_; }
 
