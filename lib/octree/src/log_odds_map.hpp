@@ -35,7 +35,8 @@ class LogOddsMap {
 
   // One scan's update (OctoMap's insertPointCloud after computeUpdate): a miss for each free
   // key, then a hit for each occupied key; the two sets are disjoint.
-  void Apply(const std::vector<octomap::OcTreeKey>& free_keys, const octomap::KeySet& occupied) {
+  void Apply(const std::vector<octomap::OcTreeKey>& free_keys,
+             const std::vector<octomap::OcTreeKey>& occupied) {
     for (const auto& key : free_keys) Update(key, miss_);
     for (const auto& key : occupied) Update(key, hit_);
   }

@@ -61,8 +61,8 @@ struct FramePoints {
   // With discretize: the frame's octree update, computed in the worker thread as OctoMap's
   // insertPointCloud does (one ray per occupied voxel, free = traversed minus occupied).
   std::vector<octomap::OcTreeKey> free_keys;
-  octomap::KeySet occupied_keys;
-  std::size_t endpoints = 0;  // distinct voxels of the readings
+  std::vector<octomap::OcTreeKey> occupied_keys;  // distinct
+  std::size_t endpoints = 0;                      // distinct voxels of the readings
 };
 
 // Voxel-grid filter that never overflows PCL's 32-bit voxel index: a cloud too large for one
@@ -92,12 +92,24 @@ void VoxelFilter(const pointcloud::ColorCloud& in, double leaf, pointcloud::Colo
 // OctoMap's computeDiscreteUpdate + computeUpdate, on a const tree (only key arithmetic), so
 // frames can be prepared in parallel and applied in order.
 void ComputeUpdate(const octomap::OcTree& tree, const OctreeOptions& o, FramePoints& f) {
-  octomap::KeySet endpoints;
-  for (const auto& p : f.scan) endpoints.insert(tree.coordToKey(p));
-  f.endpoints = endpoints.size();
   // Every ray ends within max_range (plus a voxel of rounding) of the sensor.
   const int radius = static_cast<int>(std::ceil(o.max_range / tree.getResolution())) + 2;
-  std::optional<internal::KeyBox> box = internal::KeyBox::Around(tree.coordToKey(f.origin), radius);
+  const octomap::OcTreeKey centre = tree.coordToKey(f.origin);
+  std::optional<internal::KeyBox> box = internal::KeyBox::Around(centre, radius);
+  // The readings' distinct voxels: a bit each within the cube, a set for the farther ones (the
+  // order they come in changes no voxel's update: one ray each, its keys a union).
+  std::vector<octomap::OcTreeKey> endpoints;
+  {
+    std::optional<internal::KeyBox> seen = internal::KeyBox::Around(centre, radius);
+    octomap::KeySet far;
+    for (const auto& p : f.scan) {
+      const octomap::OcTreeKey key = tree.coordToKey(p);
+      if (!seen || !seen->Set(key, true)) far.insert(key);
+    }
+    if (seen) endpoints = seen->Keys();
+    endpoints.insert(endpoints.end(), far.begin(), far.end());
+  }
+  f.endpoints = endpoints.size();
   octomap::KeySet free;  // without a box, or for a key outside it
   auto mark_free = [&](const octomap::KeyRay& ray) {
     for (const auto& k : ray) {
@@ -115,7 +127,7 @@ void ComputeUpdate(const octomap::OcTree& tree, const OctreeOptions& o, FramePoi
     const double range = d.norm();
     if (range <= o.max_range) {
       cast(p);
-      f.occupied_keys.insert(key);
+      f.occupied_keys.push_back(key);
     } else {
       cast(f.origin + d * static_cast<float>(o.max_range / range));
     }

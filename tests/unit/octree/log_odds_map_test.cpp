@@ -46,7 +46,7 @@ TEST(LogOddsMap, GivesTheTreeOfEagerUpdates) {
       const std::vector<octomap::OcTreeKey> free_keys(free_set.begin(), free_set.end());
       for (const auto& key : free_keys) eager.updateNode(key, false);
       for (const auto& key : occupied) eager.updateNode(key, true);
-      map.Apply(free_keys, occupied);
+      map.Apply(free_keys, std::vector<octomap::OcTreeKey>(occupied.begin(), occupied.end()));
     }
     map.WriteTo(mapped);
     mapped.updateInnerOccupancy();
