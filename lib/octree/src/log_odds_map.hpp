@@ -19,8 +19,8 @@ namespace headway::octree::internal {
 // byte-identical on 7-Scenes and the simulated `small`). Inserting into the tree cost a search and
 // a 16-level descent per key: on 7-Scenes the serial insertion took 4.7 s that way and 2.8 s with
 // this map and the flat voxel accumulator (2026-12-18); a hash map of single voxels took a cache
-// miss a key, blocks take one for eight keys in a row (the simulated hand-held sweep's
-// insertion 15.2 -> see docs/maps.md).
+// miss a key, blocks take one for eight keys in a row (the simulated hand-held sweep's serial
+// insertion 14.0 -> 8.9 s, the same tree; docs/maps.md).
 class LogOddsMap {
  public:
   explicit LogOddsMap(const octomap::OcTree& tree)
