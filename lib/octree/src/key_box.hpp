@@ -81,7 +81,7 @@ class KeyBox {
     }
     // computeRayKeys's steps with its choice of axis (the least t_max, ties to the later axis),
     // the loop's values in locals (through std::min's references and the arrays they stayed in
-    // memory: 20 % of the octree stage's time on the simulated sweep).
+    // memory: a tenth of the octree stage's time on the simulated sweep, 23.9 -> 21.2 s).
     double t0 = t_max[0], t1 = t_max[1], t2 = t_max[2];
     const double d0 = t_delta[0], d1 = t_delta[1], d2 = t_delta[2];
     const double length_d = length;  // computeRayKeys compares the double with the float
