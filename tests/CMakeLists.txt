@@ -30,7 +30,7 @@ endfunction()
 headway_add_test(core_test
   SOURCES unit/core/pose_test.cpp unit/core/trajectory_test.cpp unit/core/frames_test.cpp
           unit/core/camera_test.cpp unit/core/pose_graph_test.cpp unit/core/association_test.cpp
-          unit/core/flat_map_test.cpp
+          unit/core/flat_map_test.cpp unit/core/parallel_test.cpp
   DEPENDS headway::core)
 
 headway_add_test(io_test

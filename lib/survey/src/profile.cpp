@@ -4,9 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <unordered_map>
 
 #include "headway/core/options.hpp"
+#include "headway/core/parallel.hpp"
 
 namespace headway::survey {
 namespace {
@@ -275,19 +277,26 @@ ProfileResult ComputeProfiles(const std::vector<Eigen::Vector3f>& points,
   result.origin_chainage = design.Locate(origin).chainage;
   const double c0 = result.origin_chainage;
   const MidlineLocator locator(design);
-  std::vector<Located> located;
-  located.reserve(points.size());
+  // Each point located on its own (on every core), then the finite ones kept in their order.
+  std::vector<Located> at(points.size());
+  std::vector<char> finite(points.size(), 0);
   if (deviation) deviation->assign(points.size(), std::numeric_limits<float>::quiet_NaN());
-  for (std::size_t i = 0; i < points.size(); ++i) {
+  core::ParallelFor(points.size(), 0, 4096, [&](std::size_t i) {
     const Eigen::Vector3f& p = points[i];
-    if (!p.allFinite()) continue;
+    if (!p.allFinite()) return;
     const core::MidlineOffset off = locator.Locate(p.cast<double>());
-    located.push_back(
-        {off.chainage, static_cast<float>(off.lateral), static_cast<float>(off.vertical)});
+    at[i] = {off.chainage, static_cast<float>(off.lateral), static_cast<float>(off.vertical)};
+    finite[i] = 1;
     if (deviation) {
       (*deviation)[i] = static_cast<float>(outline.Locate({off.lateral, off.vertical}).distance);
     }
+  });
+  std::vector<Located> located;
+  located.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (finite[i]) located.push_back(at[i]);
   }
+  std::vector<Located>().swap(at);
   std::sort(located.begin(), located.end(),
             [](const Located& a, const Located& b) { return a.chainage < b.chainage; });
   result.summary.points = located.size();
@@ -302,8 +311,11 @@ ProfileResult ComputeProfiles(const std::vector<Eigen::Vector3f>& points,
   }
   const auto k_lo = static_cast<long>(std::ceil(lo / o.every - 1e-9));
   const auto k_hi = static_cast<long>(std::floor(hi / o.every + 1e-9));
-  for (long k = k_lo; k <= k_hi; ++k) {
-    const double chainage = static_cast<double>(k) * o.every;
+  // Sections measured on every core, kept in chainage order (those without points dropped).
+  const std::size_t count = k_hi >= k_lo ? static_cast<std::size_t>(k_hi - k_lo + 1) : 0;
+  std::vector<std::optional<Section>> measured(count);
+  core::ParallelFor(count, 0, 1, [&](std::size_t j) {
+    const double chainage = static_cast<double>(k_lo + static_cast<long>(j)) * o.every;
     const double c = chainage + c0;
     const auto first = std::lower_bound(located.begin(), located.end(), c - o.slice / 2.0,
                                         [](const Located& a, double v) { return a.chainage < v; });
@@ -311,8 +323,10 @@ ProfileResult ComputeProfiles(const std::vector<Eigen::Vector3f>& points,
     for (auto it = first; it != located.end() && it->chainage <= c + o.slice / 2.0; ++it) {
       pts.push_back({it->across, it->up, 0.0f, false});
     }
-    if (pts.empty()) continue;
-    result.sections.push_back(MeasureSection(chainage, std::move(pts), outline, o));
+    if (!pts.empty()) measured[j] = MeasureSection(chainage, std::move(pts), outline, o);
+  });
+  for (auto& s : measured) {
+    if (s) result.sections.push_back(std::move(*s));
   }
   ProfileSummary& sum = result.summary;
   sum.sections = result.sections.size();
