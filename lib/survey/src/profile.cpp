@@ -291,12 +291,12 @@ ProfileResult ComputeProfiles(const std::vector<Eigen::Vector3f>& points,
       (*deviation)[i] = static_cast<float>(outline.Locate({off.lateral, off.vertical}).distance);
     }
   });
-  std::vector<Located> located;
-  located.reserve(points.size());
+  std::size_t kept = 0;  // compacted in place, in the points' order
   for (std::size_t i = 0; i < points.size(); ++i) {
-    if (finite[i]) located.push_back(at[i]);
+    if (finite[i]) at[kept++] = at[i];
   }
-  std::vector<Located>().swap(at);
+  at.resize(kept);
+  std::vector<Located> located = std::move(at);
   std::sort(located.begin(), located.end(),
             [](const Located& a, const Located& b) { return a.chainage < b.chainage; });
   result.summary.points = located.size();
