@@ -116,21 +116,29 @@ void ComputeUpdate(const octomap::OcTree& tree, const OctreeOptions& o, FramePoi
       if (!box || !box->Set(k, true)) free.insert(k);
     }
   };
-  octomap::KeyRay ray;
-  auto cast = [&](const octomap::point3d& end) {
-    if (box && box->SetRay(tree, f.origin, end)) return;
-    if (tree.computeRayKeys(f.origin, end, ray)) mark_free(ray);
-  };
+  // One ray to each distinct voxel, clipped at max_range; traced into the cube eight at a time
+  // (KeyBox::SetRays), the few it declines (out of the tree or the cube) by computeRayKeys.
+  std::vector<octomap::point3d> ends;
+  ends.reserve(endpoints.size());
   for (const octomap::OcTreeKey& key : endpoints) {
     const octomap::point3d p = tree.keyToCoord(key);
     const octomap::point3d d = p - f.origin;
     const double range = d.norm();
     if (range <= o.max_range) {
-      cast(p);
+      ends.push_back(p);
       f.occupied_keys.push_back(key);
     } else {
-      cast(f.origin + d * static_cast<float>(o.max_range / range));
+      ends.push_back(f.origin + d * static_cast<float>(o.max_range / range));
     }
+  }
+  octomap::KeyRay ray;
+  auto cast = [&](const octomap::point3d& end) {
+    if (tree.computeRayKeys(f.origin, end, ray)) mark_free(ray);
+  };
+  if (box) {
+    for (const std::size_t i : box->SetRays(tree, f.origin, ends)) cast(ends[i]);
+  } else {
+    for (const auto& end : ends) cast(end);
   }
   for (const auto& key : f.occupied_keys) {
     if (!box || !box->Set(key, false)) free.erase(key);
