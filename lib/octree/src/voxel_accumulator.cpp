@@ -55,7 +55,12 @@ void VoxelAccumulator::Add(const pointcloud::ColorCloud& cloud) {
   };
   pass(order, sorted, 0, low);
   pass(sorted, order, low, std::max(bits - low, 0));
-  for (const auto& [rank, key] : order) {
+  // The slots a few points ahead are fetched while this one is summed: a frame's voxels lie
+  // about 50 slots (2 kB) apart in a table larger than the caches.
+  constexpr std::size_t kAhead = 16;
+  for (std::size_t m = 0; m < order.size(); ++m) {
+    if (m + kAhead < order.size()) sums_.Prefetch(order[m + kAhead].first >> 32);
+    const auto& [rank, key] = order[m];
     const auto& p = cloud.points[rank & 0xffffffffu];
     Sum& s = sums_[key];
     s.x += p.x;

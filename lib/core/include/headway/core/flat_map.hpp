@@ -51,6 +51,12 @@ class FlatMap {
   // The slot a key's probe starts at: keys visited in this order walk the table forwards.
   std::size_t Home(const Key& key) const { return hash_(key) & mask_; }
 
+  // A hint that `slot` (a Home) is looked up soon: its entry and flag fetched into the cache.
+  void Prefetch(std::size_t slot) const {
+    __builtin_prefetch(&slots_[slot & mask_]);
+    __builtin_prefetch(&used_[slot & mask_]);
+  }
+
   // Calls f(key, value) for every entry, in slot order.
   template <typename F>
   void ForEach(F&& f) const {
