@@ -26,9 +26,12 @@ std::filesystem::path TempNameFor(const std::filesystem::path& target) {
 // characters so that the handler touches nothing but async-signal-safe calls (unlink, raise).
 constexpr int kSlots = 256;
 constexpr std::size_t kPathMax = 4096;
+// Every member initialised, so the table is constant-initialised (zeros in .bss, untouched until
+// used): a dynamic initialiser wrote each slot's flag at start-up, 256 pages faulted in, 4 ms of
+// every command's start on a virtual machine.
 struct Slot {
   std::atomic<bool> used{false};
-  char path[kPathMax];
+  char path[kPathMax] = {};
 };
 Slot g_slots[kSlots];
 
