@@ -15,18 +15,34 @@ DepthLoader::DepthLoader(const core::CameraIntrinsics& k, double voxel, double m
   if (k.HasDistortion()) {
     const cv::Matx33d K(k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1);
     const std::vector<double> dist(k.distortion.begin(), k.distortion.end());
-    cv::initUndistortRectifyMap(K, dist, cv::noArray(), K, cv::Size(k.width, k.height), CV_32FC1,
-                                map_x_, map_y_);
+    full_size_ = cv::Size(k.width, k.height);
+    cv::Mat full_x, full_y;
+    cv::initUndistortRectifyMap(K, dist, cv::noArray(), K, full_size_, CV_32FC1, full_x, full_y);
+    // Nearest-neighbour remapping samples each output pixel from its own map entry alone, so
+    // remapping only the pixels Build reads (2u, 2v) gives them the values the full remap did,
+    // for a quarter of the work.
+    map_x_.create(k.height / 2, k.width / 2, CV_32FC1);
+    map_y_.create(k.height / 2, k.width / 2, CV_32FC1);
+    for (int v = 0; v < map_x_.rows; ++v) {
+      for (int u = 0; u < map_x_.cols; ++u) {
+        map_x_.at<float>(v, u) = full_x.at<float>(2 * v, 2 * u);
+        map_y_.at<float>(v, u) = full_y.at<float>(2 * v, 2 * u);
+      }
+    }
   }
 }
 
 DepthMaps DepthLoader::Build(const cv::Mat& raw) const {
+  // The pixels (2u, 2v) of the undistorted image: remapped straight to half resolution, or
+  // read every second pixel of an image without distortion.
   cv::Mat depth = raw;
-  if (!map_x_.empty() && raw.size() == map_x_.size()) {
+  int stride = 2;
+  if (!map_x_.empty() && raw.size() == full_size_) {
     cv::remap(raw, depth, map_x_, map_y_, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
+    stride = 1;
   }
   DepthMaps m;
-  const int w = depth.cols / 2, h = depth.rows / 2;
+  const int w = raw.cols / 2, h = raw.rows / 2;
   m.camera = {static_cast<float>(k_.fx / 2),
               static_cast<float>(k_.fy / 2),
               static_cast<float>(k_.cx / 2),
@@ -38,9 +54,9 @@ DepthMaps DepthLoader::Build(const cv::Mat& raw) const {
   const float scale = static_cast<float>(1.0 / k_.depth_scale);
   std::vector<float> raw_z(m.vertices.size(), 0.0f);
   for (int v = 0; v < h; ++v) {
-    const auto* row = depth.ptr<std::uint16_t>(2 * v);
+    const auto* row = depth.ptr<std::uint16_t>(stride * v);
     for (int u = 0; u < w; ++u) {
-      const float z = row[2 * u] * scale;
+      const float z = row[stride * u] * scale;
       if (z > 0.1f && z <= max_depth_) raw_z[static_cast<std::size_t>(v) * w + u] = z;
     }
   }

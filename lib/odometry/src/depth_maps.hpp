@@ -44,7 +44,10 @@ class DepthLoader {
  private:
   core::CameraIntrinsics k_;
   double voxel_, max_depth_, depth_noise_;
-  cv::Mat map_x_, map_y_;  // undistortion remap (empty without distortion)
+  // Undistortion remap at the half resolution the maps use (the full-resolution map's every
+  // second pixel, so the same samples), empty without distortion; for images of full_size_.
+  cv::Mat map_x_, map_y_;
+  cv::Size full_size_;
 };
 
 }  // namespace headway::odometry::internal
