@@ -49,10 +49,9 @@ DepthMaps DepthLoader::Build(const cv::Mat& raw) const {
               static_cast<float>(k_.cy / 2),
               w,
               h};
-  m.vertices.assign(static_cast<std::size_t>(w) * h, Eigen::Vector3f::Zero());
-  m.normals.assign(m.vertices.size(), Eigen::Vector3f::Zero());
+  m.surfels.assign(static_cast<std::size_t>(w) * h, Surfel{});
   const float scale = static_cast<float>(1.0 / k_.depth_scale);
-  std::vector<float> raw_z(m.vertices.size(), 0.0f);
+  std::vector<float> raw_z(m.surfels.size(), 0.0f);
   for (int v = 0; v < h; ++v) {
     const auto* row = depth.ptr<std::uint16_t>(stride * v);
     for (int u = 0; u < w; ++u) {
@@ -65,15 +64,15 @@ DepthMaps DepthLoader::Build(const cv::Mat& raw) const {
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       const float z = raw_z[i];
       if (z == 0.0f) continue;
-      m.vertices[i] = Eigen::Vector3f((u - m.camera.cx) / m.camera.fx * z,
-                                      (v - m.camera.cy) / m.camera.fy * z, z);
+      m.surfels[i].vertex = Eigen::Vector3f((u - m.camera.cx) / m.camera.fx * z,
+                                            (v - m.camera.cy) / m.camera.fy * z, z);
     }
   }
   // Normals by central differences two pixels apart (exact on planes, halving the noise of
   // neighbours one pixel apart); none across depth discontinuities.
   constexpr int kStep = 2;
   auto at = [&](int u, int v) -> const Eigen::Vector3f& {
-    return m.vertices[static_cast<std::size_t>(v) * w + u];
+    return m.surfels[static_cast<std::size_t>(v) * w + u].vertex;
   };
   for (int v = kStep; v + kStep < h; ++v) {
     for (int u = kStep; u + kStep < w; ++u) {
@@ -92,15 +91,15 @@ DepthMaps DepthLoader::Build(const cv::Mat& raw) const {
       if (norm <= 0) continue;
       n /= norm;
       if (n.dot(c) > 0) n = -n;
-      m.normals[static_cast<std::size_t>(v) * w + u] = n;
+      m.surfels[static_cast<std::size_t>(v) * w + u].normal = n;
     }
   }
   // Source cloud: the first valid vertex (with a normal) of each voxel, in pixel order.
-  core::FlatMap<std::uint64_t, char, core::Mix64Hash> seen(m.vertices.size() / 4);
+  core::FlatMap<std::uint64_t, char, core::Mix64Hash> seen(m.surfels.size() / 4);
   const float inv = static_cast<float>(1.0 / voxel_);
-  for (std::size_t i = 0; i < m.vertices.size(); ++i) {
-    if (m.normals[i].isZero()) continue;
-    const Eigen::Vector3f& p = m.vertices[i];
+  for (const Surfel& s : m.surfels) {
+    if (s.normal.isZero()) continue;
+    const Eigen::Vector3f& p = s.vertex;
     const auto kx = static_cast<std::int64_t>(std::floor(p.x() * inv)) + (1 << 20);
     const auto ky = static_cast<std::int64_t>(std::floor(p.y() * inv)) + (1 << 20);
     const auto kz = static_cast<std::int64_t>(std::floor(p.z() * inv));
@@ -109,7 +108,7 @@ DepthMaps DepthLoader::Build(const cv::Mat& raw) const {
                               static_cast<std::uint64_t>(kz);
     if (seen.Insert(key)) {
       m.cloud.push_back(p);
-      m.cloud_normals.push_back(m.normals[i]);
+      m.cloud_normals.push_back(s.normal);
     }
   }
   return m;

@@ -18,10 +18,17 @@ struct HalfCamera {
   int width, height;
 };
 
+// A half-resolution pixel's vertex (camera frame, metres; z = 0 where invalid) and normal
+// (unit, facing the camera; zero where invalid), side by side: ICP reads both of the pixel a
+// point projects to, one cache line where two arrays took two.
+struct Surfel {
+  Eigen::Vector3f vertex = Eigen::Vector3f::Zero();
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+};
+
 struct DepthMaps {
   HalfCamera camera;
-  std::vector<Eigen::Vector3f> vertices;       // camera frame, metres; z = 0 where invalid
-  std::vector<Eigen::Vector3f> normals;        // unit, facing the camera; zero where invalid
+  std::vector<Surfel> surfels;                 // row-major, camera.width x camera.height
   std::vector<Eigen::Vector3f> cloud;          // voxel-downsampled valid vertices
   std::vector<Eigen::Vector3f> cloud_normals;  // their normals
 };

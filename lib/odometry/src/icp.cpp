@@ -68,12 +68,13 @@ IcpResult RefineIcp(const DepthMaps* ref_maps, const DepthMaps* cur_maps, const 
       const int v = RoundHalfAway(vf);
       if (u < 0 || v < 0 || u >= cam.width || v >= cam.height) continue;
       const std::size_t i = static_cast<std::size_t>(v) * cam.width + u;
-      const Eigen::Vector3f& n = ref.normals[i];
+      const Surfel& surfel = ref.surfels[i];
+      const Eigen::Vector3f& n = surfel.normal;
       if (n.isZero()) continue;
-      const Eigen::Vector3f d = q - ref.vertices[i];
+      const Eigen::Vector3f d = q - surfel.vertex;
       // Gate on the point-to-plane distance (plus the depth noise there): on surfaces seen at
       // grazing angles the nearest pixel lies far along the surface, which is no error.
-      const float z = ref.vertices[i].z();
+      const float z = surfel.vertex.z();
       const float gate = max_d + 3.0f * static_cast<float>(o.depth_noise) * z * z;
       if (d.squaredNorm() > 16.0f * gate * gate) continue;
       if (std::abs(n.dot(d)) > gate) continue;
