@@ -101,13 +101,25 @@ void ComputeUpdate(const octomap::OcTree& tree, const OctreeOptions& o, FramePoi
   std::vector<octomap::OcTreeKey> endpoints;
   {
     std::optional<internal::KeyBox> seen = internal::KeyBox::Around(centre, radius);
-    octomap::KeySet far;
+    // Readings beyond the cube (along a tunnel, a good share of them): their distinct keys by
+    // sorting, packed in 48 bits, where OctoMap's KeySet allocated a node a key.
+    std::vector<std::uint64_t> far;
     for (const auto& p : f.scan) {
       const octomap::OcTreeKey key = tree.coordToKey(p);
-      if (!seen || !seen->Set(key, true)) far.insert(key);
+      if (!seen || !seen->Set(key, true)) {
+        far.push_back(static_cast<std::uint64_t>(key[0]) |
+                      static_cast<std::uint64_t>(key[1]) << 16 |
+                      static_cast<std::uint64_t>(key[2]) << 32);
+      }
     }
     if (seen) endpoints = seen->Keys();
-    endpoints.insert(endpoints.end(), far.begin(), far.end());
+    std::sort(far.begin(), far.end());
+    far.erase(std::unique(far.begin(), far.end()), far.end());
+    for (const std::uint64_t k : far) {
+      endpoints.emplace_back(static_cast<octomap::key_type>(k & 0xffff),
+                             static_cast<octomap::key_type>((k >> 16) & 0xffff),
+                             static_cast<octomap::key_type>(k >> 32));
+    }
   }
   f.endpoints = endpoints.size();
   octomap::KeySet free;  // without a box, or for a key outside it
