@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <map>
 #include <random>
+#include <vector>
 
 namespace headway::core {
 namespace {
@@ -45,6 +47,31 @@ TEST(FlatMap, ReserveFixesHomeSlots) {
   for (std::uint64_t key = 0; key < 1000; ++key) home.push_back(flat.Home(key));
   for (std::uint64_t key = 0; key < 1000; ++key) flat[key] = 1;
   for (std::uint64_t key = 0; key < 1000; ++key) EXPECT_EQ(flat.Home(key), home[key]);
+}
+
+// Large allocations are mapped 2 MB-aligned and keep what is written through reallocations;
+// small ones come from the ordinary heap; a FlatMap of a million keys (32 MB of slots) on them
+// holds every value.
+TEST(LargePageAllocator, LargeTablesAreAlignedAndKeepTheirContents) {
+  using Allocator = LargePageAllocator<std::uint64_t>;
+  std::vector<std::uint64_t, Allocator> large(std::size_t{1} << 20);  // 8 MB
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(large.data()) % Allocator::kPage, 0u);
+  for (std::size_t i = 0; i < large.size(); ++i) large[i] = 3 * i + 1;
+  large.resize(std::size_t{3} << 20, 7);  // reallocated: copied into a new mapping
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(large.data()) % Allocator::kPage, 0u);
+  for (std::size_t i = 0; i < (std::size_t{1} << 20); ++i) ASSERT_EQ(large[i], 3 * i + 1);
+  EXPECT_EQ(large.back(), 7u);
+  std::vector<std::uint64_t, Allocator> small(100, 5);
+  EXPECT_EQ(small[99], 5u);
+
+  FlatMap<std::uint64_t, std::uint64_t, Mix64Hash> flat;
+  for (std::uint64_t key = 0; key < 1000000; ++key) flat[key * 7919] = key;
+  EXPECT_GE(flat.capacity() * sizeof(std::pair<std::uint64_t, std::uint64_t>),
+            Allocator::kLargeBytes);
+  std::size_t wrong = 0;
+  flat.ForEach([&](std::uint64_t key, std::uint64_t value) { wrong += key != value * 7919; });
+  EXPECT_EQ(flat.size(), 1000000u);
+  EXPECT_EQ(wrong, 0u);
 }
 
 }  // namespace

@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include "headway/core/large_page_allocator.hpp"
+
 namespace headway::core {
 
 // splitmix64's finaliser: spreads packed indices over all 64 bits.
@@ -84,8 +86,8 @@ class FlatMap {
     return c;
   }
   void Rehash(std::size_t capacity) {
-    std::vector<std::pair<Key, Value>> old_slots(capacity);
-    std::vector<std::uint8_t> old_used(capacity, 0);
+    Slots old_slots(capacity);
+    Flags old_used(capacity, 0);
     old_slots.swap(slots_);
     old_used.swap(used_);
     mask_ = capacity - 1;
@@ -98,9 +100,12 @@ class FlatMap {
     }
   }
 
+  // Tables of millions of slots (the octree's voxels) on huge pages (large_page_allocator.hpp).
+  using Slots = std::vector<std::pair<Key, Value>, LargePageAllocator<std::pair<Key, Value>>>;
+  using Flags = std::vector<std::uint8_t, LargePageAllocator<std::uint8_t>>;
   Hash hash_{};
-  std::vector<std::pair<Key, Value>> slots_;
-  std::vector<std::uint8_t> used_;
+  Slots slots_;
+  Flags used_;
   std::size_t mask_ = 0;
   std::size_t size_ = 0;
 };
