@@ -111,7 +111,7 @@ cmp -s "$WORK/aces/laser_trajectory.txt" "$WORK/aces2/laser_trajectory.txt" ||
   fail "laser SLAM is not deterministic"
 
 # Bad input: named file and line, no partial output.
-expect_exit 1 "missing" "$HEADWAY" grid "$WORK/none.log" --out "$WORK/bad"
+expect_exit 1 "none.log: does not exist" "$HEADWAY" grid "$WORK/none.log" --out "$WORK/bad"
 printf 'FLASER 3 1.0 2.0\n' >"$WORK/short.log"
 expect_exit 1 "short.log:1" "$HEADWAY" grid "$WORK/short.log" --out "$WORK/bad"
 [ ! -e "$WORK/bad/grid.pgm" ] || fail "grid left a map after an error"

@@ -41,6 +41,7 @@ struct GridInput {
 GridInput ResolveInput(const GridRequest& a) {
   GridInput in;
   const fs::path input = a.input;
+  if (!fs::exists(input)) throw io::DataError(input, "", "does not exist");
   if (fs::is_directory(input) && fs::exists(io::ManifestPath(input))) {
     in.manifest = io::ReadManifest(input);
     in.sequence = in.manifest->sequence;
