@@ -25,8 +25,10 @@ std::vector<std::size_t> KeyBox::SetRays(const octomap::OcTree& tree,
                                          const std::vector<octomap::point3d>& ends, bool vector) {
   std::vector<std::size_t> declined;
   const bool eight = vector && HasAvx512();
-  // Rays are started and traced a batch at a time (their starts stay in cache), eight of about
-  // the same number of steps to a group, so that a group's lanes finish together.
+  // Rays are started and traced a batch at a time, eight of about the same number of steps to a
+  // group, so that a group's lanes finish together. 2 048 starts of 104 bytes are 208 kB: they
+  // stay in a core's L2 cache beside the 0.6 MB cube. The batch size changes only the speed,
+  // never the keys (the union of the rays' keys).
   constexpr std::size_t kBatch = 2048;
   std::vector<RayStart> starts;
   std::vector<std::size_t> ids;

@@ -20,8 +20,11 @@ template <typename T>
 class LargePageAllocator {
  public:
   using value_type = T;
+  // From two huge pages up, so that rounding up to whole pages wastes at most a third; smaller
+  // tables (an odometry frame's voxel set, a few hundred kB) stay on the ordinary heap, which
+  // reuses freed memory without a fault.
   static constexpr std::size_t kLargeBytes = std::size_t{4} << 20;
-  static constexpr std::size_t kPage = std::size_t{2} << 20;
+  static constexpr std::size_t kPage = std::size_t{2} << 20;  // x86-64's transparent huge page
 
   LargePageAllocator() noexcept = default;
   template <typename U>
