@@ -56,7 +56,8 @@ void VoxelAccumulator::Add(const pointcloud::ColorCloud& cloud) {
   pass(order, sorted, 0, low);
   pass(sorted, order, low, std::max(bits - low, 0));
   // The slots a few points ahead are fetched while this one is summed: a frame's voxels lie
-  // about 50 slots (2 kB) apart in a table larger than the caches.
+  // about 50 slots (2 kB) apart in a table larger than the caches. 16 points of about 6 ns of
+  // summing each cover a memory access (about 100 ns); the distance changes only the speed.
   constexpr std::size_t kAhead = 16;
   for (std::size_t m = 0; m < order.size(); ++m) {
     if (m + kAhead < order.size()) sums_.Prefetch(order[m + kAhead].first >> 32);
