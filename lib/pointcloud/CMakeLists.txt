@@ -11,12 +11,12 @@ target_link_libraries(headway_pcl PRIVATE headway_settings Eigen3::Eigen ${PCL_I
 set_target_properties(headway_pcl PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps)
 
 headway_add_library(pointcloud
-  SOURCES src/pcl_ops.cpp src/filters.cpp
+  SOURCES src/pcl_ops.cpp src/filters.cpp src/neighbours.cpp
   DEPENDS Eigen3::Eigen Threads::Threads
   PRIVATE_DEPENDS headway::core PkgConfig::LIBLZ4)
 # FLANN's k-d tree is header-only (no libflann linked; its index code calls liblz4). PCL's filters, which filters.cpp
 # reproduces to the bit, were compiled without fused multiply-adds.
-set_source_files_properties(src/filters.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+set_source_files_properties(src/filters.cpp src/neighbours.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(headway_pointcloud SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_compile_definitions(headway_pointcloud PRIVATE
   HEADWAY_PCL_PLUGIN_BUILD_PATH="$<TARGET_FILE:headway_pcl>")

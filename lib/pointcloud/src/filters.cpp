@@ -1,16 +1,16 @@
 #include "headway/pointcloud/filters.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <boost/sort/spreadsort/integer_sort.hpp>
 #include <cmath>
 #include <cstdint>
-#include <flann/flann.hpp>
 #include <limits>
 #include <stdexcept>
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include "neighbours.hpp"
 
 namespace headway::pointcloud {
 namespace {
@@ -102,15 +102,13 @@ ColorCloud VoxelGrid(const ColorCloud& in, float leaf) {
   return out;
 }
 
-// pcl::StatisticalOutlierRemoval's rule (PCL 1.13, filters/impl/statistical_outlier_removal.hpp)
-// with its neighbour searches spread over the cores: the k-d tree pcl::search::KdTree builds
-// (FLANN's single index with leaves of 15 over the finite points' x y z, exact unsorted
-// searches), searched in blocks of points, one FLANN call a block instead of one a point (each
-// call enters an OpenMP region: on a simulated roadway's 1.1 M points that was most of the
-// step), and the same sums in the same order, so the same points are kept. A point's distance
-// is the mean distance to its mean_k nearest neighbours; a point is an outlier when its
-// distance exceeds the mean of all distances plus stddev_mul of their standard deviation.
-// PCL's own filter searches on one thread (5.9 s of a 9 s cloud step on 1.1 M points).
+// pcl::StatisticalOutlierRemoval's rule (PCL 1.13, filters/impl/statistical_outlier_removal.hpp):
+// a point's distance is the mean distance to its mean_k nearest neighbours among the finite
+// points; a point is an outlier when its distance exceeds the mean of all distances plus
+// stddev_mul of their standard deviation. PCL searches FLANN's exact k-d tree, one point at a
+// time on one thread (5.9 s of a 9 s cloud step on 1.1 M points); the neighbour distances here
+// come from a grid of cells on every core (neighbours.hpp), the same floats as FLANN's, and the
+// sums below are PCL's in PCL's order, so the same points are kept.
 ColorCloud RemoveStatisticalOutliers(const ColorCloud& in, int mean_k, double stddev_mul) {
   const std::size_t n = in.size();
   ColorCloud out;
@@ -119,51 +117,29 @@ ColorCloud RemoveStatisticalOutliers(const ColorCloud& in, int mean_k, double st
   out.sensor_orientation_ = in.sensor_orientation_;
   if (n == 0) return out;
   // The finite points, in order, as PCL's KdTreeFLANN copies them into its index.
-  std::vector<float> xyz;
+  std::vector<float> xyz(3 * n);
   std::vector<std::size_t> original;
-  xyz.reserve(3 * n);
+  original.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto& p = in[i];
     if (!Finite(p)) continue;
-    xyz.insert(xyz.end(), {p.x, p.y, p.z});
+    float* q = xyz.data() + 3 * original.size();
+    q[0] = p.x;
+    q[1] = p.y;
+    q[2] = p.z;
     original.push_back(i);
   }
   const std::size_t m = original.size();
-  const int searcher_k = mean_k + 1;  // the results include the query point
+  xyz.resize(3 * m);
   std::vector<float> distances(n, 0.0f);
   std::vector<char> valid(n, 0);
-  if (m >= static_cast<std::size_t>(searcher_k)) {
-    ::flann::Index<::flann::L2_Simple<float>> index(::flann::Matrix<float>(xyz.data(), m, 3),
-                                                    ::flann::KDTreeSingleIndexParams(15));
-    index.buildIndex();
-    ::flann::SearchParams params(-1, 0.0f, false);  // as KdTreeFLANN's: exact, unsorted
-    params.cores = 1;
+  if (m > static_cast<std::size_t>(mean_k)) {  // mean_k neighbours besides the point itself
     const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-    std::atomic<std::size_t> next{0};
-    constexpr std::size_t kBlock = 4096;
-    auto work = [&]() {
-      std::vector<int> nn_indices(kBlock * static_cast<std::size_t>(searcher_k));
-      std::vector<float> nn_dists(kBlock * static_cast<std::size_t>(searcher_k));
-      for (std::size_t begin = next.fetch_add(kBlock); begin < m; begin = next.fetch_add(kBlock)) {
-        const std::size_t count = std::min(m, begin + kBlock) - begin;
-        ::flann::Matrix<float> queries(xyz.data() + 3 * begin, count, 3);
-        ::flann::Matrix<int> found(nn_indices.data(), count, static_cast<std::size_t>(searcher_k));
-        ::flann::Matrix<float> dists(nn_dists.data(), count, static_cast<std::size_t>(searcher_k));
-        index.knnSearch(queries, found, dists, static_cast<std::size_t>(searcher_k), params);
-        for (std::size_t q = 0; q < count; ++q) {
-          const float* d = dists[q];
-          double dist_sum = 0.0;
-          for (int k = 1; k < searcher_k; ++k) dist_sum += std::sqrt(static_cast<double>(d[k]));
-          const std::size_t i = original[begin + q];
-          distances[i] = static_cast<float>(dist_sum / mean_k);
-          valid[i] = 1;
-        }
-      }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
+    const std::vector<float> mean = internal::MeanNeighbourDistances(xyz, mean_k, threads);
+    for (std::size_t q = 0; q < m; ++q) {
+      distances[original[q]] = mean[q];
+      valid[original[q]] = 1;
+    }
   }
   double sum = 0, sq_sum = 0;
   int valid_distances = 0;
@@ -176,6 +152,7 @@ ColorCloud RemoveStatisticalOutliers(const ColorCloud& in, int mean_k, double st
   const double variance = (sq_sum - sum * sum / static_cast<double>(valid_distances)) /
                           (static_cast<double>(valid_distances) - 1);
   const double threshold = mean + stddev_mul * std::sqrt(variance);
+  out.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (distances[i] > threshold) continue;
     out.push_back(in[i]);

@@ -1,9 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <flann/flann.hpp>
 #include <limits>
 #include <random>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "../../../lib/pointcloud/src/neighbours.hpp"
 #include "headway/pointcloud/pcl_ops.hpp"
 
 namespace headway::pointcloud {
@@ -49,6 +55,105 @@ TEST(OutlierRemoval, KeepsThePointsPclKeeps) {
     EXPECT_GT(ours.size(), wall * 95 / 100);
     EXPECT_LT(ours.size(), wall + 100);
   }
+}
+
+// FLANN's exact k-d tree, as PCL's StatisticalOutlierRemoval searches it (leaves of 15, exact,
+// unsorted): the mean distance to the mean_k nearest other points.
+std::vector<float> MeanNeighbourDistancesWithFlann(std::vector<float> xyz, int mean_k) {
+  const std::size_t m = xyz.size() / 3;
+  const int count = mean_k + 1;
+  ::flann::Index<::flann::L2_Simple<float>> index(::flann::Matrix<float>(xyz.data(), m, 3),
+                                                  ::flann::KDTreeSingleIndexParams(15));
+  index.buildIndex();
+  ::flann::SearchParams params(-1, 0.0f, false);
+  params.cores = 1;
+  std::vector<int> found(m * count);
+  std::vector<float> dists(m * count);
+  ::flann::Matrix<int> found_m(found.data(), m, count);
+  ::flann::Matrix<float> dists_m(dists.data(), m, count);
+  index.knnSearch(::flann::Matrix<float>(xyz.data(), m, 3), found_m, dists_m, count, params);
+  std::vector<float> mean(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    double sum = 0.0;
+    for (int k = 1; k < count; ++k) sum += std::sqrt(static_cast<double>(dists_m[i][k]));
+    mean[i] = static_cast<float>(sum / mean_k);
+  }
+  return mean;
+}
+
+// The grid's searches give FLANN's distances to the bit on the clouds that try them: a noisy
+// wall with strays, a 1 cm lattice (equal distances everywhere, points on cell faces) with
+// duplicated points, a plane and a line (extents of zero), clusters 100 m apart (searches past
+// the grid's rings), every point in one place, and a cloud far from the origin; on one and on
+// three threads.
+TEST(OutlierRemoval, GridNeighboursAreFlannsToTheBit) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::normal_distribution<float> noise(0.0f, 0.002f);
+  std::vector<std::pair<std::string, std::vector<float>>> clouds;
+  auto add = [](std::vector<float>& c, float x, float y, float z) { c.insert(c.end(), {x, y, z}); };
+  {
+    std::vector<float> c;
+    for (int i = 0; i < 150; ++i) {
+      for (int j = 0; j < 100; ++j) add(c, 0.01f * i, 0.01f * j, 2.0f + noise(rng));
+    }
+    for (int k = 0; k < 500; ++k) add(c, u(rng), u(rng), 1.0f + 0.5f * u(rng));
+    clouds.emplace_back("wall and strays", c);
+  }
+  {
+    std::vector<float> c;
+    for (int i = 0; i < 30; ++i) {
+      for (int j = 0; j < 30; ++j) {
+        for (int k = 0; k < 12; ++k) add(c, 0.01f * i, 0.01f * j, 0.01f * k);
+      }
+    }
+    for (int k = 0; k < 2000; ++k) add(c, c[3 * (k * 7)], c[3 * (k * 7) + 1], c[3 * (k * 7) + 2]);
+    clouds.emplace_back("lattice with duplicates", c);
+  }
+  {
+    std::vector<float> plane, line;
+    for (int k = 0; k < 8000; ++k) add(plane, u(rng), u(rng), 0.5f);
+    for (int k = 0; k < 3000; ++k) add(line, 3.0f * u(rng), -2.0f, 0.25f);
+    clouds.emplace_back("plane", plane);
+    clouds.emplace_back("line", line);
+  }
+  {
+    std::vector<float> c;
+    for (int cluster = 0; cluster < 4; ++cluster) {
+      for (int k = 0; k < 3000; ++k) {
+        add(c, 100.0f * cluster + 0.3f * u(rng), 0.3f * u(rng),
+            50.0f * (cluster % 2) + 0.3f * u(rng));
+      }
+    }
+    for (int k = 0; k < 30; ++k) add(c, 400.0f * u(rng), 400.0f * u(rng), 400.0f * u(rng));
+    clouds.emplace_back("clusters and lone points", c);
+  }
+  {
+    std::vector<float> same;
+    for (int k = 0; k < 100; ++k) add(same, 1.5f, -2.5f, 3.5f);
+    clouds.emplace_back("one place", same);
+  }
+  {
+    std::vector<float> c;
+    for (int k = 0; k < 20000; ++k)
+      add(c, -1234.5f + 2.0f * u(rng), 6543.25f + u(rng), 0.1f * u(rng));
+    clouds.emplace_back("far from the origin", c);
+  }
+  for (const auto& [name, xyz] : clouds) {
+    for (const int mean_k : {20, 5}) {
+      const std::vector<float> flann = MeanNeighbourDistancesWithFlann(xyz, mean_k);
+      for (const unsigned threads : {1u, 3u}) {
+        const std::vector<float> ours = internal::MeanNeighbourDistances(xyz, mean_k, threads);
+        ASSERT_EQ(ours.size(), flann.size()) << name;
+        for (std::size_t i = 0; i < ours.size(); ++i) {
+          ASSERT_EQ(ours[i], flann[i]) << name << ", k " << mean_k << ", point " << i;
+        }
+      }
+    }
+  }
+  // Too few points for mean_k neighbours: nothing to search (the filter keeps them all).
+  EXPECT_EQ(internal::MeanNeighbourDistances(std::vector<float>(3 * 5, 1.0f), 20, 2),
+            std::vector<float>(5, 0.0f));
 }
 
 TEST(OutlierRemoval, EmptyCloud) {

@@ -43,6 +43,14 @@ class FlatMap {
   // True when `key` was not in the map (it is now, with a value-initialised value).
   bool Insert(const Key& key) { return Emplace(key).second; }
 
+  // The value of `key`, or null when it is not in the map.
+  const Value* Find(const Key& key) const {
+    for (std::size_t i = hash_(key) & mask_; used_[i]; i = (i + 1) & mask_) {
+      if (slots_[i].first == key) return &slots_[i].second;
+    }
+    return nullptr;
+  }
+
   std::size_t size() const { return size_; }
 
   // Room for `n` entries without a rehash, so that Home() stays valid while they are added.

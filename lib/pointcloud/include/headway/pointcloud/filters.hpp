@@ -22,8 +22,9 @@ ColorCloud VoxelGrid(const ColorCloud& in, float leaf);
 
 // pcl::StatisticalOutlierRemoval's rule: drops a point whose mean distance to its `mean_k`
 // nearest neighbours exceeds the cloud's mean of that distance by `stddev_mul` standard
-// deviations. The neighbour searches run on every core (up to 8), a block of points a FLANN
-// call; the points kept, and their order, are PCL's.
+// deviations. The neighbours are searched on a grid of cells on every core (up to 8), not in
+// PCL's k-d tree, with the same distances to the bit; the points kept, and their order, are
+// PCL's.
 ColorCloud RemoveStatisticalOutliers(const ColorCloud& in, int mean_k, double stddev_mul);
 
 }  // namespace headway::pointcloud
