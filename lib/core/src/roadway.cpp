@@ -43,32 +43,18 @@ MidlineOffset RoadwayDesign::Locate(const Eigen::Vector3d& p) const {
   return LocateAmong(p, all);
 }
 
-MidlineOffset RoadwayDesign::LocateAmong(const Eigen::Vector3d& p,
-                                         const std::vector<std::size_t>& segments) const {
-  // Nearest point over the segments (horizontal distance first, so a grade does not bias it);
-  // the first of equally near ones. The offsets (a square root, atan2, asin) only for it.
-  double best = 1e300;
-  std::size_t best_i = 0;
-  double best_f = 0.0;
-  bool found = false;
-  for (const std::size_t i : segments) {
-    const Eigen::Vector3d a = midline_[i], d = midline_[i + 1] - midline_[i];
-    const Eigen::Vector2d d2 = d.head<2>();
-    double f = d2.squaredNorm() > 1e-12 ? (p - a).head<2>().dot(d2) / d2.squaredNorm() : 0.0;
-    f = std::max(0.0, std::min(1.0, f));
-    const Eigen::Vector3d q = a + f * d;
-    const double dist = (p - q).head<2>().squaredNorm();
-    if (dist < best) {
-      best = dist;
-      best_i = i;
-      best_f = f;
-      found = true;
-    }
-  }
+double RoadwayDesign::SquaredDistanceTo(const Eigen::Vector3d& p, std::size_t i, double* f) const {
+  const Eigen::Vector3d a = midline_[i], d = midline_[i + 1] - midline_[i];
+  const Eigen::Vector2d d2 = d.head<2>();
+  double t = d2.squaredNorm() > 1e-12 ? (p - a).head<2>().dot(d2) / d2.squaredNorm() : 0.0;
+  t = std::max(0.0, std::min(1.0, t));
+  *f = t;
+  const Eigen::Vector3d q = a + t * d;
+  return (p - q).head<2>().squaredNorm();
+}
+
+MidlineOffset RoadwayDesign::OffsetOn(const Eigen::Vector3d& p, std::size_t i, double f) const {
   MidlineOffset out;
-  if (!found) return out;
-  const std::size_t i = best_i;
-  const double f = best_f;
   const Eigen::Vector3d a = midline_[i], d = midline_[i + 1] - midline_[i];
   const Eigen::Vector3d q = a + f * d;
   const Eigen::Vector3d t = d.normalized();
@@ -79,6 +65,49 @@ MidlineOffset RoadwayDesign::LocateAmong(const Eigen::Vector3d& p,
   out.heading = std::atan2(-t.x(), t.y());
   out.grade = std::asin(std::max(-1.0, std::min(1.0, t.z())));
   return out;
+}
+
+MidlineOffset RoadwayDesign::LocateAmong(const Eigen::Vector3d& p,
+                                         const std::vector<std::size_t>& segments) const {
+  // Nearest point over the segments (horizontal distance first, so a grade does not bias it);
+  // the first of equally near ones. The offsets (a square root, atan2, asin) only for it.
+  double best = 1e300;
+  std::size_t best_i = 0;
+  double best_f = 0.0;
+  bool found = false;
+  for (const std::size_t i : segments) {
+    double f = 0.0;
+    const double dist = SquaredDistanceTo(p, i, &f);
+    if (dist < best) {
+      best = dist;
+      best_i = i;
+      best_f = f;
+      found = true;
+    }
+  }
+  return found ? OffsetOn(p, best_i, best_f) : MidlineOffset{};
+}
+
+MidlineOffset RoadwayDesign::LocateNearestFirst(const Eigen::Vector3d& p,
+                                                const std::vector<Candidate>& candidates) const {
+  double best = 1e300;
+  std::size_t best_i = 0;
+  double best_f = 0.0;
+  bool found = false;
+  for (const Candidate& c : candidates) {
+    // The margin leaves to the exact comparison any segment whose bound is within rounding of
+    // the best (a tie there goes to the lower index, as in LocateAmong).
+    if (found && c.min_distance * c.min_distance > best * (1.0 + 1e-9) + 1e-12) break;
+    double f = 0.0;
+    const double dist = SquaredDistanceTo(p, c.segment, &f);
+    if (dist < best || (dist == best && c.segment < best_i)) {
+      best = dist;
+      best_i = c.segment;
+      best_f = f;
+      found = true;
+    }
+  }
+  return found ? OffsetOn(p, best_i, best_f) : MidlineOffset{};
 }
 
 BodyPoseReport ReportBodyPose(const Pose3& T_map_body, const RoadwayDesign* design) {

@@ -106,9 +106,10 @@ void DropStraysAndFaces(std::vector<SectionPoint>& pts, const std::vector<Eigen:
 }
 
 // RoadwayDesign::Locate for many points: a grid of `kCell` cells over the midline's plan, each
-// listing the segments within kReach + half a cell's diagonal of its centre. A point whose nearest
-// candidate lies within kReach has its true nearest among them (any nearer segment is within
-// kReach of the point, so listed); others (strays far off the roadway) take the full search.
+// listing the segments within kReach + half a cell's diagonal of its centre, nearest first. A
+// point whose nearest candidate lies within kReach has its true nearest among them (any nearer
+// segment is within kReach of the point, so listed); others (strays far off the roadway) take the
+// full search.
 class MidlineLocator {
  public:
   explicit MidlineLocator(const core::RoadwayDesign& design) : design_(design) {
@@ -123,7 +124,10 @@ class MidlineLocator {
     nx_ = static_cast<int>(std::ceil((hi_.x() - lo_.x()) / kCell));
     ny_ = static_cast<int>(std::ceil((hi_.y() - lo_.y()) / kCell));
     cells_.resize(static_cast<std::size_t>(nx_) * ny_);
-    const double reach = kReach + kCell * std::sqrt(0.5);
+    // A point of a cell lies within half its diagonal of the centre (1e-9 m for the rounding of
+    // which cell it falls in), so a segment is no nearer to it than to the centre less that.
+    const double half_diagonal = kCell * std::sqrt(0.5) + 1e-9;
+    const double reach = kReach + half_diagonal;
     for (int y = 0; y < ny_; ++y) {
       for (int x = 0; x < nx_; ++x) {
         const Eigen::Vector2d c = lo_ + kCell * Eigen::Vector2d(x + 0.5, y + 0.5);
@@ -131,8 +135,15 @@ class MidlineLocator {
         for (std::size_t i = 0; i + 1 < m.size(); ++i) {
           const Eigen::Vector2d a = m[i].head<2>(), d = m[i + 1].head<2>() - a;
           const double f = std::clamp((c - a).dot(d) / std::max(1e-12, d.squaredNorm()), 0.0, 1.0);
-          if ((a + f * d - c).norm() <= reach) list.push_back(i);
+          const double from_centre = (a + f * d - c).norm();
+          if (from_centre <= reach) list.push_back({i, std::max(0.0, from_centre - half_diagonal)});
         }
+        // Nearest first, so that a point's search stops at the first segment farther than the
+        // nearest it found (a long midline lists some 35 segments a cell, a point needs a few).
+        std::sort(list.begin(), list.end(), [](const auto& u, const auto& v) {
+          return u.min_distance < v.min_distance ||
+                 (u.min_distance == v.min_distance && u.segment < v.segment);
+        });
       }
     }
   }
@@ -143,7 +154,7 @@ class MidlineLocator {
     if (x >= 0 && y >= 0 && x < nx_ && y < ny_) {
       const auto& list = cells_[static_cast<std::size_t>(y) * nx_ + x];
       if (!list.empty()) {
-        const core::MidlineOffset off = design_.LocateAmong(p, list);
+        const core::MidlineOffset off = design_.LocateNearestFirst(p, list);
         const Eigen::Vector3d q = design_.PointAt(off.chainage);
         if ((p - q).head<2>().norm() <= kReach) return off;
       }
@@ -157,7 +168,7 @@ class MidlineLocator {
   const core::RoadwayDesign& design_;
   Eigen::Vector2d lo_, hi_;
   int nx_ = 0, ny_ = 0;
-  std::vector<std::vector<std::size_t>> cells_;
+  std::vector<std::vector<core::RoadwayDesign::Candidate>> cells_;
 };
 
 Section MeasureSection(double chainage, std::vector<SectionPoint> pts, const DesignOutline& outline,

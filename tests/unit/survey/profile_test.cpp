@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
+#include "headway/core/roadway.hpp"
 #include "headway/survey/outline.hpp"
 
 namespace headway::survey {
@@ -99,6 +102,64 @@ const Section* At(const ProfileResult& r, double chainage) {
     if (std::abs(s.chainage - chainage) < 1e-6) return &s;
   }
   return nullptr;
+}
+
+// The profile stage's midline search (nearest segments first, stopping at the first farther
+// than the nearest found) gives the full search's offsets to the bit: a curving, climbing
+// midline, points anywhere within 8 m, and points level with a bend's vertices, where two
+// segments are equally near (the lower index wins in both).
+TEST(RoadwayDesign, LocateNearestFirstIsLocateAmong) {
+  std::vector<Eigen::Vector3d> midline;
+  for (int k = 0; k <= 80; ++k) {
+    const double a = 0.01 * k;  // a bend of 0.8 rad over 40 m, then straight on
+    midline.emplace_back(50.0 * (1.0 - std::cos(a)), 50.0 * std::sin(a), 0.02 * k);
+  }
+  for (int k = 1; k <= 20; ++k) midline.push_back(midline.back() + Eigen::Vector3d(0.3, 0.4, 0.0));
+  const core::RoadwayDesign design(midline, Rectangle());
+  std::vector<std::size_t> all(design.Segments());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Vector3d> points;
+  for (int k = 0; k < 4000; ++k) {
+    const Eigen::Vector3d on = midline[static_cast<std::size_t>(k) % midline.size()];
+    points.push_back(on + Eigen::Vector3d(8.0 * u(rng), 8.0 * u(rng), 3.0 * u(rng)));
+  }
+  for (std::size_t i = 1; i + 1 < midline.size(); ++i) {
+    // Outside the bend, level with vertex i: both its segments' nearest point is the vertex.
+    const Eigen::Vector3d in = midline[i] - midline[i - 1], out = midline[i + 1] - midline[i];
+    const Eigen::Vector2d bisector = (in.head<2>().normalized() - out.head<2>().normalized());
+    if (bisector.norm() < 1e-9) continue;
+    points.push_back(midline[i] +
+                     2.0 * Eigen::Vector3d(bisector.x(), bisector.y(), 0.0).normalized());
+  }
+  int ties = 0;
+  for (const Eigen::Vector3d& p : points) {
+    // A cell centre within half a diagonal (0.7 m) of the point, as the stage's grid has.
+    const Eigen::Vector3d c = p + Eigen::Vector3d(0.49 * u(rng), 0.49 * u(rng), 0.0);
+    std::vector<core::RoadwayDesign::Candidate> candidates;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const Eigen::Vector2d a = midline[i].head<2>(), d = midline[i + 1].head<2>() - a;
+      const double f = std::clamp((c.head<2>() - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+      const double from_centre = (a + f * d - c.head<2>()).norm();
+      candidates.push_back({i, std::max(0.0, from_centre - 0.7071068)});
+    }
+    std::sort(candidates.begin(), candidates.end(),
+              [](const auto& x, const auto& y) { return x.min_distance < y.min_distance; });
+    const core::MidlineOffset want = design.LocateAmong(p, all);
+    const core::MidlineOffset got = design.LocateNearestFirst(p, candidates);
+    ASSERT_EQ(got.chainage, want.chainage);
+    ASSERT_EQ(got.lateral, want.lateral);
+    ASSERT_EQ(got.vertical, want.vertical);
+    ASSERT_EQ(got.heading, want.heading);
+    ASSERT_EQ(got.grade, want.grade);
+    for (std::size_t i = 1; i < midline.size() - 1; ++i) {
+      if ((p - midline[i]).head<2>().norm() < 2.0 + 1e-9 &&
+          (p - midline[i]).head<2>().norm() > 2.0 - 1e-9)
+        ++ties;
+    }
+  }
+  EXPECT_GT(ties, 50);  // the vertex points were tried
 }
 
 TEST(Profiles, CutRoadwayWithExactTruth) {

@@ -49,10 +49,26 @@ class RoadwayDesign {
   // runs from point i to i + 1): for callers that know which segments can be nearest.
   MidlineOffset LocateAmong(const Eigen::Vector3d& p,
                             const std::vector<std::size_t>& segments) const;
+  // A segment that may be nearest, with a lower bound (metres) on its horizontal distance from
+  // the points it is listed for.
+  struct Candidate {
+    std::size_t segment;
+    double min_distance;
+  };
+  // LocateAmong over candidates listed by ascending min_distance: the search stops at the first
+  // whose bound exceeds the nearest distance found, with the same result as LocateAmong over all
+  // of them (equally near segments go to the lower index).
+  MidlineOffset LocateNearestFirst(const Eigen::Vector3d& p,
+                                   const std::vector<Candidate>& candidates) const;
   std::size_t Segments() const { return midline_.empty() ? 0 : midline_.size() - 1; }
 
  private:
   std::size_t SegmentAt(double chainage) const;
+  // Squared horizontal distance from p to segment i, and the segment's fraction f at its nearest
+  // point.
+  double SquaredDistanceTo(const Eigen::Vector3d& p, std::size_t i, double* f) const;
+  // The offsets of p from the point at fraction f of segment i.
+  MidlineOffset OffsetOn(const Eigen::Vector3d& p, std::size_t i, double f) const;
 
   std::vector<Eigen::Vector3d> midline_;
   std::vector<double> chainage_;  // cumulative length at each midline point
