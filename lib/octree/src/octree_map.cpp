@@ -416,8 +416,8 @@ OctreeResult BuildMaps(const core::RgbdFrames& source, const std::vector<MapFram
   s.seconds_cloud_voxel = Seconds(t_cloud);
   if (o.outlier_neighbours > 0 &&
       filtered.size() > static_cast<std::size_t>(o.outlier_neighbours)) {
-    result.cloud =
-        pointcloud::RemoveStatisticalOutliers(filtered, o.outlier_neighbours, o.outlier_stddev);
+    result.cloud = pointcloud::RemoveStatisticalOutliers(std::move(filtered), o.outlier_neighbours,
+                                                         o.outlier_stddev);
   } else {
     result.cloud = std::move(filtered);
   }

@@ -6,6 +6,8 @@
 #include <tuple>
 #include <vector>
 
+#include "headway/core/large_page_allocator.hpp"
+
 namespace headway::octree::internal {
 
 std::size_t VoxelAccumulator::KeyHash::operator()(const Key& key) const {
@@ -105,6 +107,8 @@ pointcloud::ColorCloud VoxelAccumulator::Centroids() const {
   }
   const std::size_t count = sums_.size();
   pointcloud::ColorCloud out;
+  out.points.reserve(count);  // a roadway's: 300 MB, faulted in as huge pages where it can be
+  core::AdviseHugePages(out.points.data(), count * sizeof(pcl::PointXYZRGB));
   out.resize(count);
   for (std::size_t m = 0; m < count; ++m) {
     const Sum& s = packable ? *packed[m].second : *voxels[m].second;

@@ -10,10 +10,14 @@
 #include <utility>
 #include <vector>
 
+#include "headway/core/large_page_allocator.hpp"
 #include "neighbours.hpp"
 
 namespace headway::pointcloud {
 namespace {
+
+template <typename T>
+using Large = std::vector<T, core::LargePageAllocator<T>>;
 
 bool Finite(const pcl::PointXYZRGB& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
@@ -109,16 +113,14 @@ ColorCloud VoxelGrid(const ColorCloud& in, float leaf) {
 // time on one thread (5.9 s of a 9 s cloud step on 1.1 M points); the neighbour distances here
 // come from a grid of cells on every core (neighbours.hpp), the same floats as FLANN's, and the
 // sums below are PCL's in PCL's order, so the same points are kept.
-ColorCloud RemoveStatisticalOutliers(const ColorCloud& in, int mean_k, double stddev_mul) {
+ColorCloud RemoveStatisticalOutliers(ColorCloud in, int mean_k, double stddev_mul) {
   const std::size_t n = in.size();
-  ColorCloud out;
-  out.header = in.header;
-  out.sensor_origin_ = in.sensor_origin_;
-  out.sensor_orientation_ = in.sensor_orientation_;
-  if (n == 0) return out;
-  // The finite points, in order, as PCL's KdTreeFLANN copies them into its index.
-  std::vector<float> xyz(3 * n);
-  std::vector<std::size_t> original;
+  if (n == 0) return in;
+  // The finite points, in order, as PCL's KdTreeFLANN copies them into its index. The
+  // temporaries are hundreds of MB on a roadway's cloud: on huge pages they fault in 2 MB at a
+  // time, not 4 kB.
+  Large<float> xyz(3 * n);
+  Large<std::size_t> original;
   original.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto& p = in[i];
@@ -130,12 +132,12 @@ ColorCloud RemoveStatisticalOutliers(const ColorCloud& in, int mean_k, double st
     original.push_back(i);
   }
   const std::size_t m = original.size();
-  xyz.resize(3 * m);
-  std::vector<float> distances(n, 0.0f);
-  std::vector<char> valid(n, 0);
+  Large<float> distances(n, 0.0f);
+  Large<char> valid(n, 0);
   if (m > static_cast<std::size_t>(mean_k)) {  // mean_k neighbours besides the point itself
     const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-    const std::vector<float> mean = internal::MeanNeighbourDistances(xyz, mean_k, threads);
+    Large<float> mean(m);
+    internal::MeanNeighbourDistances(xyz.data(), m, mean_k, threads, mean.data());
     for (std::size_t q = 0; q < m; ++q) {
       distances[original[q]] = mean[q];
       valid[original[q]] = 1;
@@ -152,15 +154,16 @@ ColorCloud RemoveStatisticalOutliers(const ColorCloud& in, int mean_k, double st
   const double variance = (sq_sum - sum * sum / static_cast<double>(valid_distances)) /
                           (static_cast<double>(valid_distances) - 1);
   const double threshold = mean + stddev_mul * std::sqrt(variance);
-  out.reserve(n);
+  // Compacted in place (a new cloud's pages cost more than the copies on a large one).
+  std::size_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
     if (distances[i] > threshold) continue;
-    out.push_back(in[i]);
+    in.points[kept++] = in.points[i];
   }
-  out.width = static_cast<std::uint32_t>(out.size());
-  out.height = 1;
-  out.is_dense = in.is_dense;
-  return out;
+  in.points.resize(kept);
+  in.width = static_cast<std::uint32_t>(kept);
+  in.height = 1;
+  return in;
 }
 
 }  // namespace headway::pointcloud

@@ -15,6 +15,7 @@
 #include <mutex>
 
 #include "headway/core/flat_map.hpp"
+#include "headway/core/large_page_allocator.hpp"
 #include "headway/core/parallel.hpp"
 
 namespace headway::pointcloud::internal {
@@ -83,10 +84,12 @@ struct Grid {
   double lo[3] = {0, 0, 0};
   double cell = 1.0;
   std::int64_t n[3] = {1, 1, 1};
-  std::vector<std::uint64_t> keys;   // occupied cells, ascending
-  std::vector<std::uint32_t> first;  // cell c's points are [first[c], first[c + 1])
-  std::vector<float> x, y, z;        // the points in cell order
-  std::vector<std::uint32_t> original;
+  template <typename T>
+  using Large = std::vector<T, core::LargePageAllocator<T>>;  // hundreds of MB on a roadway
+  Large<std::uint64_t> keys;                                  // occupied cells, ascending
+  Large<std::uint32_t> first;  // cell c's points are [first[c], first[c + 1])
+  Large<float> x, y, z;        // the points in cell order
+  Large<std::uint32_t> original;
 
   std::int64_t Coordinate(float v, int a) const {
     const double t = std::floor((static_cast<double>(v) - lo[a]) / cell);
@@ -116,7 +119,7 @@ double CellSide(const double extent[3], std::size_t m, int count) {
   return sides[0];  // the whole cloud within a cell's side
 }
 
-Grid BuildGrid(const std::vector<float>& xyz, std::size_t m, double cell) {
+Grid BuildGrid(const float* xyz, std::size_t m, double cell) {
   Grid g;
   double hi[3];
   for (int a = 0; a < 3; ++a) {
@@ -143,7 +146,7 @@ Grid BuildGrid(const std::vector<float>& xyz, std::size_t m, double cell) {
     std::uint64_t key;
     std::uint32_t point;
   };
-  std::vector<Entry> entries(m);
+  Grid::Large<Entry> entries(m);
   for (std::size_t i = 0; i < m; ++i) {
     entries[i] = {g.Key(g.Coordinate(xyz[3 * i], 0), g.Coordinate(xyz[3 * i + 1], 1),
                         g.Coordinate(xyz[3 * i + 2], 2)),
@@ -309,12 +312,11 @@ class CellSearch {
 
 }  // namespace
 
-std::vector<float> MeanNeighbourDistances(const std::vector<float>& xyz, int mean_k,
-                                          unsigned threads) {
-  const std::size_t m = xyz.size() / 3;
+void MeanNeighbourDistances(const float* xyz, std::size_t m, int mean_k, unsigned threads,
+                            float* result) {
   const int count = mean_k + 1;  // the query itself among them
-  std::vector<float> result(m, 0.0f);
-  if (mean_k < 1 || m < static_cast<std::size_t>(count)) return result;
+  std::fill(result, result + m, 0.0f);
+  if (mean_k < 1 || m < static_cast<std::size_t>(count)) return;
 
   double extent[3];
   for (int a = 0; a < 3; ++a) {
@@ -335,13 +337,13 @@ std::vector<float> MeanNeighbourDistances(const std::vector<float>& xyz, int mea
   auto flann_search = [&](std::size_t i) {
     std::call_once(tree_once, [&] {
       tree = std::make_unique<::flann::Index<::flann::L2_Simple<float>>>(
-          ::flann::Matrix<float>(const_cast<float*>(xyz.data()), m, 3),
+          ::flann::Matrix<float>(const_cast<float*>(xyz), m, 3),
           ::flann::KDTreeSingleIndexParams(15));
       tree->buildIndex();
     });
     std::vector<int> indices(static_cast<std::size_t>(count));
     std::vector<float> dists(static_cast<std::size_t>(count));
-    ::flann::Matrix<float> query(const_cast<float*>(xyz.data()) + 3 * i, 1, 3);
+    ::flann::Matrix<float> query(const_cast<float*>(xyz) + 3 * i, 1, 3);
     ::flann::Matrix<int> found(indices.data(), 1, indices.size());
     ::flann::Matrix<float> found_dists(dists.data(), 1, dists.size());
     ::flann::SearchParams params(-1, 0.0f, false);
@@ -387,7 +389,6 @@ std::vector<float> MeanNeighbourDistances(const std::vector<float>& xyz, int mea
                         }
                       }
                     });
-  return result;
 }
 
 }  // namespace headway::pointcloud::internal

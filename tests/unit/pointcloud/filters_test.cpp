@@ -143,7 +143,8 @@ TEST(OutlierRemoval, GridNeighboursAreFlannsToTheBit) {
     for (const int mean_k : {20, 5}) {
       const std::vector<float> flann = MeanNeighbourDistancesWithFlann(xyz, mean_k);
       for (const unsigned threads : {1u, 3u}) {
-        const std::vector<float> ours = internal::MeanNeighbourDistances(xyz, mean_k, threads);
+        std::vector<float> ours(xyz.size() / 3, -1.0f);
+        internal::MeanNeighbourDistances(xyz.data(), ours.size(), mean_k, threads, ours.data());
         ASSERT_EQ(ours.size(), flann.size()) << name;
         for (std::size_t i = 0; i < ours.size(); ++i) {
           ASSERT_EQ(ours[i], flann[i]) << name << ", k " << mean_k << ", point " << i;
@@ -152,8 +153,10 @@ TEST(OutlierRemoval, GridNeighboursAreFlannsToTheBit) {
     }
   }
   // Too few points for mean_k neighbours: nothing to search (the filter keeps them all).
-  EXPECT_EQ(internal::MeanNeighbourDistances(std::vector<float>(3 * 5, 1.0f), 20, 2),
-            std::vector<float>(5, 0.0f));
+  const std::vector<float> few(3 * 5, 1.0f);
+  std::vector<float> means(5, -1.0f);
+  internal::MeanNeighbourDistances(few.data(), 5, 20, 2, means.data());
+  EXPECT_EQ(means, std::vector<float>(5, 0.0f));
 }
 
 TEST(OutlierRemoval, EmptyCloud) {

@@ -16,6 +16,15 @@
 
 namespace headway::core {
 
+// The same hint for memory another allocator mapped (a large std::vector's fresh buffer, before
+// it is first written): the whole 2 MB pages inside [p, p + bytes) fault in as huge pages.
+inline void AdviseHugePages(void* p, std::size_t bytes) {
+  constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(p) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
 template <typename T>
 class LargePageAllocator {
  public:

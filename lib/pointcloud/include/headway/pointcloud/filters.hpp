@@ -25,6 +25,7 @@ ColorCloud VoxelGrid(const ColorCloud& in, float leaf);
 // deviations. The neighbours are searched on a grid of cells on every core (up to 8), not in
 // PCL's k-d tree, with the same distances to the bit; the points kept, and their order, are
 // PCL's.
-ColorCloud RemoveStatisticalOutliers(const ColorCloud& in, int mean_k, double stddev_mul);
+// The cloud is taken by value and returned compacted (move a cloud in that is not needed after).
+ColorCloud RemoveStatisticalOutliers(ColorCloud in, int mean_k, double stddev_mul);
 
 }  // namespace headway::pointcloud
