@@ -1,5 +1,7 @@
 #include "headway/io/sequence_frames.hpp"
 
+#include <algorithm>
+
 #include "headway/io/error.hpp"
 #include "headway/io/image_io.hpp"
 
@@ -26,16 +28,29 @@ bool DepthCache::Find(const std::filesystem::path& file, core::DepthImage& out) 
   std::lock_guard<std::mutex> lock(mutex_);
   const auto it = images_.find(file);
   if (it == images_.end()) return false;
-  out = it->second;
+  const Held& held = it->second;
+  out.width = held.width;
+  out.height = held.height;
+  out.data.assign(held.pixels, held.pixels + held.count);
   ++hits_;
   return true;
 }
 
 void DepthCache::Offer(const std::filesystem::path& file, const core::DepthImage& image) {
-  const std::size_t size = image.data.size() * sizeof(std::uint16_t);
+  // Chunks of 32 M pixels (64 MB: a hundred 640 x 480 images), or one image if larger.
+  constexpr std::size_t kChunkPixels = std::size_t{32} << 20;
+  const std::size_t count = image.data.size();
+  const std::size_t size = count * sizeof(std::uint16_t);
   std::lock_guard<std::mutex> lock(mutex_);
   if (bytes_ + size > budget_ || images_.count(file)) return;
-  images_.emplace(file, image);
+  if (chunks_.empty() || chunks_.back().capacity() - chunks_.back().size() < count) {
+    chunks_.emplace_back();
+    chunks_.back().reserve(std::max(kChunkPixels, count));
+  }
+  Chunk& chunk = chunks_.back();
+  const std::size_t at = chunk.size();
+  chunk.insert(chunk.end(), image.data.begin(), image.data.end());  // within capacity: no move
+  images_.emplace(file, Held{image.width, image.height, chunk.data() + at, count});
   bytes_ += size;
 }
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "headway/io/error.hpp"
 #include "headway/io/sequence_frames.hpp"
@@ -156,6 +158,38 @@ TEST(DepthCache, ServesWhatTheFileHoldsWithinItsBudget) {
   }
   EXPECT_EQ(cache.bytes(), 3 * frame_bytes);
   EXPECT_EQ(cache.hits(), 3u);  // the second pass's first three frames
+}
+
+// Images held across chunks (64 MB each): the ones offered first are served unchanged after
+// later ones opened new chunks, an image larger than a chunk gets one of its own, and what does
+// not fit the budget is not held.
+TEST(DepthCache, HoldsImagesAcrossChunks) {
+  auto image = [](int w, int h, std::uint16_t seed) {
+    core::DepthImage d(w, h);
+    for (std::size_t k = 0; k < d.data.size(); ++k) {
+      d.data[k] = static_cast<std::uint16_t>(seed * 7919u + k * 31u);
+    }
+    return d;
+  };
+  const std::vector<core::DepthImage> images = {image(4000, 3000, 1), image(4000, 3000, 2),
+                                                image(4000, 3000, 3), image(6000, 5500, 4)};
+  std::size_t total = 0;
+  for (const auto& d : images) total += d.data.size() * sizeof(std::uint16_t);
+  DepthCache cache(total);
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    cache.Offer("frame" + std::to_string(i), images[i]);
+  }
+  cache.Offer("one more", image(10, 10, 5));  // past the budget
+  EXPECT_EQ(cache.bytes(), total);
+  core::DepthImage out;
+  EXPECT_FALSE(cache.Find("one more", out));
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    ASSERT_TRUE(cache.Find("frame" + std::to_string(i), out)) << i;
+    EXPECT_EQ(out.width, images[i].width);
+    EXPECT_EQ(out.height, images[i].height);
+    EXPECT_TRUE(out.data == images[i].data) << "image " << i;
+  }
+  EXPECT_EQ(cache.hits(), images.size());
 }
 
 }  // namespace

@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <vector>
 
+#include "headway/core/large_page_allocator.hpp"
 #include "headway/core/rgbd_frames.hpp"
 #include "headway/io/sequence.hpp"
 
@@ -29,9 +31,21 @@ class DepthCache {
   std::size_t hits() const;
 
  private:
+  // An image held: its size and where its pixels are.
+  struct Held {
+    int width = 0, height = 0;
+    const std::uint16_t* pixels = nullptr;
+    std::size_t count = 0;
+  };
+  // The pixels, copied into chunks of at least 64 MB on huge pages (core::LargePageAllocator),
+  // never reallocated. Held in the malloc heap, hundreds of MB of images kept while the stage
+  // frees its other buffers made the heap grow under them: every frame's ORB pyramid and depth
+  // maps landed on fresh 4 kB pages, a fault each (the simulated sweep's extract: 117 000).
+  using Chunk = std::vector<std::uint16_t, core::LargePageAllocator<std::uint16_t>>;
   std::size_t budget_;
   mutable std::mutex mutex_;
-  std::map<std::filesystem::path, core::DepthImage> images_;
+  std::vector<Chunk> chunks_;
+  std::map<std::filesystem::path, Held> images_;
   std::size_t bytes_ = 0;
   mutable std::size_t hits_ = 0;
 };
