@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 
 #include "headway/core/flat_map.hpp"
 #include "headway/core/large_page_allocator.hpp"
@@ -317,6 +318,9 @@ void MeanNeighbourDistances(const float* xyz, std::size_t m, int mean_k, unsigne
   const int count = mean_k + 1;  // the query itself among them
   std::fill(result, result + m, 0.0f);
   if (mean_k < 1 || m < static_cast<std::size_t>(count)) return;
+  if (m > std::numeric_limits<std::uint32_t>::max()) {
+    throw std::length_error("MeanNeighbourDistances: a cloud of 2^32 points or more");
+  }
 
   double extent[3];
   for (int a = 0; a < 3; ++a) {

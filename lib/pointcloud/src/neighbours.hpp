@@ -14,8 +14,8 @@ namespace headway::pointcloud::internal {
 // float. These are the values of FLANN's exact k-d tree search, which PCL's
 // StatisticalOutlierRemoval uses: the multiset of the smallest distances is unique, so which of
 // two equally distant points is taken does not change the sum. With m <= mean_k (or mean_k < 1)
-// every mean is 0. The searches run on up to `threads` threads; the result does not depend on
-// their number.
+// every mean is 0; a cloud of 2^32 points or more throws std::length_error. The searches run on up
+// to `threads` threads; the result does not depend on their number.
 void MeanNeighbourDistances(const float* xyz, std::size_t m, int mean_k, unsigned threads,
                             float* mean);
 
