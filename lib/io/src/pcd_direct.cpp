@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "headway/core/large_page_allocator.hpp"
+
 extern "C" {
 #include <liblzf/lzf.h>
 }
@@ -233,6 +235,8 @@ std::optional<pointcloud::ColorCloud> DecodeOwnPcd(std::string_view bytes) {
   if (lzf_decompress(bytes.data() + pos, packed, fields.data(), unpacked) != unpacked) {
     return std::nullopt;
   }
+  cloud.points.reserve(n);  // a roadway's: 300 MB, faulted in as huge pages where it can be
+  core::AdviseHugePages(cloud.points.data(), n * sizeof(pcl::PointXYZRGB));
   cloud.resize(n);
   cloud.width = width;
   cloud.height = height;
