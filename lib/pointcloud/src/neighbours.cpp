@@ -105,7 +105,7 @@ struct Grid {
 // The cell side at which the cells around a point (3^d of them, d the number of the box's sides
 // longer than a cell: a volume, a plane, a line) hold, on average over the box, twice the
 // `count` points a search needs, so that nearly every search ends within them. Only the speed
-// depends on it (on the simulated sweep's cloud, 1.4 M points, 99.9 % of the searches end there).
+// depends on it (on the simulated sweep's cloud, 1.4 M points, 99.8 % of the searches end there).
 double CellSide(const double extent[3], std::size_t m, int count) {
   double sides[3] = {extent[0], extent[1], extent[2]};
   std::sort(sides, sides + 3, std::greater<double>());
