@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <cstdlib>
@@ -22,9 +23,9 @@ namespace {
 // smaller ones come from the heap.
 constexpr std::size_t kMmapThreshold = std::size_t{32} << 20;
 
-// Set by SetUpHeap (before any thread but main's exists), read by every allocation after.
-bool huge_pages_on = false;
-bool HugePagesOn() { return huge_pages_on; }
+// Set by SetUpHeap, read by every allocation (atomic: a library's thread may allocate then).
+std::atomic<bool> huge_pages_on{false};
+bool HugePagesOn() { return huge_pages_on.load(std::memory_order_relaxed); }
 
 // glibc gives each thread that allocates an arena of its own (up to 8 a core), whose first heap
 // is a 64 MB region aligned to 64 MB (arena.c, HEAP_MAX_SIZE), mapped as it grows; an arena
@@ -73,7 +74,7 @@ void SetUpHeap() {
   if (const char* off = std::getenv("HEADWAY_NO_HUGEPAGES"); off != nullptr && *off == '1') {
     return;
   }
-  huge_pages_on = true;
+  huge_pages_on.store(true, std::memory_order_relaxed);
   constexpr std::size_t kPad = std::size_t{64} << 20;            // heap grown in one step
   constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;  // x86-64 THP size
   mallopt(M_MMAP_THRESHOLD, static_cast<int>(kMmapThreshold));
