@@ -295,6 +295,7 @@ class CellSearch {
   }
 
   float MeanOfRest() const { return smallest_.MeanOfRest(); }
+  std::size_t gathered() const { return bx_.size(); }  // points in the cells gathered
 
  private:
   struct Segment {
@@ -331,11 +332,25 @@ void MeanNeighbourDistances(const float* xyz, std::size_t m, int mean_k, unsigne
     }
     extent[a] = static_cast<double>(hi) - static_cast<double>(lo);
   }
-  const Grid grid = BuildGrid(xyz, m, CellSide(extent, m, count));
+  // The side from the box assumes the points fill it; where most of the box is empty (clusters
+  // far apart, a wild trajectory's cloud) the occupied cells hold far more points than that.
+  // Such a grid is built again with the side shrunk as a surface's density asks (points a cell
+  // go with the side squared), at most three times.
+  double side = CellSide(extent, m, count);
+  Grid grid = BuildGrid(xyz, m, side);
+  for (int refine = 0; refine < 3; ++refine) {
+    const double per_cell = static_cast<double>(m) / static_cast<double>(grid.keys.size());
+    if (per_cell <= 4.0 * count) break;
+    side *= std::sqrt(2.0 * count / per_cell);
+    grid = BuildGrid(xyz, m, side);
+  }
 
   // Queries the grid cannot settle within kMaxRing rings (points far from the rest) go to
-  // FLANN's exact k-d tree, built on first need.
+  // FLANN's exact k-d tree, built on first need; so do those of a cell whose 27 cells hold more
+  // than kMaxBlock points (many points in one place: a tree search reaches their neighbours in
+  // fewer distances than a scan of the block).
   constexpr int kMaxRing = 3;
+  const std::size_t kMaxBlock = 64 * static_cast<std::size_t>(count);
   std::once_flag tree_once;
   std::unique_ptr<::flann::Index<::flann::L2_Simple<float>>> tree;
   auto flann_search = [&](std::size_t i) {
@@ -363,35 +378,40 @@ void MeanNeighbourDistances(const float* xyz, std::size_t m, int mean_k, unsigne
   for (std::size_t c = 0; c < cells; ++c) cell_of[grid.keys[c]] = static_cast<std::uint32_t>(c);
   // Cells a thread's turn: enough that its searchers' set-up is nothing beside the searches.
   constexpr std::size_t kCellsATurn = 256;
+  // One cell's points: searched in its 27 cells, then 125, then 343, then the tree.
+  auto search_cell = [&](std::size_t c, std::vector<CellSearch>& rings) {
+    const std::uint64_t key = grid.keys[c];
+    const auto n0 = static_cast<std::uint64_t>(grid.n[0]);
+    const auto n1 = static_cast<std::uint64_t>(grid.n[1]);
+    const std::int64_t cell[3] = {static_cast<std::int64_t>(key % n0),
+                                  static_cast<std::int64_t>(key / n0 % n1),
+                                  static_cast<std::int64_t>(key / (n0 * n1))};
+    rings[0].Gather(cell);
+    std::size_t gathered = 1;  // rings gathered for this cell
+    const bool dense = rings[0].gathered() > kMaxBlock;
+    for (std::uint32_t s = grid.first[c]; s < grid.first[c + 1]; ++s) {
+      bool settled = false;
+      for (std::size_t r = 0; r < rings.size() && !settled && !dense; ++r) {
+        if (r >= gathered) {
+          rings[r].Gather(cell);
+          gathered = r + 1;
+        }
+        if (rings[r].Scan(s)) {
+          result[grid.original[s]] = rings[r].MeanOfRest();
+          settled = true;
+        }
+      }
+      if (!settled) result[grid.original[s]] = flann_search(grid.original[s]);
+    }
+  };
   core::ParallelFor((cells + kCellsATurn - 1) / kCellsATurn, std::max(1u, threads), 1,
                     [&](std::size_t turn) {
                       std::vector<CellSearch> rings;
-                      for (int ring = 1; ring <= kMaxRing; ++ring)
+                      for (int ring = 1; ring <= kMaxRing; ++ring) {
                         rings.emplace_back(grid, cell_of, count, ring);
-                      for (std::size_t c = turn * kCellsATurn;
-                           c < std::min(cells, (turn + 1) * kCellsATurn); ++c) {
-                        const std::uint64_t key = grid.keys[c];
-                        const auto n0 = static_cast<std::uint64_t>(grid.n[0]);
-                        const auto n1 = static_cast<std::uint64_t>(grid.n[1]);
-                        const std::int64_t cell[3] = {static_cast<std::int64_t>(key % n0),
-                                                      static_cast<std::int64_t>(key / n0 % n1),
-                                                      static_cast<std::int64_t>(key / (n0 * n1))};
-                        std::size_t gathered = 0;  // rings gathered for this cell
-                        for (std::uint32_t s = grid.first[c]; s < grid.first[c + 1]; ++s) {
-                          bool settled = false;
-                          for (std::size_t r = 0; r < rings.size() && !settled; ++r) {
-                            if (r >= gathered) {
-                              rings[r].Gather(cell);
-                              gathered = r + 1;
-                            }
-                            if (rings[r].Scan(s)) {
-                              result[grid.original[s]] = rings[r].MeanOfRest();
-                              settled = true;
-                            }
-                          }
-                          if (!settled) result[grid.original[s]] = flann_search(grid.original[s]);
-                        }
                       }
+                      const std::size_t end = std::min(cells, (turn + 1) * kCellsATurn);
+                      for (std::size_t c = turn * kCellsATurn; c < end; ++c) search_cell(c, rings);
                     });
 }
 

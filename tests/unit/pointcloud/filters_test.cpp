@@ -83,9 +83,10 @@ std::vector<float> MeanNeighbourDistancesWithFlann(std::vector<float> xyz, int m
 
 // The grid's searches give FLANN's distances to the bit on the clouds that try them: a noisy
 // wall with strays, a 1 cm lattice (equal distances everywhere, points on cell faces) with
-// duplicated points, a plane and a line (extents of zero), clusters 100 m apart (searches past
-// the grid's rings), every point in one place, and a cloud far from the origin; on one and on
-// three threads.
+// duplicated points, a plane and a line (extents of zero), clusters 100 m apart (a box mostly
+// empty, so the grid is made finer; searches past its rings), every point in one place, a pile
+// of equal points among others (a cell left to the tree), and a cloud far from the origin; on
+// one and on three threads.
 TEST(OutlierRemoval, GridNeighboursAreFlannsToTheBit) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
@@ -132,6 +133,13 @@ TEST(OutlierRemoval, GridNeighboursAreFlannsToTheBit) {
     std::vector<float> same;
     for (int k = 0; k < 100; ++k) add(same, 1.5f, -2.5f, 3.5f);
     clouds.emplace_back("one place", same);
+  }
+  {
+    // 3 000 points in one place among 3 000 spread ones: a cell too dense to scan.
+    std::vector<float> pile;
+    for (int k = 0; k < 3000; ++k) add(pile, 0.25f, 0.5f, 0.75f);
+    for (int k = 0; k < 3000; ++k) add(pile, u(rng), u(rng), u(rng));
+    clouds.emplace_back("a pile among others", pile);
   }
   {
     std::vector<float> c;
