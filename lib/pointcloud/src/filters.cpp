@@ -16,9 +16,6 @@
 namespace headway::pointcloud {
 namespace {
 
-template <typename T>
-using Large = std::vector<T, core::LargePageAllocator<T>>;
-
 bool Finite(const pcl::PointXYZRGB& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
 }
@@ -119,8 +116,8 @@ ColorCloud RemoveStatisticalOutliers(ColorCloud in, int mean_k, double stddev_mu
   // The finite points, in order, as PCL's KdTreeFLANN copies them into its index. The
   // temporaries are hundreds of MB on a roadway's cloud: on huge pages they fault in 2 MB at a
   // time, not 4 kB.
-  Large<float> xyz(3 * n);
-  Large<std::size_t> original;
+  core::LargeVector<float> xyz(3 * n);
+  core::LargeVector<std::size_t> original;
   original.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto& p = in[i];
@@ -132,11 +129,11 @@ ColorCloud RemoveStatisticalOutliers(ColorCloud in, int mean_k, double stddev_mu
     original.push_back(i);
   }
   const std::size_t m = original.size();
-  Large<float> distances(n, 0.0f);
-  Large<char> valid(n, 0);
+  core::LargeVector<float> distances(n, 0.0f);
+  core::LargeVector<char> valid(n, 0);
   if (m > static_cast<std::size_t>(mean_k)) {  // mean_k neighbours besides the point itself
     const unsigned threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-    Large<float> mean(m);
+    core::LargeVector<float> mean(m);
     internal::MeanNeighbourDistances(xyz.data(), m, mean_k, threads, mean.data());
     for (std::size_t q = 0; q < m; ++q) {
       distances[original[q]] = mean[q];

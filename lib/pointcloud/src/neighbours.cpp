@@ -85,12 +85,11 @@ struct Grid {
   double lo[3] = {0, 0, 0};
   double cell = 1.0;
   std::int64_t n[3] = {1, 1, 1};
-  template <typename T>
-  using Large = std::vector<T, core::LargePageAllocator<T>>;  // hundreds of MB on a roadway
-  Large<std::uint64_t> keys;                                  // occupied cells, ascending
-  Large<std::uint32_t> first;  // cell c's points are [first[c], first[c + 1])
-  Large<float> x, y, z;        // the points in cell order
-  Large<std::uint32_t> original;
+  // Hundreds of MB on a roadway: on huge pages.
+  core::LargeVector<std::uint64_t> keys;   // occupied cells, ascending
+  core::LargeVector<std::uint32_t> first;  // cell c's points are [first[c], first[c + 1])
+  core::LargeVector<float> x, y, z;        // the points in cell order
+  core::LargeVector<std::uint32_t> original;
 
   std::int64_t Coordinate(float v, int a) const {
     const double t = std::floor((static_cast<double>(v) - lo[a]) / cell);
@@ -120,19 +119,30 @@ double CellSide(const double extent[3], std::size_t m, int count) {
   return sides[0];  // the whole cloud within a cell's side
 }
 
-Grid BuildGrid(const float* xyz, std::size_t m, double cell) {
-  Grid g;
-  double hi[3];
+// The points' bounding box, metres.
+struct Box {
+  double lo[3], hi[3];
+};
+
+Box BoundingBox(const float* xyz, std::size_t m) {
+  Box b;
   for (int a = 0; a < 3; ++a) {
-    g.lo[a] = std::numeric_limits<double>::infinity();
-    hi[a] = -std::numeric_limits<double>::infinity();
+    b.lo[a] = std::numeric_limits<double>::infinity();
+    b.hi[a] = -std::numeric_limits<double>::infinity();
   }
   for (std::size_t i = 0; i < m; ++i) {
     for (int a = 0; a < 3; ++a) {
-      g.lo[a] = std::min(g.lo[a], static_cast<double>(xyz[3 * i + a]));
-      hi[a] = std::max(hi[a], static_cast<double>(xyz[3 * i + a]));
+      b.lo[a] = std::min(b.lo[a], static_cast<double>(xyz[3 * i + a]));
+      b.hi[a] = std::max(b.hi[a], static_cast<double>(xyz[3 * i + a]));
     }
   }
+  return b;
+}
+
+Grid BuildGrid(const float* xyz, std::size_t m, const Box& box, double cell) {
+  Grid g;
+  const double* hi = box.hi;
+  for (int a = 0; a < 3; ++a) g.lo[a] = box.lo[a];
   // Cells per axis, their product within 2^62 (a coarser grid only costs speed).
   for (;; cell *= 2.0) {
     double cells = 1.0;
@@ -147,7 +157,7 @@ Grid BuildGrid(const float* xyz, std::size_t m, double cell) {
     std::uint64_t key;
     std::uint32_t point;
   };
-  Grid::Large<Entry> entries(m);
+  core::LargeVector<Entry> entries(m);
   for (std::size_t i = 0; i < m; ++i) {
     entries[i] = {g.Key(g.Coordinate(xyz[3 * i], 0), g.Coordinate(xyz[3 * i + 1], 1),
                         g.Coordinate(xyz[3 * i + 2], 2)),
@@ -323,26 +333,20 @@ void MeanNeighbourDistances(const float* xyz, std::size_t m, int mean_k, unsigne
     throw std::length_error("MeanNeighbourDistances: a cloud of 2^32 points or more");
   }
 
+  const Box box = BoundingBox(xyz, m);
   double extent[3];
-  for (int a = 0; a < 3; ++a) {
-    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-    for (std::size_t i = 0; i < m; ++i) {
-      lo = std::min(lo, xyz[3 * i + a]);
-      hi = std::max(hi, xyz[3 * i + a]);
-    }
-    extent[a] = static_cast<double>(hi) - static_cast<double>(lo);
-  }
+  for (int a = 0; a < 3; ++a) extent[a] = box.hi[a] - box.lo[a];
   // The side from the box assumes the points fill it; where most of the box is empty (clusters
   // far apart, a wild trajectory's cloud) the occupied cells hold far more points than that.
   // Such a grid is built again with the side shrunk as a surface's density asks (points a cell
   // go with the side squared), at most three times.
   double side = CellSide(extent, m, count);
-  Grid grid = BuildGrid(xyz, m, side);
+  Grid grid = BuildGrid(xyz, m, box, side);
   for (int refine = 0; refine < 3; ++refine) {
     const double per_cell = static_cast<double>(m) / static_cast<double>(grid.keys.size());
     if (per_cell <= 4.0 * count) break;
     side *= std::sqrt(2.0 * count / per_cell);
-    grid = BuildGrid(xyz, m, side);
+    grid = BuildGrid(xyz, m, box, side);
   }
 
   // Queries the grid cannot settle within kMaxRing rings (points far from the rest) go to

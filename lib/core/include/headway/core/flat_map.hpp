@@ -109,8 +109,8 @@ class FlatMap {
   }
 
   // Tables of millions of slots (the octree's voxels) on huge pages (large_page_allocator.hpp).
-  using Slots = std::vector<std::pair<Key, Value>, LargePageAllocator<std::pair<Key, Value>>>;
-  using Flags = std::vector<std::uint8_t, LargePageAllocator<std::uint8_t>>;
+  using Slots = LargeVector<std::pair<Key, Value>>;
+  using Flags = LargeVector<std::uint8_t>;
   Hash hash_{};
   Slots slots_;
   Flags used_;

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <memory>
 #include <new>
+#include <vector>
 
 namespace headway::core {
 
@@ -78,5 +79,9 @@ class LargePageAllocator {
  private:
   static std::size_t RoundUp(std::size_t bytes) { return (bytes + kPage - 1) & ~(kPage - 1); }
 };
+
+// A vector of such a table's elements.
+template <typename T>
+using LargeVector = std::vector<T, LargePageAllocator<T>>;
 
 }  // namespace headway::core

@@ -41,7 +41,7 @@ class DepthCache {
   // never reallocated. Held in the malloc heap, hundreds of MB of images kept while the stage
   // frees its other buffers made the heap grow under them: every frame's ORB pyramid and depth
   // maps landed on fresh 4 kB pages, a fault each (the simulated sweep's extract: 117 000).
-  using Chunk = std::vector<std::uint16_t, core::LargePageAllocator<std::uint16_t>>;
+  using Chunk = core::LargeVector<std::uint16_t>;
   std::size_t budget_;
   mutable std::mutex mutex_;
   std::vector<Chunk> chunks_;
