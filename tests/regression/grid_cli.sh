@@ -45,31 +45,40 @@ slam "$WORK/aces_sim.log" aces_sim 0.03 0.5
 # seeded noisy odometry, scored against exact truth. Along the corridor only the niches and the
 # dead ends fix the position; the plain front end slides back at every scan (ATE 16.5 m, worst
 # relation 26 m). Its scans pin the corridor's length by less than one return's worth (89 % of
-# them), so front_end.fuse: auto (the default) fuses the matches with the odometry: measured
-# 0.21 m ATE and 0.48 m worst relation (seeds 2 and 3: 0.21 / 0.18 m and 0.75 / 0.43 m);
-# before normals fitted across a niche's edge were left out of the information
-# (front_end.normal_fit_ratio 0) 0.27 / 0.22 / 0.19 m and 1.18 / 1.03 / 1.05 m, and before the
-# refinement's pairs kept only what they pin 0.39 / 1.05 / 0.46 m and 0.96 / 3.55 / 1.05 m. The
-# issue's aim, 0.3 m, is not met on seeds 1 and 2. A gross failure is above 2 m.
+# them), so front_end.fuse: auto (the default) fuses the matches with the odometry.
+# The benchmark's odometry is 5 % long; the refinement's odometry calibration takes out only half
+# of that here (docs/maps.md): measured 0.56 m ATE and 0.88 m worst relation (seeds 2 and 3:
+# 0.57 / 0.59 m and 0.86 / 0.69 m). Before 2026-12-24 evening it measured 0.12 m and 0.47 m:
+# the refinement's pairs then shrank the corridor by some 3 %, cancelling the odometry's error,
+# and mapped it 0.59-0.71 m off from odometry of the right scale. A gross failure is above 2 m.
+corridor_slam() { # NAME CONFIG
+  "$HEADWAY" grid "$WORK/corridor/laser.log" --out "$WORK/$1" --noisy-odometry 1 -q --config "$2"
+  grep -q '^front_end_fused: yes' "$WORK/$1/grid_summary.txt" ||
+    fail "$1: front_end.fuse: auto did not fuse in a featureless corridor"
+  "$HEADWAY" evaluate --gt "$WORK/corridor/truth.txt" --est "$WORK/$1/laser_trajectory.txt" \
+    --relations "$WORK/corridor/rel.txt" >"$WORK/$1_eval.txt"
+  ate=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/$1_eval.txt")
+  worst=$(awk '$1 == "relations.max_translational_error" { print $2 }' "$WORK/$1_eval.txt")
+  echo "$1: ATE $ate m, worst relation $worst m ($(grep '^scans_degenerate:' "$WORK/$1/grid_summary.txt"))"
+  metric "$1.ate_m" "$ate"
+  metric "$1.max_relation_m" "$worst"
+  awk -v w="$worst" 'BEGIN { exit !(w < 2.0) }' || fail "$1: worst relation $worst m (gross failure)"
+  grep -q '^scans_degenerate: [1-9]' "$WORK/$1/grid_summary.txt" ||
+    fail "$1: no scan was found degenerate"
+}
 printf 'floor_plan:\n  length: 80\n  passes: 2\n' >"$WORK/corridor.yaml"
 "$HEADWAY" simulate --floor-plan corridor --config "$WORK/corridor.yaml" --out "$WORK/corridor" -q
 for f in map.yaml map.pgm truth.txt laser.log; do
   [ -s "$WORK/corridor/$f" ] || fail "simulate --floor-plan left no $f"
 done
-"$HEADWAY" grid "$WORK/corridor/laser.log" --out "$WORK/corridor_slam" --noisy-odometry 1 -q
-grep -q '^front_end_fused: yes' "$WORK/corridor_slam/grid_summary.txt" ||
-  fail "corridor: front_end.fuse: auto did not fuse in a featureless corridor"
 "$HEADWAY" evaluate --gt "$WORK/corridor/truth.txt" --make-relations "$WORK/corridor/rel.txt" >/dev/null
-"$HEADWAY" evaluate --gt "$WORK/corridor/truth.txt" --est "$WORK/corridor_slam/laser_trajectory.txt" \
-  --relations "$WORK/corridor/rel.txt" >"$WORK/corridor_eval.txt"
-ate=$(awk '$1 == "absolute_translational_error.rmse" { print $2 }' "$WORK/corridor_eval.txt")
-worst=$(awk '$1 == "relations.max_translational_error" { print $2 }' "$WORK/corridor_eval.txt")
-echo "corridor: ATE $ate m, worst relation $worst m ($(grep '^scans_degenerate:' "$WORK/corridor_slam/grid_summary.txt"))"
-metric corridor_slam.ate_m "$ate"
-metric corridor_slam.max_relation_m "$worst"
-awk -v w="$worst" 'BEGIN { exit !(w < 2.0) }' || fail "corridor: worst relation $worst m (gross failure)"
-grep -q '^scans_degenerate: [1-9]' "$WORK/corridor_slam/grid_summary.txt" ||
-  fail "corridor: no scan was found degenerate"
+printf 'grid:\n  odometry_noise:\n    scale_error: 0.05\n' >"$WORK/corridor_defaults.yaml"  # the default
+corridor_slam corridor_slam "$WORK/corridor_defaults.yaml"
+# The same from odometry of the right scale (its white noise and 1.5 deg/m heading drift kept):
+# the refinement must not shrink the corridor. Measured 0.092 m ATE, 0.41 m worst relation (seeds
+# 2 and 3: 0.115 / 0.129 m, 0.36 / 0.38 m); 0.71 m and 1.10 m before 2026-12-24 evening.
+printf 'grid:\n  odometry_noise:\n    scale_error: 0\n' >"$WORK/corridor_unbiased.yaml"
+corridor_slam corridor_unbiased_slam "$WORK/corridor_unbiased.yaml"
 expect_exit 2 "floor-plan" "$HEADWAY" simulate --floor-plan maze --out "$WORK/maze"
 
 # freiburg-campus, a large outdoor loop: the defaults fail grossly on it (15 m mean relation,

@@ -169,9 +169,14 @@ struct Icp {
 };
 
 // Point-to-line ICP (Gauss-Newton, residuals beyond 1.5 sigma down-weighted as Huber does).
+// With min_eigenvalue > 0 a step moves the pose only along the eigenvectors of the weighted
+// J^T J (x, y and theta as they are: a metre against a radian, a return 1 m away) whose
+// eigenvalue reaches it, and keeps the initial pose along the rest (Zhang, Kaess & Singh's
+// solution remapping): along a featureless corridor accurate normals pin nothing, and an
+// unremapped step slid as far as the returns' sampling led it.
 Icp PointToLine(const Target& target, const PointIndex& index,
                 const std::vector<Eigen::Vector2d>& source, const core::Pose2& initial,
-                const PairRefineOptions& o) {
+                const PairRefineOptions& o, double min_eigenvalue) {
   constexpr int kIterations = 15;
   constexpr int kMinPoints = 30;
   Icp out;
@@ -203,7 +208,18 @@ Icp PointToLine(const Target& target, const PointIndex& index,
     out.used = used;
     out.overlap = static_cast<double>(used) / static_cast<double>(source.size());
     out.rms = std::sqrt(sq / used);
-    const Eigen::Vector3d dx = -(H + 1e-9 * Eigen::Matrix3d::Identity()).ldlt().solve(g);
+    Eigen::Vector3d dx = Eigen::Vector3d::Zero();
+    if (min_eigenvalue > 0.0) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(H);
+      for (int i = 0; i < 3; ++i) {
+        const double lambda = eig.eigenvalues()(i);
+        if (lambda < min_eigenvalue) continue;
+        const Eigen::Vector3d v = eig.eigenvectors().col(i);
+        dx -= v * (v.dot(g) / lambda);
+      }
+    } else {
+      dx = -(H + 1e-9 * Eigen::Matrix3d::Identity()).ldlt().solve(g);
+    }
     x += dx.x();
     y += dx.y();
     th += dx.z();
@@ -279,16 +295,18 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
         if (a + 1 < n) near.insert(near.begin(), {0.0, a + 1});
         for (const auto& [d, b] : near) {
           const core::Pose2 guess = pose[a].Inverse() * pose[b];
-          const Icp icp = PointToLine(targets[a], index, targets[b].points, guess, o);
+          // A full scan counts as at most effective_points independent returns.
+          const double share =
+              std::min(1.0, o.effective_points / static_cast<double>(targets[b].points.size()));
+          const Icp icp = PointToLine(targets[a], index, targets[b].points, guess, o,
+                                      o.min_evidence_returns / share);
           if (!icp.ok || icp.overlap < o.min_overlap || icp.rms > o.max_rms) continue;
           const core::Pose2 moved = guess.Inverse() * icp.pose;
           if (moved.translation().norm() > o.max_correction_xy ||
               std::abs(moved.theta()) > o.max_correction_theta) {
             continue;
           }
-          Eigen::Matrix3d info =
-              icp.hessian / (o.sigma * o.sigma) *
-              std::min(1.0, o.effective_points / static_cast<double>(targets[b].points.size()));
+          Eigen::Matrix3d info = icp.hessian / (o.sigma * o.sigma) * share;
           info = 0.5 * (info + info.transpose()).eval();
           if (o.min_evidence_returns > 0.0) {
             // Along a direction the pair pins less well than one independent return would

@@ -255,6 +255,14 @@ struct CorridorDrive {
   double Length(const core::PoseGraph2& g) const {
     return g.vertices.at(static_cast<int>(points.size()) - 1).x() - g.vertices.at(0).x();
   }
+  // The odometry's distance driven, its steps' lengths summed: what the corridor's length comes
+  // to once the steps' headings are right (the odometry's heading noise zigzags its path, and
+  // a zigzag is shorter from end to end).
+  double Driven() const {
+    double sum = 0.0;
+    for (const core::Edge2& e : graph.edges) sum += e.T_from_to.translation().norm();
+    return sum;
+  }
 };
 CorridorDrive DriveCorridor(const std::vector<core::Pose2>& path, std::uint32_t seed,
                             const Eigen::Matrix3d& step_information) {
@@ -281,8 +289,8 @@ CorridorDrive DriveCorridor(const std::vector<core::Pose2>& path, std::uint32_t 
 }
 
 // A featureless corridor driven 20 m from odometry 5 % long: a scan pair pins nothing along it,
-// so the refined graph keeps the odometry's length there. Kept in full, the pairs' slide to where
-// the two scans' returns line up (where they were taken from the same place) shrank it.
+// so the refined graph keeps the odometry's distance driven there. Kept in full, the pairs' slide
+// to where the two scans' returns line up (where they were taken from the same place) shrank it.
 TEST(PairRefinement, PairsDoNotShrinkAFeaturelessCorridor) {
   std::vector<core::Pose2> path;
   for (int k = 0; k <= 80; ++k) path.emplace_back(60.0 + 0.25 * k, 0.2, 0.0);
@@ -292,31 +300,33 @@ TEST(PairRefinement, PairsDoNotShrinkAFeaturelessCorridor) {
   const core::PoseGraph2& graph = drive.graph;
   const std::vector<std::vector<Eigen::Vector2d>>& points = drive.points;
   auto length = [&](const core::PoseGraph2& g) { return drive.Length(g); };
-  const double odometry_length = length(graph);  // 21 m for 20 m
-  PairRefineOptions options;
-  const internal::PairRefineResult kept =
-      internal::RefineByScanPairs(graph, points, nullptr, nullptr, {}, options, 2);
-  EXPECT_GT(kept.pairs, path.size() * 5);
-  // Measured: 21.035 m refined for 21.067 m of odometry; 20.664 m with every pair kept in full.
-  EXPECT_NEAR(length(kept.graph), odometry_length, 0.05);
+  const double driven = drive.Driven();  // 21 m for 20 m
+  // The defaults: normals grown along the walls, pairs kept (and ICP stepping) only in what they
+  // pin. Measured 21.078 m for 21.073 m driven.
+  const internal::PairRefineResult refined =
+      internal::RefineByScanPairs(graph, points, nullptr, nullptr, {}, {}, 2);
+  EXPECT_GT(refined.pairs, path.size() * 5);
+  EXPECT_NEAR(length(refined.graph), driven, 0.05);
   // Across and heading: as the truth.
-  for (const auto& [id, pose] : kept.graph.vertices) {
+  for (const auto& [id, pose] : refined.graph.vertices) {
     EXPECT_NEAR(pose.y(), 0.2, 0.05);
     EXPECT_NEAR(pose.theta(), 0.0, 0.005);
   }
+  // Normals from a return and its 4 nearest, the pairs kept in full: the range noise tilts them,
+  // and the pairs shrank the corridor (measured 20.663 m).
+  PairRefineOptions options;
+  options.normal_grow_rms = 0.0;
   options.min_evidence_returns = 0.0;
   const internal::PairRefineResult all =
       internal::RefineByScanPairs(graph, points, nullptr, nullptr, {}, options, 2);
-  EXPECT_LT(length(all.graph), odometry_length - 0.3)
-      << "odometry " << odometry_length << ", refined " << length(kept.graph);
-  // The shrink comes from normals tilted by the range noise: grown along the walls while their
-  // points stay within 2 cm of a line, they average it out, and every pair kept in full no
-  // longer shrinks the corridor by much.
+  EXPECT_LT(length(all.graph), driven - 0.3)
+      << "driven " << driven << ", refined " << length(all.graph);
+  // Grown along the walls while their points stay within 2 cm of a line, the normals average the
+  // noise out, and every pair kept in full no longer shrinks the corridor by much (21.033 m).
   options.normal_grow_rms = 0.02;
   const internal::PairRefineResult grown =
       internal::RefineByScanPairs(graph, points, nullptr, nullptr, {}, options, 2);
-  // Measured: 21.042 m with every pair in full (20.664 m with 5-point normals).
-  EXPECT_NEAR(length(grown.graph), odometry_length, 0.05);
+  EXPECT_NEAR(length(grown.graph), driven, 0.05);
 }
 
 // The same corridor with the scanner turned 0.7 rad to the left at every other scan: a pair
@@ -324,7 +334,12 @@ TEST(PairRefinement, PairsDoNotShrinkAFeaturelessCorridor) {
 // scan's own frame (where the pose graph's residual lies) is neither its x nor its y. ICP's
 // information is about the pose in the straight scan's frame: taken as it is into the turned
 // one's, or its square root taken from its diagonal, it pinned part of the corridor's length at
-// the pairs' slide toward standing still, and the refined corridor came out shorter.
+// the pairs' slide toward standing still, and the refined corridor came out shorter. With normals
+// grown along the walls, ICP stepping in every direction slid along the corridor as far as the
+// returns' sampling led it: a third of the pairs went past the correction limit and the rest
+// shrank the corridor by 1.3 m.
+// The odometry's heading noise (2 % of the 0.7 rad turns) zigzags its path, 20.90 m from end to
+// end for 21.06 m driven; the pairs straighten it.
 TEST(PairRefinement, PairsAtAnAngleDoNotShrinkAFeaturelessCorridor) {
   std::vector<core::Pose2> path;
   for (int k = 0; k <= 80; ++k) path.emplace_back(60.0 + 0.25 * k, 0.2, k % 2 == 0 ? 0.0 : 0.7);
@@ -333,12 +348,11 @@ TEST(PairRefinement, PairsAtAnAngleDoNotShrinkAFeaturelessCorridor) {
   const CorridorDrive drive = DriveCorridor(path, 8, Eigen::Vector3d(816, 816, 40000).asDiagonal());
   const core::PoseGraph2& graph = drive.graph;
   const std::vector<std::vector<Eigen::Vector2d>>& points = drive.points;
-  auto length = [&](const core::PoseGraph2& g) { return drive.Length(g); };
-  const double odometry_length = length(graph);
+  const double driven = drive.Driven();
   const internal::PairRefineResult refined =
       internal::RefineByScanPairs(graph, points, nullptr, nullptr, {}, {}, 2);
   EXPECT_GT(refined.pairs, path.size() * 5);
-  EXPECT_NEAR(length(refined.graph), odometry_length, 0.05) << "odometry " << odometry_length;
+  EXPECT_NEAR(drive.Length(refined.graph), driven, 0.05) << "driven " << driven;
   for (const auto& [id, pose] : refined.graph.vertices) {
     EXPECT_NEAR(pose.y(), 0.2, 0.05) << id;
     EXPECT_NEAR(pose.theta(), path[static_cast<std::size_t>(id)].theta(), 0.005) << id;

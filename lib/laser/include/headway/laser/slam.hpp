@@ -48,10 +48,9 @@ struct PairRefineOptions {
   // Metres (0: off): the neighbourhood then doubles (10, 20, 40 ... points within normal_radius)
   // while its points stay within this RMS of their line, and the widest such fit gives the
   // normal, so that a long wall's normal averages the range noise out and a short surface keeps
-  // its few points (0.02: twice the range noise). With calibrate_odometry it brought the ring's
-  // and the simulated roadway's ATE down and the branches' and a 160 m corridor's up
-  // (docs/maps.md): off.
-  double normal_grow_rms = 0.0;
+  // its few points (0.02: twice the range noise). With 5-point normals alone the pairs shrank a
+  // simulated 160 m corridor by 3.4 % from exact odometry; grown, by 0.1 % (docs/maps.md).
+  double normal_grow_rms = 0.02;
   double min_overlap = 0.5;           // fraction of a scan's points with a correspondence
   double max_rms = 0.05;              // metres, point-to-line residual of an accepted pair
   double max_correction_xy = 0.5;     // metres an accepted pair may move from the estimate
@@ -60,7 +59,8 @@ struct PairRefineOptions {
   double effective_points = 30.0;  // a full scan pair counts as this many independent points
   double loss_scale = 3.0;         // Huber on non-consecutive pairs, in sigmas
   // A pair keeps only the directions it pins better than this many independent returns would
-  // (each at sigma; for the heading, at 1 m); 0: all. Along a featureless corridor ICP slides to
+  // (each at sigma; for the heading, at 1 m), and its ICP steps only along those (the initial
+  // pose kept along the rest); 0: all. Along a featureless corridor ICP slides to
   // where the two scans' sparse returns line up, which is where they were taken from the same
   // place: kept, that shrank a simulated 160 m corridor by 3-5 %.
   double min_evidence_returns = 1.0;
@@ -69,10 +69,12 @@ struct PairRefineOptions {
   // prior from the front end's odometry motion model). Consecutive nodes then keep the front
   // end's edge with only its scan matches' information, and the odometry's step through the
   // calibration beside it. Where corners pin the motion (the simulated ring, the branches) the
-  // scale came out within 0.3 % of the truth and the ATE fell 1-3.5x (with normal_neighbours 40
-  // and max_normal_rms 0.02; seeds 1-3); along a 160 m corridor pinned only by niches it came out
-  // 0.5-0.9 % high and the ATE grew (docs/maps.md). Off: the odometry counts only in the front end.
-  bool calibrate_odometry = false;
+  // scale comes out within 0.3-1 % of the truth; along a 160 m corridor pinned only by niches,
+  // 0.2-1.5 % short (the front end and the loops shrink it by 0.8 % from exact odometry). With
+  // grown normals it keeps the floor plans' ATE within 0.2-1.2 m whether the odometry is 5 %
+  // long, exact in scale or 5 % short, where without it the map followed the odometry's scale
+  // error (0.09-2.9 m; docs/maps.md). false: the odometry counts only in the front end.
+  bool calibrate_odometry = true;
 };
 
 // Standard deviations of one motion step of the prediction, growing with the step's length
