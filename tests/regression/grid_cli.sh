@@ -46,9 +46,10 @@ slam "$WORK/aces_sim.log" aces_sim 0.03 0.5
 # dead ends fix the position; the plain front end slides back at every scan (ATE 16.5 m, worst
 # relation 26 m). Its scans pin the corridor's length by less than one return's worth (89 % of
 # them), so front_end.fuse: auto (the default) fuses the matches with the odometry.
-# The benchmark's odometry is 5 % long; the refinement's odometry calibration takes out only half
-# of that here (docs/maps.md): measured 0.56 m ATE and 0.88 m worst relation (seeds 2 and 3:
-# 0.57 / 0.59 m and 0.86 / 0.69 m). Before 2026-12-24 evening it measured 0.12 m and 0.47 m:
+# The benchmark's odometry is 5 % long; the refinement's odometry calibration takes out part of
+# that here, where only the niches and the dead ends measure length (docs/maps.md): measured
+# 0.47 m ATE and 0.82 m worst relation (seeds 2 and 3: 0.50 / 0.46 m and 0.80 / 0.66 m). Before
+# 2026-12-24 evening it measured 0.12 m and 0.47 m:
 # the refinement's pairs then shrank the corridor by some 3 %, cancelling the odometry's error,
 # and mapped it 0.59-0.71 m off from odometry of the right scale. A gross failure is above 2 m.
 corridor_slam() { # NAME CONFIG
@@ -75,8 +76,8 @@ done
 printf 'grid:\n  odometry_noise:\n    scale_error: 0.05\n' >"$WORK/corridor_defaults.yaml"  # the default
 corridor_slam corridor_slam "$WORK/corridor_defaults.yaml"
 # The same from odometry of the right scale (its white noise and 1.5 deg/m heading drift kept):
-# the refinement must not shrink the corridor. Measured 0.092 m ATE, 0.41 m worst relation (seeds
-# 2 and 3: 0.115 / 0.129 m, 0.36 / 0.38 m); 0.71 m and 1.10 m before 2026-12-24 evening.
+# the refinement must not shrink the corridor. Measured 0.090 m ATE, 0.49 m worst relation (seeds
+# 2 and 3: 0.22 / 0.21 m, 0.43 / 0.39 m); 0.71 m and 1.10 m before 2026-12-24 evening.
 printf 'grid:\n  odometry_noise:\n    scale_error: 0\n' >"$WORK/corridor_unbiased.yaml"
 corridor_slam corridor_unbiased_slam "$WORK/corridor_unbiased.yaml"
 expect_exit 2 "floor-plan" "$HEADWAY" simulate --floor-plan maze --out "$WORK/maze"
@@ -135,7 +136,7 @@ printf 'grid:\n  slam:\n    refine:\n      min_evidence_returns: -1\n' >"$WORK/b
 expect_exit 1 "refine.min_evidence_returns" "$HEADWAY" grid "$L/aces-corrected.log.gz" \
   --out "$WORK/bad_option" --config "$WORK/bad_option.yaml"
 [ ! -e "$WORK/bad_option" ] || fail "grid left an output folder after a bad option"
-for bad in "normal_neighbours: 2" "max_normal_rms: -0.01"; do
+for bad in "normal_neighbours: 2" "max_normal_rms: -0.01" "step_evidence_returns: -0.5"; do
   printf 'grid:\n  slam:\n    refine:\n      %s\n' "$bad" >"$WORK/bad_option.yaml"
   expect_exit 1 "refine.${bad%%:*}" "$HEADWAY" grid "$L/aces-corrected.log.gz" \
     --out "$WORK/bad_option" --config "$WORK/bad_option.yaml"

@@ -168,12 +168,29 @@ struct Icp {
   double overlap = 0.0, rms = 0.0;
 };
 
+// `kept` (a pair's information after Truncate) less what it says along the translation that
+// `full`'s translation block pins by less than `floor` (1/m^2), if any. That block (the normals'
+// n n^T with the heading held) is blind along a featureless corridor's axis itself; the
+// generalised eigenvector Truncate drops is tilted from it by a few degrees where a niche's
+// returns couple the translation with the heading, and the information kept across the
+// corridor then reached along it.
+Eigen::Matrix3d WithoutBlindTranslation(const Eigen::Matrix3d& full, const Eigen::Matrix3d& kept,
+                                        double floor) {
+  const Eigen::Matrix2d t = full.topLeftCorner<2, 2>();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(0.5 * (t + t.transpose()));
+  if (eig.eigenvalues()(0) >= floor) return kept;
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();
+  u.head<2>() = eig.eigenvectors().col(0);
+  const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - u * u.transpose();
+  const Eigen::Matrix3d out = P * kept * P;
+  return 0.5 * (out + out.transpose());
+}
+
 // Point-to-line ICP (Gauss-Newton, residuals beyond 1.5 sigma down-weighted as Huber does).
 // With min_eigenvalue > 0 a step moves the pose only along the eigenvectors of the weighted
 // J^T J (x, y and theta as they are: a metre against a radian, a return 1 m away) whose
 // eigenvalue reaches it, and keeps the initial pose along the rest (Zhang, Kaess & Singh's
-// solution remapping): along a featureless corridor accurate normals pin nothing, and an
-// unremapped step slid as far as the returns' sampling led it.
+// solution remapping; PairRefineOptions::step_evidence_returns).
 Icp PointToLine(const Target& target, const PointIndex& index,
                 const std::vector<Eigen::Vector2d>& source, const core::Pose2& initial,
                 const PairRefineOptions& o, double min_eigenvalue) {
@@ -299,7 +316,7 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
           const double share =
               std::min(1.0, o.effective_points / static_cast<double>(targets[b].points.size()));
           const Icp icp = PointToLine(targets[a], index, targets[b].points, guess, o,
-                                      o.min_evidence_returns / share);
+                                      o.step_evidence_returns / share);
           if (!icp.ok || icp.overlap < o.min_overlap || icp.rms > o.max_rms) continue;
           const core::Pose2 moved = guess.Inverse() * icp.pose;
           if (moved.translation().norm() > o.max_correction_xy ||
@@ -314,7 +331,8 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
             // the two scans' sparse returns line up, which along a corridor is where the scans
             // were taken from the same place: no evidence, and biased toward standing still.
             bool dropped = false;
-            info = Truncate(info, evidence_floor, dropped);
+            info = WithoutBlindTranslation(info, Truncate(info, evidence_floor, dropped),
+                                           evidence_floor(0, 0));
           }
           // ICP's information is about the source pose's parameters in the target's frame; the
           // pose graph's residual is in the frame of the measured pose itself (T_ij^-1 T_i^-1 T_j):

@@ -87,6 +87,8 @@ bool SlamOptions::IsValid(std::string* why) const {
        "refine.sigma, refine.effective_points and refine.loss_scale must be > 0");
   need(std::isfinite(r.min_evidence_returns) && r.min_evidence_returns >= 0.0,
        "refine.min_evidence_returns must be >= 0 (0: every pair kept in full)");
+  need(std::isfinite(r.step_evidence_returns) && r.step_evidence_returns >= 0.0,
+       "refine.step_evidence_returns must be >= 0 (0: ICP steps in every direction)");
   return need.Passed(why);
 }
 

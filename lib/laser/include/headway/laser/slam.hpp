@@ -59,21 +59,33 @@ struct PairRefineOptions {
   double effective_points = 30.0;  // a full scan pair counts as this many independent points
   double loss_scale = 3.0;         // Huber on non-consecutive pairs, in sigmas
   // A pair keeps only the directions it pins better than this many independent returns would
-  // (each at sigma; for the heading, at 1 m), and its ICP steps only along those (the initial
-  // pose kept along the rest); 0: all. Along a featureless corridor ICP slides to
+  // (each at sigma; for the heading, at 1 m); 0: all. Along a featureless corridor ICP slides to
   // where the two scans' sparse returns line up, which is where they were taken from the same
-  // place: kept, that shrank a simulated 160 m corridor by 3-5 %.
+  // place: kept, that shrank a simulated 160 m corridor by 3-5 %. Where the translation block of
+  // its matrix (what the normals see with the heading held) pins a direction by less, no
+  // information is kept along that direction either: the generalised eigenvector dropped above
+  // mixes in a little heading where a niche's returns couple the two, and what was kept across a
+  // corridor then still held its length where the initial guess had put it.
   double min_evidence_returns = 1.0;
+  // Returns' worth, as min_evidence_returns: ICP's Gauss-Newton step moves the pose only along
+  // the eigenvectors of its weighted J^T J that pin it by at least this much, and keeps the
+  // initial pose along the rest (Zhang, Kaess & Singh's solution remapping); 0: every direction.
+  // Along a featureless corridor accurate normals pin nothing, and an unremapped step slid as far
+  // as the returns' sampling led it. A direction that a niche pins only weakly is still followed
+  // to where it leads: held at the guess (remapped at one return's worth), its error reached the
+  // directions kept through their coupling with the heading (docs/maps.md).
+  double step_evidence_returns = 0.01;
   // With odometry: estimate its calibration with the poses (Kümmerle et al., IROS 2011): its
   // scale and its heading bias per metre, shared by every step (backend::OdometryCalibration,
   // prior from the front end's odometry motion model). Consecutive nodes then keep the front
   // end's edge with only its scan matches' information, and the odometry's step through the
   // calibration beside it. Where corners pin the motion (the simulated ring, the branches) the
-  // scale comes out within 0.3-1 % of the truth; along a 160 m corridor pinned only by niches,
-  // 0.2-1.5 % short (the front end and the loops shrink it by 0.8 % from exact odometry). With
-  // grown normals it keeps the floor plans' ATE within 0.2-1.2 m whether the odometry is 5 %
-  // long, exact in scale or 5 % short, where without it the map followed the odometry's scale
-  // error (0.09-2.9 m; docs/maps.md). false: the odometry counts only in the front end.
+  // scale comes out within 0.1 % of the truth from odometry 5 % long and 0.7 % from 5 % short;
+  // along a 160 m corridor pinned only by niches, within 0-1.6 %. With the grown normals and the
+  // pairs' blind directions dropped, the floor plans' ATE stays within 0.03-0.82 m whether the
+  // odometry is 5 % long, of the right scale or 5 % short, where before the map followed the
+  // odometry's scale error (0.08-2.9 m; docs/maps.md). false: the odometry counts only in the
+  // front end.
   bool calibrate_odometry = true;
 };
 
@@ -295,6 +307,7 @@ void Fields(Io& io, PairRefineOptions& o) {
   io.Field("effective_points", o.effective_points);
   io.Field("loss_scale", o.loss_scale);
   io.Field("min_evidence_returns", o.min_evidence_returns);
+  io.Field("step_evidence_returns", o.step_evidence_returns);
   io.Field("calibrate_odometry", o.calibrate_odometry);
 }
 
