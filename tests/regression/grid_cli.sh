@@ -83,9 +83,9 @@ corridor_slam corridor_unbiased_slam "$WORK/corridor_unbiased.yaml"
 expect_exit 2 "floor-plan" "$HEADWAY" simulate --floor-plan maze --out "$WORK/maze"
 
 # freiburg-campus, a large outdoor loop: the defaults fail grossly on it (15 m mean relation,
-# 149 m worst, seed 1: the loop windows stop at 4 m after 630 m of drift). The shipped outdoor
-# preset closes it without a gross failure: measured 0.094 m mean, 1.55 m worst (seeds 2 and 3:
-# 0.114 / 0.128 m, 2.17 / 1.94 m; the baseline's tolerances cover them). The aim, 0.3 m
+# 145 m worst, seed 1: the loop windows stop at 4 m after 630 m of drift). The shipped outdoor
+# preset closes it without a gross failure: measured 0.088 m mean, 1.42 m worst (seeds 2 and 3:
+# 0.106 / 0.124 m, 2.05 / 1.99 m; the baseline's tolerances cover them). The aim, 0.3 m
 # worst, is not met; a gross failure is above 3 m.
 if [ -e "$L/freiburg-campus-corrected.log.gz" ]; then
   "$HEADWAY" grid "$L/freiburg-campus-corrected.log.gz" --out "$WORK/campus" --noisy-odometry 1 \
