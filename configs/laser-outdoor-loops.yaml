@@ -6,9 +6,9 @@
 # the default").
 #
 # Measured on freiburg-campus from seeded noisy odometry (seeds 1 / 2 / 3; mean / worst relation):
-# the defaults 14.7 / 13.5 / 5.7 m, 145 / 144 / 88 m (a gross failure); these settings 0.088 /
-# 0.106 / 0.124 m, 1.42 / 2.05 / 1.99 m (no gross failure; over the 0.3 m aim; 2026-12-24
-# evening), 98-103 scans a second. On the simulated branches (two identical corridors 5 m apart) they fold the map (3 m ATE).
+# the defaults 14.7 / 13.5 / 5.7 m, 145 / 144 / 88 m (a gross failure); these settings 0.083 /
+# 0.099 / 0.110 m, 1.40 / 1.95 / 1.87 m (no gross failure; over the 0.3 m aim; 2026-12-24
+# late evening), 94-100 scans a second. On the simulated branches (two identical corridors 5 m apart) they fold the map (3 m ATE).
 grid:
   slam:
     # The loop window grows 0.1 m a metre driven up to 20 m (default 4 m), and submaps within

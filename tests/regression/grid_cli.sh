@@ -46,10 +46,10 @@ slam "$WORK/aces_sim.log" aces_sim 0.03 0.5
 # dead ends fix the position; the plain front end slides back at every scan (ATE 16.5 m, worst
 # relation 26 m). Its scans pin the corridor's length by less than one return's worth (89 % of
 # them), so front_end.fuse: auto (the default) fuses the matches with the odometry.
-# The benchmark's odometry is 5 % long; the refinement's odometry calibration takes out part of
-# that here, where only the niches and the dead ends measure length (docs/maps.md): measured
-# 0.47 m ATE and 0.82 m worst relation (seeds 2 and 3: 0.50 / 0.46 m and 0.80 / 0.66 m). Before
-# 2026-12-24 evening it measured 0.12 m and 0.47 m:
+# The benchmark's odometry is 5 % long; the refinement's odometry calibration, with the odometry's
+# noise estimated from the log, takes it out (docs/maps.md): measured 0.048 m ATE and 0.17 m worst
+# relation (seeds 2 and 3: 0.067 / 0.083 m and 0.26 / 0.16 m), under the 0.1 m and
+# 0.3 m. Before 2026-12-24 evening it measured 0.12 m and 0.47 m:
 # the refinement's pairs then shrank the corridor by some 3 %, cancelling the odometry's error,
 # and mapped it 0.59-0.71 m off from odometry of the right scale. A gross failure is above 2 m.
 corridor_slam() { # NAME CONFIG
@@ -76,16 +76,16 @@ done
 printf 'grid:\n  odometry_noise:\n    scale_error: 0.05\n' >"$WORK/corridor_defaults.yaml"  # the default
 corridor_slam corridor_slam "$WORK/corridor_defaults.yaml"
 # The same from odometry of the right scale (its white noise and 1.5 deg/m heading drift kept):
-# the refinement must not shrink the corridor. Measured 0.090 m ATE, 0.49 m worst relation (seeds
-# 2 and 3: 0.22 / 0.21 m, 0.43 / 0.39 m); 0.71 m and 1.10 m before 2026-12-24 evening.
+# the refinement must not shrink the corridor. Measured 0.037 m ATE, 0.24 m worst relation (seeds
+# 2 and 3: 0.025 / 0.059 m, 0.13 / 0.15 m); 0.71 m and 1.10 m before 2026-12-24 evening.
 printf 'grid:\n  odometry_noise:\n    scale_error: 0\n' >"$WORK/corridor_unbiased.yaml"
 corridor_slam corridor_unbiased_slam "$WORK/corridor_unbiased.yaml"
 expect_exit 2 "floor-plan" "$HEADWAY" simulate --floor-plan maze --out "$WORK/maze"
 
 # freiburg-campus, a large outdoor loop: the defaults fail grossly on it (15 m mean relation,
 # 145 m worst, seed 1: the loop windows stop at 4 m after 630 m of drift). The shipped outdoor
-# preset closes it without a gross failure: measured 0.088 m mean, 1.42 m worst (seeds 2 and 3:
-# 0.106 / 0.124 m, 2.05 / 1.99 m; the baseline's tolerances cover them). The aim, 0.3 m
+# preset closes it without a gross failure: measured 0.083 m mean, 1.40 m worst (seeds 2 and 3:
+# 0.099 / 0.110 m, 1.95 / 1.87 m; the baseline's tolerances cover them). The aim, 0.3 m
 # worst, is not met; a gross failure is above 3 m.
 if [ -e "$L/freiburg-campus-corrected.log.gz" ]; then
   "$HEADWAY" grid "$L/freiburg-campus-corrected.log.gz" --out "$WORK/campus" --noisy-odometry 1 \

@@ -384,6 +384,31 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
     prior.scale_sigma = motion.translation_per_metre;
     prior.heading_per_metre_sigma = motion.rotation_per_metre;
     auto solved = backend::OptimizeWithOdometryCalibration(next_graph, odometry_edges, prior, opt);
+    if (o.estimate_odometry_noise && !odometry_edges.empty()) {
+      // The motion model's covariance against what the calibrated odometry does here: the mean
+      // whitened residual per degree of freedom at the optimum (one step of Helmert's variance
+      // component estimation). Only ever tightened, by at most kMaxTightening in information.
+      constexpr double kMaxTightening = 100.0;  // 10x in standard deviation
+      double sum = 0.0;
+      for (const core::Edge2& e : odometry_edges) {
+        const core::Pose2 d =
+            solved.calibration.Corrected(e.T_from_to).Inverse() *
+            (solved.graph.vertices.at(e.from).Inverse() * solved.graph.vertices.at(e.to));
+        const Eigen::Vector3d r(d.x(), d.y(), d.theta());
+        sum += r.dot(e.information * r);
+      }
+      const double per_dof = sum / (3.0 * static_cast<double>(odometry_edges.size()));
+      const double tightening =
+          per_dof > 0.0 ? std::clamp(1.0 / per_dof, 1.0, kMaxTightening) : kMaxTightening;
+      result.odometry_noise_share = 1.0 / std::sqrt(tightening);
+      if (tightening > 1.0) {
+        for (core::Edge2& e : odometry_edges) e.information *= tightening;
+        core::PoseGraph2 again = next_graph;
+        again.vertices = solved.graph.vertices;
+        prior.mean = solved.calibration;
+        solved = backend::OptimizeWithOdometryCalibration(again, odometry_edges, prior, opt);
+      }
+    }
     const backend::OdometryCalibration& c = solved.calibration;
     result.odometry_scale = c.scale;
     result.odometry_heading_per_metre = c.heading_per_metre;

@@ -21,6 +21,9 @@ struct PairRefineResult {
   bool calibrated = false;      // odometry given and refine.calibrate_odometry on
   double odometry_scale = 1.0;  // as backend::OdometryCalibration
   double odometry_heading_per_metre = 0.0;
+  // The odometry's noise found, as a share of the motion model's standard deviations (1: as
+  // modelled or noisier; estimate_odometry_noise).
+  double odometry_noise_share = 1.0;
 };
 
 // `points[id]`: the node's returns in its laser frame, for every vertex id of `graph` (ids index

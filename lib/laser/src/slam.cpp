@@ -174,6 +174,7 @@ SlamResult RunLaserSlam(const std::vector<core::LaserScan>& scans,
     stats.odometry_calibrated = refined.calibrated;
     stats.odometry_scale = refined.odometry_scale;
     stats.odometry_heading_per_metre = refined.odometry_heading_per_metre;
+    stats.odometry_noise_share = refined.odometry_noise_share;
     stats.seconds_refining = seconds_since(t);
   }
 

@@ -113,8 +113,9 @@ std::string GridSummary(const std::string& mode, bool renumbered, std::size_t sc
       text += fmt::sprintf("scans_degenerate_by_geometry: %zu\n", s->scans_degenerate_geometry);
     }
     if (s->odometry_calibrated) {
-      text += fmt::sprintf("odometry_scale: %.5f\nodometry_heading_per_metre: %.6f\n",
-                           s->odometry_scale, s->odometry_heading_per_metre);
+      text += fmt::sprintf(
+          "odometry_scale: %.5f\nodometry_heading_per_metre: %.6f\nodometry_noise_share: %.3f\n",
+          s->odometry_scale, s->odometry_heading_per_metre, s->odometry_noise_share);
     }
   }
   return text;

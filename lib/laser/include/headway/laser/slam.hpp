@@ -87,6 +87,15 @@ struct PairRefineOptions {
   // odometry's scale error (0.08-2.9 m; docs/maps.md). false: the odometry counts only in the
   // front end.
   bool calibrate_odometry = true;
+  // With the calibration: the odometry edges' covariance (the motion model's) scaled to what the
+  // calibrated odometry does in this log, from its mean whitened residual at the first optimum
+  // (one step of Helmert's variance component estimation), then optimised again; only ever
+  // tightened, at most 10x in standard deviation. The benchmark's odometry (2 % white noise)
+  // came out at 0.16 of the model's 10 %; pinned where the walls pin it, the odometry then
+  // carries the scale along the featureless stretches: simulated ring +5 %, seed 1, ATE 0.066 ->
+  // 0.038 m, 160 m corridor 0.82 -> 0.23 m, the simulated roadway 0.065 -> 0.059 m
+  // (docs/maps.md).
+  bool estimate_odometry_noise = true;
 };
 
 // Standard deviations of one motion step of the prediction, growing with the step's length
@@ -309,6 +318,7 @@ void Fields(Io& io, PairRefineOptions& o) {
   io.Field("min_evidence_returns", o.min_evidence_returns);
   io.Field("step_evidence_returns", o.step_evidence_returns);
   io.Field("calibrate_odometry", o.calibrate_odometry);
+  io.Field("estimate_odometry_noise", o.estimate_odometry_noise);
 }
 
 template <typename Io>
@@ -397,6 +407,7 @@ struct SlamStats {
   // scale x its translation, its rotation + heading_per_metre x its distance).
   bool odometry_calibrated = false;
   double odometry_scale = 1.0, odometry_heading_per_metre = 0.0;
+  double odometry_noise_share = 1.0;  // refine.estimate_odometry_noise: found / modelled sigma
   double mean_match_score = 0.0;
   double seconds_matching = 0.0, seconds_loops = 0.0, seconds_optimizing = 0.0,
          seconds_refining = 0.0;
