@@ -390,6 +390,12 @@ TEST(LaserSlam, ClosesLoopsOnASyntheticHall) {
   };
   const SlamResult r = RunLaserSlam(scans, &odom);
   const SlamResult u = RunLaserSlam(scans, &odom, unrefined);
+  // The odometry (2 % white noise a step) is better than the motion model's 10 % a metre: the
+  // refinement finds that from the calibrated odometry's residuals and tightens the model
+  // (measured 0.150 of it).
+  EXPECT_TRUE(r.stats.odometry_calibrated);
+  EXPECT_LT(r.stats.odometry_noise_share, 0.5);
+  EXPECT_GE(r.stats.odometry_noise_share, 0.1);
   ASSERT_EQ(r.poses.size(), path.size());
   ASSERT_EQ(u.poses.size(), path.size());
   EXPECT_GT(r.stats.loops, 5u);
