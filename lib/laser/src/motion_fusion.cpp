@@ -96,6 +96,13 @@ Eigen::Matrix3d InFrameOf(const core::Pose2& pose, const Eigen::Matrix3d& inform
   return A.transpose() * information * A;
 }
 
+double SquaredWhitenedResidual(const core::Pose2& measured, const core::Pose2& from,
+                               const core::Pose2& to, const Eigen::Matrix3d& information) {
+  const core::Pose2 err = measured.Inverse() * (from.Inverse() * to);
+  const Eigen::Vector3d v(err.x(), err.y(), err.theta());
+  return v.dot(information * v);
+}
+
 Eigen::Matrix3d WithFloor(const Eigen::Matrix3d& L, const Eigen::Vector3d& floor) {
   const Eigen::Matrix3d out = L * (Eigen::Matrix3d::Identity() + floor.asDiagonal() * L).inverse();
   return 0.5 * (out + out.transpose());

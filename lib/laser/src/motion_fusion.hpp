@@ -60,6 +60,12 @@ Eigen::Matrix3d MatchInformation(const std::vector<Eigen::Vector2d>& points,
 // relative pose ending there (in that pose's own frame, as the pose graph's residual).
 Eigen::Matrix3d InFrameOf(const core::Pose2& pose, const Eigen::Matrix3d& information);
 
+// The squared whitened residual r^T information r of a relative pose `measured` (from's frame)
+// against the poses `from` and `to`, r = log(measured^-1 from^-1 to) as (x, y, theta): chi-square
+// with 3 degrees of freedom when the edge is consistent.
+double SquaredWhitenedResidual(const core::Pose2& measured, const core::Pose2& from,
+                               const core::Pose2& to, const Eigen::Matrix3d& information);
+
 // (L^-1 + S)^-1 = L (I + S L)^-1: information `L` with the variances `floor` added, defined for a
 // singular L (nothing known along some direction stays nothing).
 Eigen::Matrix3d WithFloor(const Eigen::Matrix3d& L, const Eigen::Vector3d& floor);

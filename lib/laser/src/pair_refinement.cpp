@@ -391,11 +391,9 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
       constexpr double kMaxTightening = 100.0;  // 10x in standard deviation
       double sum = 0.0;
       for (const core::Edge2& e : odometry_edges) {
-        const core::Pose2 d =
-            solved.calibration.Corrected(e.T_from_to).Inverse() *
-            (solved.graph.vertices.at(e.from).Inverse() * solved.graph.vertices.at(e.to));
-        const Eigen::Vector3d r(d.x(), d.y(), d.theta());
-        sum += r.dot(e.information * r);
+        sum += SquaredWhitenedResidual(solved.calibration.Corrected(e.T_from_to),
+                                       solved.graph.vertices.at(e.from),
+                                       solved.graph.vertices.at(e.to), e.information);
       }
       const double per_dof = sum / (3.0 * static_cast<double>(odometry_edges.size()));
       const double tightening =
