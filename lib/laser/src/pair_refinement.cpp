@@ -403,7 +403,7 @@ PairRefineResult RefineByScanPairs(const core::PoseGraph2& graph,
         for (core::Edge2& e : odometry_edges) e.information *= tightening;
         core::PoseGraph2 again = next_graph;
         again.vertices = solved.graph.vertices;
-        prior.mean = solved.calibration;
+        prior.mean = solved.calibration;  // the same weak prior, about the first estimate
         solved = backend::OptimizeWithOdometryCalibration(again, odometry_edges, prior, opt);
       }
     }
