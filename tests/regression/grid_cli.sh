@@ -47,11 +47,13 @@ slam "$WORK/aces_sim.log" aces_sim 0.03 0.5
 # relation 26 m). Its scans pin the corridor's length by less than one return's worth (89 % of
 # them), so front_end.fuse: auto (the default) fuses the matches with the odometry.
 # The benchmark's odometry is 5 % long; the refinement's odometry calibration, with the odometry's
-# noise estimated from the log, takes it out (docs/maps.md): measured 0.048 m ATE and 0.17 m worst
-# relation (seeds 2 and 3: 0.067 / 0.083 m and 0.26 / 0.16 m), under the 0.1 m and
-# 0.3 m. Before 2026-12-24 evening it measured 0.12 m and 0.47 m:
-# the refinement's pairs then shrank the corridor by some 3 %, cancelling the odometry's error,
-# and mapped it 0.59-0.71 m off from odometry of the right scale. A gross failure is above 2 m.
+# noise estimated from the log, takes it out (docs/maps.md), and the refinement's pairs match only
+# the returns the other scan could have seen (refine.visible_only): measured 0.024 m ATE and
+# 0.12 m worst relation (seeds 2 and 3: 0.040 / 0.054 m and 0.24 / 0.11 m), under the issue's
+# 0.1 m and 0.3 m; with every return matched 0.048 m and 0.17 m (seeds 2 and 3: 0.067 / 0.083 m,
+# 0.26 / 0.16 m). Before 2026-12-24 evening it measured 0.12 m and 0.47 m: the refinement's pairs
+# then shrank the corridor by some 3 %, cancelling the odometry's error, and mapped it
+# 0.59-0.71 m off from odometry of the right scale. A gross failure is above 2 m.
 corridor_slam() { # NAME CONFIG
   "$HEADWAY" grid "$WORK/corridor/laser.log" --out "$WORK/$1" --noisy-odometry 1 -q --config "$2"
   grep -q '^front_end_fused: yes' "$WORK/$1/grid_summary.txt" ||
@@ -76,8 +78,8 @@ done
 printf 'grid:\n  odometry_noise:\n    scale_error: 0.05\n' >"$WORK/corridor_defaults.yaml"  # the default
 corridor_slam corridor_slam "$WORK/corridor_defaults.yaml"
 # The same from odometry of the right scale (its white noise and 1.5 deg/m heading drift kept):
-# the refinement must not shrink the corridor. Measured 0.037 m ATE, 0.24 m worst relation (seeds
-# 2 and 3: 0.025 / 0.059 m, 0.13 / 0.15 m); 0.71 m and 1.10 m before 2026-12-24 evening.
+# the refinement must not shrink the corridor. Measured 0.036 m ATE, 0.23 m worst relation (seeds
+# 2 and 3: 0.032 / 0.052 m, 0.12 / 0.15 m); 0.71 m and 1.10 m before 2026-12-24 evening.
 printf 'grid:\n  odometry_noise:\n    scale_error: 0\n' >"$WORK/corridor_unbiased.yaml"
 corridor_slam corridor_unbiased_slam "$WORK/corridor_unbiased.yaml"
 expect_exit 2 "floor-plan" "$HEADWAY" simulate --floor-plan maze --out "$WORK/maze"

@@ -155,9 +155,52 @@ struct Target {
       }
       normals[i] = normal;
     }
+    FindView();
+  }
+  // Whether a point (in this scan's frame) lies inside the wedge of bearings the scan's returns
+  // span, widened by one beam's spacing either side: a point outside it could not have been seen.
+  bool InView(const Eigen::Vector2d& q) const {
+    if (all_round) return true;
+    auto cross = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+      return a.x() * b.y() - a.y() * b.x();
+    };
+    if (span <= M_PI) return cross(view_lo, q) >= 0.0 && cross(q, view_hi) >= 0.0;
+    return !(cross(view_hi, q) > 0.0 && cross(q, view_lo) > 0.0);  // not inside the unseen gap
   }
   const std::vector<Eigen::Vector2d>& points;
   std::vector<Eigen::Vector2d> normals;
+
+ private:
+  // The visible wedge: the complement of the widest gap between the returns' bearings.
+  void FindView() {
+    if (points.size() < 3) return;
+    std::vector<double> b;
+    b.reserve(points.size());
+    for (const Eigen::Vector2d& q : points) b.push_back(std::atan2(q.y(), q.x()));
+    std::sort(b.begin(), b.end());
+    std::vector<double> gaps(b.size());
+    std::size_t widest = b.size() - 1;  // the gap from the last bearing round to the first
+    gaps[widest] = b.front() + 2.0 * M_PI - b.back();
+    for (std::size_t i = 0; i + 1 < b.size(); ++i) {
+      gaps[i] = b[i + 1] - b[i];
+      if (gaps[i] > gaps[widest]) widest = i;
+    }
+    std::vector<double> sorted_gaps = gaps;
+    std::nth_element(sorted_gaps.begin(), sorted_gaps.begin() + sorted_gaps.size() / 2,
+                     sorted_gaps.end());
+    const double beam = sorted_gaps[sorted_gaps.size() / 2];
+    const double unseen = gaps[widest] - 2.0 * beam;
+    if (unseen <= 0.0) return;  // returns all round
+    const double lo = b[(widest + 1) % b.size()] - beam;
+    const double hi = b[widest] + beam;
+    view_lo = Eigen::Vector2d(std::cos(lo), std::sin(lo));
+    view_hi = Eigen::Vector2d(std::cos(hi), std::sin(hi));
+    span = 2.0 * M_PI - unseen;
+    all_round = false;
+  }
+  bool all_round = true;
+  double span = 2.0 * M_PI;
+  Eigen::Vector2d view_lo = Eigen::Vector2d::UnitX(), view_hi = Eigen::Vector2d::UnitX();
 };
 
 struct Icp {
@@ -194,6 +237,7 @@ Eigen::Matrix3d WithoutBlindTranslation(const Eigen::Matrix3d& full, const Eigen
 Icp PointToLine(const Target& target, const PointIndex& index,
                 const std::vector<Eigen::Vector2d>& source, const core::Pose2& initial,
                 const PairRefineOptions& o, double min_eigenvalue) {
+  const double max_range2 = o.max_range * o.max_range;
   constexpr int kIterations = 15;
   constexpr int kMinPoints = 30;
   Icp out;
@@ -207,6 +251,10 @@ Icp PointToLine(const Target& target, const PointIndex& index,
     double sq = 0.0;
     for (const Eigen::Vector2d& p : source) {
       const Eigen::Vector2d q(c * p.x() - s * p.y() + x, s * p.x() + c * p.y() + y);
+      // A return the target scan could not have seen (outside its returns' bearings, or beyond
+      // the range matched) has no counterpart there; its nearest return is the edge of what
+      // the target saw (refine.visible_only).
+      if (o.visible_only && (q.squaredNorm() > max_range2 || !target.InView(q))) continue;
       const int k = index.Nearest(q, o.match_distance);
       if (k < 0) continue;
       const Eigen::Vector2d& n = target.normals[static_cast<std::size_t>(k)];

@@ -359,6 +359,54 @@ TEST(PairRefinement, PairsAtAnAngleDoNotShrinkAFeaturelessCorridor) {
   }
 }
 
+// Two scans facing opposite ways 1.75 m apart in a featureless 3 m corridor (a 180-degree scanner,
+// 1 cm range noise): of what the second sees, more than half lies behind the first scanner. ICP
+// from the true relative pose, over 40 noise seeds. Matched only where the first scan could have
+// seen them, the pair's heading errs by what 1.75 m of shared wall allows (measured 0.108 degrees
+// RMS); matched to the first scan's last returns before its field of view ends, every return
+// behind it pulls toward those few returns' noise (0.191 degrees; on the simulated 160 m corridor
+// up to 1.4 degrees, docs/maps.md).
+TEST(PairRefinement, MatchesOnlyWhatTheOtherScanCouldSee) {
+  const auto world = synthetic::Corridor(200.0, 3.0);
+  const core::Pose2 a(100.0, 0.0, 0.0), b(101.75, 0.0, M_PI);
+  constexpr int kSeeds = 40;
+  double visible_sq = 0.0, all_sq = 0.0;
+  for (std::uint32_t seed = 1; seed <= kSeeds; ++seed) {
+    std::mt19937 rng(seed);
+    core::PoseGraph2 graph;
+    std::vector<std::vector<Eigen::Vector2d>> points(2);
+    for (const auto& p : CastScan(world, a, 0.01, rng, 0.0).Points()) points[0].push_back(p);
+    for (const auto& p : CastScan(world, b, 0.01, rng, 0.1).Points()) points[1].push_back(p);
+    graph.vertices[0] = a;
+    graph.vertices[1] = b;
+    graph.fixed = {0};
+    graph.edges.push_back({0, 1, a.Inverse() * b, Eigen::Vector3d(1, 1, 1).asDiagonal()});
+    // The heading error of the pair's ICP edge (the input's edge is the weak one).
+    auto heading_error = [&](const PairRefineOptions& options) {
+      const internal::PairRefineResult r =
+          internal::RefineByScanPairs(graph, points, nullptr, nullptr, {}, options, 1);
+      double error = -1.0;
+      for (const core::Edge2& e : r.graph.edges) {
+        if (e.information(2, 2) <= 1.0) continue;
+        error = std::abs(core::NormalizeAngle(e.T_from_to.theta() - (a.Inverse() * b).theta()));
+      }
+      return error;
+    };
+    PairRefineOptions options;
+    const double visible = heading_error(options);
+    options.visible_only = false;
+    const double all = heading_error(options);
+    ASSERT_GE(visible, 0.0) << "seed " << seed << ": no pair";
+    ASSERT_GE(all, 0.0) << "seed " << seed << ": no pair with every return matched";
+    visible_sq += visible * visible;
+    all_sq += all * all;
+  }
+  const double visible_rms = std::sqrt(visible_sq / kSeeds) * 180.0 / M_PI;
+  const double all_rms = std::sqrt(all_sq / kSeeds) * 180.0 / M_PI;
+  EXPECT_LT(visible_rms, 0.13);
+  EXPECT_GT(all_rms, 1.5 * visible_rms) << "visible only " << visible_rms << " deg";
+}
+
 // Two laps with drifting odometry: the front end and the loops keep the relative error small,
 // and the pairwise refinement lowers it further.
 TEST(LaserSlam, ClosesLoopsOnASyntheticHall) {

@@ -51,6 +51,17 @@ struct PairRefineOptions {
   // its few points (0.02: twice the range noise). With 5-point normals alone the pairs shrank a
   // simulated 160 m corridor by 3.4 % from exact odometry; grown, by 0.1 % (docs/maps.md).
   double normal_grow_rms = 0.02;
+  // ICP matches only the source returns the target scan could have seen: inside the wedge of
+  // bearings its returns span (a beam's spacing wider either side) and within max_range of its
+  // origin. Outside, a return has no counterpart, and the nearest return it would be matched to
+  // is the last one the target saw before its field of view (or range) ends: each such return
+  // then pulls toward that one return's range noise, many times over. With a 180-degree scanner
+  // two scans facing opposite ways along a corridor share only the walls between them, and the
+  // returns behind the other scanner are half of what each sees: on the simulated 160 m
+  // corridor those pairs came out up to 1.4 degrees off in heading (0.8 degrees from the true
+  // pose itself) and the map 0.3-0.7 % long; with this, ATE 0.23 / 0.38 / 0.54 -> 0.07 / 0.23 /
+  // 0.34 m (odometry seeds 1-3), the real logs' mean relations within 2 mm (docs/maps.md).
+  bool visible_only = true;
   double min_overlap = 0.5;           // fraction of a scan's points with a correspondence
   double max_rms = 0.05;              // metres, point-to-line residual of an accepted pair
   double max_correction_xy = 0.5;     // metres an accepted pair may move from the estimate
@@ -308,6 +319,7 @@ void Fields(Io& io, PairRefineOptions& o) {
   io.Field("normal_neighbours", o.normal_neighbours);
   io.Field("max_normal_rms", o.max_normal_rms);
   io.Field("normal_grow_rms", o.normal_grow_rms);
+  io.Field("visible_only", o.visible_only);
   io.Field("min_overlap", o.min_overlap);
   io.Field("max_rms", o.max_rms);
   io.Field("max_correction_xy", o.max_correction_xy);
