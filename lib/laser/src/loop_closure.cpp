@@ -131,22 +131,20 @@ void LoopCloser::Optimize(const LocalTrajectory& front, core::PoseGraph2* graph)
     ++stats_->optimizations;
     // Loops that disagree with the optimised graph are dropped.
     const std::size_t before = graph->edges.size();
-    graph->edges.erase(std::remove_if(graph->edges.begin(), graph->edges.end(),
-                                      [&](const core::Edge2& e) {
-                                        if (!loop_edges_.count({e.from, e.to})) return false;
-                                        const double r = std::sqrt(SquaredWhitenedResidual(
-                                            e.T_from_to, graph->vertices.at(e.from),
-                                            graph->vertices.at(e.to), e.information));
-                                        if (r <= o_.loop_reject_sigmas) return false;
-                                        loop_edges_.erase({e.from, e.to});
-                                        if (anchor_edges_.erase({e.from, e.to}) > 0) {
-                                          const auto a = anchors_.find(
-                                              front.driven()[static_cast<std::size_t>(e.to)]);
-                                          if (a != anchors_.end()) anchors_.erase(a);
-                                        }
-                                        ++stats_->loops_rejected;
-                                        return true;
-                                      }),
+    auto disagrees = [&](const core::Edge2& e) {
+      if (!loop_edges_.count({e.from, e.to})) return false;
+      const double r = std::sqrt(SquaredWhitenedResidual(e.T_from_to, graph->vertices.at(e.from),
+                                                         graph->vertices.at(e.to), e.information));
+      if (r <= o_.loop_reject_sigmas) return false;
+      loop_edges_.erase({e.from, e.to});
+      if (anchor_edges_.erase({e.from, e.to}) > 0) {
+        const auto a = anchors_.find(front.driven()[static_cast<std::size_t>(e.to)]);
+        if (a != anchors_.end()) anchors_.erase(a);
+      }
+      ++stats_->loops_rejected;
+      return true;
+    };
+    graph->edges.erase(std::remove_if(graph->edges.begin(), graph->edges.end(), disagrees),
                        graph->edges.end());
     if (graph->edges.size() == before) break;
   }
